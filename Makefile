@@ -1,0 +1,149 @@
+# grotto - one GNU Makefile.
+#
+#   make                 build/grotto (the CLI) and build/libgrotto.a
+#   make test            build and run every test (unit, golden, CLI, install)
+#   make golden          regenerate tests/golden/ (say why in the commit)
+#   make install PREFIX=/usr/local DESTDIR=
+#   make clean
+#
+# Settings (override on the command line):
+#   CC=cc                 any C99 compiler; gcc and clang are tested
+#   CROSS_COMPILE=        a prefix such as aarch64-linux-gnu-
+#   TOOLCHAIN=            a file in toolchains/ (sets CROSS_COMPILE, RUN, flags)
+#   OPENMP=1|0            default 1 when the compiler accepts -fopenmp
+#   HW_SQRT=1|0           0 for soft-float targets (see include/grotto/config.h)
+#   DEBUG=1|0             -O0 -g and GR_ASSERT
+#   PNG=1|0               default 1 when <stb/stb_image_write.h> is present
+#   BUILD=build           where every object and binary goes
+
+ifneq ($(TOOLCHAIN),)
+include toolchains/$(TOOLCHAIN).mk
+endif
+
+ifneq ($(CROSS_COMPILE),)
+CC := $(CROSS_COMPILE)gcc
+AR := $(CROSS_COMPILE)ar
+endif
+AR ?= ar
+BUILD ?= build
+PREFIX ?= /usr/local
+DESTDIR ?=
+RUN ?=
+PKG_CONFIG ?= pkg-config
+HW_SQRT ?= 1
+DEBUG ?= 0
+
+# Probes: does the compiler take -fopenmp; is stb_image_write installed.
+OPENMP_PROBE := $(shell printf 'int main(void){return 0;}\n' | $(CC) -fopenmp -x c - -o /dev/null 2>/dev/null && echo 1 || echo 0)
+OPENMP ?= $(OPENMP_PROBE)
+PNG_PROBE := $(shell printf '\#include <stb/stb_image_write.h>\nint main(void){return 0;}\n' | $(CC) -x c - -fsyntax-only 2>/dev/null && echo 1 || echo 0)
+PNG ?= $(PNG_PROBE)
+
+WARN := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
+        -Wdouble-promotion -Wmissing-prototypes -Wstrict-prototypes \
+        -Wold-style-definition
+ifeq ($(DEBUG),1)
+OPT := -O0 -g
+else
+OPT := -O2
+endif
+# -ffp-contract=off: no fused multiply-add, so results are bit-identical
+# across compilers and architectures. -fno-math-errno lets the sqrt builtin
+# be the bare IEEE instruction instead of a call into libm.
+CFLAGS ?= $(OPT)
+ALL_CFLAGS := $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -fno-math-errno \
+              -Iinclude -DGR_OPENMP=$(OPENMP) -DGR_HW_SQRT=$(HW_SQRT) -DGR_DEBUG=$(DEBUG) -MMD -MP
+ifeq ($(OPENMP),1)
+OMP_FLAGS := -fopenmp
+endif
+LDFLAGS ?=
+
+# Library: every src/<module>/*.c except the CLI. The pure-computation
+# modules are compiled freestanding: only io/ may use the hosted C library.
+IO_SRC   := $(wildcard src/io/*.c)
+CORE_SRC := $(filter-out src/io/% src/cli/%,$(wildcard src/*/*.c))
+CLI_SRC  := $(wildcard src/cli/*.c)
+LIB_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(IO_SRC))
+CLI_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC))
+LIB      := $(BUILD)/libgrotto.a
+CLI      := $(BUILD)/grotto
+
+# Tests: tests/<module>/test_<file>.c, each its own cmocka program, linked
+# with the support code in tests/support/ (tests may use libm).
+TEST_SRC := $(wildcard tests/*/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+SUPPORT_SRC := $(wildcard tests/support/*.c)
+SUPPORT_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(SUPPORT_SRC))
+
+.PHONY: all test golden install uninstall clean check-symbols check-install tests
+all: $(LIB) $(CLI)
+
+$(BUILD)/obj/src/io/%.o: src/io/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
+
+$(BUILD)/obj/src/cli/%.o: src/cli/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -c $< -o $@
+
+$(BUILD)/obj/src/%.o: src/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -ffreestanding -c $< -o $@
+
+$(BUILD)/obj/tests/%.o: tests/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support -DGR_PNG=$(PNG) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# No -lm: the library and the CLI must link without libm.
+$(CLI): $(CLI_OBJ) $(LIB)
+	$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(LIB) -o $@
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUPPORT_OBJ) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $< $(SUPPORT_OBJ) $(LIB) -lcmocka -lm -o $@
+
+tests: $(TEST_BIN) $(CLI)
+
+# Every test: the cmocka programs (run from the repository root, so they
+# find tests/golden/), then the shell checks. Stops at the first failure.
+test: tests
+	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(RUN) ./$$t; done
+	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cli/run.sh
+	@BUILD=$(BUILD) sh tests/check_symbols.sh
+	@$(MAKE) --no-print-directory check-install
+	@echo "all tests passed"
+
+golden: $(BUILD)/tests/shade/test_golden
+	GR_GOLDEN_UPDATE=1 $(RUN) ./$(BUILD)/tests/shade/test_golden
+
+# Installs into a scratch prefix and builds demos/hello.c through pkg-config.
+check-install: $(LIB) $(CLI)
+	@rm -rf $(BUILD)/stage
+	@$(MAKE) --no-print-directory install DESTDIR=$(CURDIR)/$(BUILD)/stage PREFIX=/usr >/dev/null
+	@PKG_CONFIG_SYSROOT_DIR=$(CURDIR)/$(BUILD)/stage \
+	 PKG_CONFIG_LIBDIR=$(CURDIR)/$(BUILD)/stage/usr/lib/pkgconfig \
+	 sh -c '$(CC) -std=c99 -Wall -Wextra -Werror demos/hello.c $$($(PKG_CONFIG) --cflags --libs --static grotto) -o $(BUILD)/hello'
+	@./$(BUILD)/hello $(BUILD)/hello.ppm >/dev/null
+	@echo "check-install: demos/hello.c built through pkg-config and ran"
+
+install: $(LIB) $(CLI)
+	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/grotto $(DESTDIR)$(PREFIX)/bin
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libgrotto.a
+	install -m 644 include/grotto/*.h $(DESTDIR)$(PREFIX)/include/grotto/
+	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/grotto
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/.*GR_VERSION_STRING "\(.*\)"/\1/p' include/grotto/core.h)|' \
+	    -e 's|@LIBS_PRIVATE@|$(OMP_FLAGS)|' grotto.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/grotto.pc
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/lib/libgrotto.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/grotto.pc $(DESTDIR)$(PREFIX)/bin/grotto
+	rm -rf $(DESTDIR)$(PREFIX)/include/grotto
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))

@@ -1,0 +1,48 @@
+/*
+ * grotto/config.h - build switches, each 0 or 1.
+ *
+ * Every switch has an #ifndef default here and is tested only with #if, and
+ * the build uses -Wundef, so a misspelt switch fails the build instead of
+ * silently taking a default. The Makefile passes them as -D flags.
+ */
+#ifndef GROTTO_CONFIG_H
+#define GROTTO_CONFIG_H
+
+/* GR_FIXED: 1 makes gr_real a Q16.16 fixed-point type (for targets without an
+ * FPU). The fixed-point kernels land in a later issue; until then only the
+ * float build exists, and asking for the other is a build error. */
+#ifndef GR_FIXED
+#define GR_FIXED 0
+#endif
+
+/* GR_OPENMP: 1 parallelises the per-row loops with OpenMP. Output is
+ * bit-identical with 0: rows are independent and no reduction depends on the
+ * thread count. */
+#ifndef GR_OPENMP
+#define GR_OPENMP 0
+#endif
+
+/* GR_HW_SQRT: 1 uses the compiler's sqrt builtin, which is the correctly
+ * rounded IEEE 754 operation (one instruction on x86-64, AArch64, ARMv7 with
+ * VFP, RISC-V with F/D). 0 uses a portable bit-by-bit software square root
+ * that gives the same correctly rounded result; use it where the builtin
+ * would become a call into libm (soft-float targets). */
+#ifndef GR_HW_SQRT
+#define GR_HW_SQRT 1
+#endif
+
+/* GR_DEBUG: 1 turns GR_ASSERT on. */
+#ifndef GR_DEBUG
+#define GR_DEBUG 0
+#endif
+
+#if (GR_FIXED != 0 && GR_FIXED != 1) || (GR_OPENMP != 0 && GR_OPENMP != 1) \
+    || (GR_HW_SQRT != 0 && GR_HW_SQRT != 1) || (GR_DEBUG != 0 && GR_DEBUG != 1)
+#error "grotto: every GR_ switch must be 0 or 1"
+#endif
+
+#if GR_FIXED
+#error "grotto: FIXED=1 (Q16.16 gr_real) is not implemented yet; build with FIXED=0"
+#endif
+
+#endif /* GROTTO_CONFIG_H */

@@ -1,0 +1,132 @@
+/*
+ * grotto/io.h - everything that touches files: scene files, Wavefront OBJ,
+ * PFM and Radiance .hdr environment maps, and PPM/PFM/PNG image output.
+ *
+ * Errors: every reader reports the first problem as one line
+ * "FILE:LINE: what is wrong" (or "FILE: ..." when no line applies) in the
+ * gr_error, and returns a non-GR_OK status; outputs are then left empty.
+ * Writers write to a temporary file in the target's directory and rename it
+ * into place, so a failed or interrupted write never leaves a partial file.
+ * Memory: readers allocate through the gr_allocator given (NULL = the C
+ * library's realloc/free) and the matching _free function releases.
+ */
+#ifndef GROTTO_IO_H
+#define GROTTO_IO_H
+
+#include "grotto/core.h"
+#include "grotto/geom.h"
+#include "grotto/image.h"
+#include "grotto/scene.h"
+#include "grotto/sky.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The C library's realloc/free as a gr_allocator. */
+GR_API const gr_allocator *gr_stdlib_allocator(void);
+
+/* Reads a whole file into a NUL-terminated buffer (allocated through a;
+ * free with a->realloc(ud, p, size + 1, 0)). Limit: 1 GiB. */
+GR_API gr_status gr_read_file(const char *path, const gr_allocator *a, char **out, size_t *size,
+                              gr_error *err);
+
+/* ---- scene files (docs/scene.md) ---------------------------------------- */
+
+/* Parses scene text on top of *s (which the caller filled, normally with
+ * gr_scene_default), key by key. name is used in messages. Unknown sections
+ * or keys, bad numbers and out-of-range values are errors naming the line.
+ * Does not touch base_dir and does not check that files exist. */
+GR_API gr_status gr_scene_parse(const char *text, size_t len, const char *name, gr_scene *s,
+                                gr_error *err);
+
+/* gr_scene_default, then the file, then base_dir = the file's directory. */
+GR_API gr_status gr_scene_load(const char *path, gr_scene *s, gr_error *err);
+
+/* Applies one override "section.key=value" (the CLI's --set). Errors name
+ * the override: "--set water.ior=abc: ...". */
+GR_API gr_status gr_scene_set(gr_scene *s, const char *assignment, gr_error *err);
+
+/* Writes the scene as a scene file (every key, with a comment line per
+ * section) into buf[0 .. cap) with a NUL. Returns the length it needs
+ * without the NUL (as snprintf does); output is complete when < cap. */
+GR_API size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap);
+
+/* Joins s->base_dir and a path from the scene (absolute paths stay as they
+ * are). GR_ERANGE if it does not fit in cap. */
+GR_API gr_status gr_scene_resolve_path(const gr_scene *s, const char *path, char *out, size_t cap,
+                                       gr_error *err);
+
+/* ---- Wavefront OBJ ------------------------------------------------------ */
+
+/* A mesh whose arrays were allocated by a reader. */
+typedef struct gr_mesh_data {
+    gr_vec3 *verts;
+    uint32_t *idx;
+    uint32_t n_verts, n_tris;
+    const gr_allocator *alloc; /* what allocated them */
+} gr_mesh_data;
+
+/* Parses OBJ text: v (x y z [w]), f with 3+ corners (fan-triangulated),
+ * 1-based or negative indices, the forms v, v/vt, v//vn, v/vt/vn; vt, vn,
+ * o, g, s, usemtl, mtllib, l and p are accepted and ignored. Anything else
+ * is an error with its line. Limits: 2^28 vertices and triangles. */
+GR_API gr_status gr_obj_parse(const char *text, size_t len, const char *name, const gr_allocator *a,
+                              gr_mesh_data *out, gr_error *err);
+GR_API gr_status gr_obj_load(const char *path, const gr_allocator *a, gr_mesh_data *out,
+                             gr_error *err);
+GR_API void gr_mesh_data_free(gr_mesh_data *m);
+/* A read-only view for the geom functions. */
+GR_API gr_mesh gr_mesh_data_view(const gr_mesh_data *m);
+
+/* Writes a mesh as OBJ (v and f lines, %.9g). Atomic. */
+GR_API gr_status gr_obj_write(const char *path, const gr_mesh *mesh, gr_error *err);
+
+/* ---- environment maps --------------------------------------------------- */
+
+/* PFM ("PF" colour, "Pf" grey expanded to RGB; either byte order; rows are
+ * stored bottom-up in the file and returned top-down) and Radiance .hdr
+ * (RGBE, "32-bit_rle_rgbe", -Y H +X W orientation, new-style RLE and flat
+ * scanlines). Limits: 32768 x 32768 texels. Non-finite or negative values
+ * are an error. */
+GR_API gr_status gr_pfm_parse(const unsigned char *data, size_t len, const char *name,
+                              const gr_allocator *a, gr_envmap *out, gr_error *err);
+GR_API gr_status gr_hdr_parse(const unsigned char *data, size_t len, const char *name,
+                              const gr_allocator *a, gr_envmap *out, gr_error *err);
+/* By content (PF/Pf or #?RADIANCE/#?RGBE magic). */
+GR_API gr_status gr_envmap_load(const char *path, const gr_allocator *a, gr_envmap *out,
+                                gr_error *err);
+GR_API void gr_envmap_free(gr_envmap *m, const gr_allocator *a);
+
+/* ---- image output -------------------------------------------------------- */
+
+/* 1 if PNG output was compiled in (Debian's libstb-dev header present). */
+GR_API int gr_png_available(void);
+
+/* Writes img to path in the format its extension names: .ppm (P6, 8-bit,
+ * tone mapped with exposure_stops), .pfm (linear float RGB, little-endian,
+ * unscaled radiance) or .png (8-bit RGB, tone mapped). Atomic (temporary
+ * file, flushed, renamed). GR_EINVAL for an unknown extension or PNG
+ * without stb; GR_EIO when the file cannot be written. */
+GR_API gr_status gr_image_write(const char *path, const gr_image *img, float exposure_stops,
+                                gr_error *err);
+
+/* The encoders behind it, into a buffer allocated through a (free with
+ * a->realloc(ud, p, *size, 0)). Pure: no file access. */
+GR_API gr_status gr_ppm_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
+                               unsigned char **out, size_t *size, gr_error *err);
+GR_API gr_status gr_pfm_encode(const gr_image *img, const gr_allocator *a, unsigned char **out,
+                               size_t *size, gr_error *err);
+GR_API gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
+                               unsigned char **out, size_t *size, gr_error *err);
+
+/* Writes bytes to path atomically (temporary file in the same directory,
+ * fflush + fsync, rename). On failure the temporary file is removed and
+ * any existing file at path is untouched. */
+GR_API gr_status gr_write_file_atomic(const char *path, const void *data, size_t size,
+                                      gr_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GROTTO_IO_H */

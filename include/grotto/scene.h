@@ -1,0 +1,134 @@
+/*
+ * grotto/scene.h - the scene description: plain data, no I/O inside.
+ *
+ * A gr_scene is what a scene file says (io/ parses one; docs/scene.md lists
+ * every key with its unit, range and default), resolved: directions are unit
+ * vectors, angles are kept in the units of the file for printing back, paths
+ * are as written plus the directory of the scene file they are relative to.
+ * It holds no pointers; meshes and environment maps are loaded separately
+ * from the paths it names. Coordinates: metres, right-handed, y up, the mean
+ * water surface at y = 0.
+ */
+#ifndef GROTTO_SCENE_H
+#define GROTTO_SCENE_H
+
+#include "grotto/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GR_PATH_MAX 512 /* bytes, including the terminating NUL */
+
+typedef struct gr_camera_desc {
+    gr_vec3 position; /* m */
+    gr_vec3 look_at;  /* m, != position */
+    gr_vec3 up;       /* not parallel to look_at - position */
+    gr_real vfov;     /* degrees, (0, 179]; vertical field of view */
+} gr_camera_desc;
+
+typedef struct gr_image_desc {
+    int width, height; /* pixels, 1..16384 each */
+    gr_real exposure;  /* stops; 8-bit output is radiance * 2^exposure */
+} gr_image_desc;
+
+typedef struct gr_sun_desc {
+    /* Unit vector from the scene toward the sun. The file gives either
+     * `direction` or `elevation` and `azimuth`; both are kept for printing:
+     * direction = (cos e sin a, sin e, -cos e cos a), so azimuth 0 looks
+     * down -z and 90 down +x. */
+    gr_vec3 direction;
+    gr_real elevation, azimuth; /* degrees; valid when from_angles */
+    int from_angles;            /* 1 if the file gave elevation/azimuth */
+    /* The paper's L^sun: irradiance normal to the beam, per channel, in the
+     * scene's radiometric unit (W/m^2 if the sky is in W/(m^2 sr)). A disc
+     * sun spreads it evenly over its solid angle. */
+    gr_vec3 radiance;
+    gr_real angular_radius; /* degrees, [0, 5]; 0 = a delta direction */
+} gr_sun_desc;
+
+typedef enum gr_sky_kind {
+    GR_SKY_ANALYTIC = 0, /* built-in clear sky (sky/analytic.c) */
+    GR_SKY_CONSTANT,     /* one radiance in every direction */
+    GR_SKY_ENVMAP        /* an equirectangular PFM or .hdr file */
+} gr_sky_kind;
+
+typedef struct gr_sky_desc {
+    gr_sky_kind kind;
+    gr_vec3 color;            /* constant: radiance per channel, >= 0 */
+    gr_real turbidity;        /* analytic: 1.7..10, default 2.5 */
+    gr_real intensity;        /* analytic and envmap: scale factor, >= 0 */
+    char envmap[GR_PATH_MAX]; /* envmap: path as written in the file */
+} gr_sky_desc;
+
+typedef struct gr_water_desc {
+    gr_real ior;          /* [1, 2]; sea water 1.34 */
+    gr_vec3 sigma_a;      /* 1/m, >= 0: absorption */
+    gr_vec3 sigma_s;      /* 1/m, >= 0: scattering */
+    gr_real g;            /* (-1, 1): Henyey-Greenstein asymmetry */
+    gr_real depth;        /* m, > 0: the sea floor is the plane y = -depth */
+    gr_vec3 floor_albedo; /* [0, 1]: diffuse reflectance f_r * pi */
+} gr_water_desc;
+
+typedef enum gr_wave_model {
+    GR_WAVES_FLAT = 0 /* a still mirror at y = 0 (more models: issue 5) */
+} gr_wave_model;
+
+typedef struct gr_waves_desc {
+    gr_wave_model model;
+} gr_waves_desc;
+
+typedef struct gr_cave_desc {
+    int builtin;           /* 1: the generated Blue-Grotto-like cave */
+    int none;              /* 1: no occluder at all (open sea) */
+    char obj[GR_PATH_MAX]; /* otherwise: OBJ path as written in the file */
+    gr_vec3 albedo;        /* [0, 1]: diffuse reflectance of the rock */
+} gr_cave_desc;
+
+typedef enum gr_method {
+    GR_METHOD_FIRST_LIGHT = 0 /* occluded reflection, plain rock (issue 2) */
+} gr_method;
+
+typedef struct gr_render_desc {
+    gr_method method;
+    int threads;          /* 0 = all cores; 1..256 */
+    uint32_t seed;        /* any 32-bit value */
+    int floor_grid[2];    /* N: floor points along x and z, 2..1024 */
+    int volume_grid[3];   /* K: volume points along x, z and depth, 2..1024 */
+    int rays;             /* M: rays per precomputed point, 1..1048576 */
+    int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
+    int steps;            /* samples along the refracted view ray, 1..4096 */
+} gr_render_desc;
+
+typedef struct gr_scene {
+    gr_camera_desc camera;
+    gr_image_desc image;
+    gr_sun_desc sun;
+    gr_sky_desc sky;
+    gr_water_desc water;
+    gr_waves_desc waves;
+    gr_cave_desc cave;
+    gr_render_desc render;
+    /* Directory that relative paths in this scene are resolved against
+     * (the scene file's directory, with a trailing '/'; "" for the
+     * built-in scene and the current directory). */
+    char base_dir[GR_PATH_MAX];
+} gr_scene;
+
+/* Fills *s with the built-in Blue-Grotto scene: every default of
+ * docs/scene.md. Cannot fail. */
+GR_API void gr_scene_default(gr_scene *s);
+
+/* The sun direction (unit, toward the sun) for an elevation and azimuth in
+ * degrees, with the convention of gr_sun_desc. */
+GR_API gr_vec3 gr_sun_direction_from_angles(gr_real elevation_deg, gr_real azimuth_deg);
+
+/* Checks the cross-field rules a single key cannot: look_at != position,
+ * up not parallel to the view direction, sun direction not zero. Returns
+ * GR_OK or GR_EINVAL with a message naming the keys. */
+GR_API gr_status gr_scene_validate(const gr_scene *s, gr_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GROTTO_SCENE_H */

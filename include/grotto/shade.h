@@ -1,0 +1,65 @@
+/*
+ * grotto/shade.h - per-pixel radiance.
+ *
+ * First light (issue 2): a pinhole camera casts a ray per pixel against the
+ * cave mesh (the exhaustive loop) and the flat water plane y = 0. Water
+ * shows L = R L_R with exact unpolarised Fresnel R, where L_R is the sky
+ * and the sun disc along the mirror direction, or, when an occlusion ray
+ * toward the mirror direction hits the cave, the rock's radiance there.
+ * Rock is diffuse, lit by the sun (with a shadow ray) and by the sky through
+ * a per-vertex sky visibility precomputed with a fixed set of rays. Under
+ * the water the first light shows nothing yet (transmission is issue 6).
+ *
+ * Memory: the caller owns every array; gr_first_light holds pointers.
+ * Threads: gr_fl_render_rows is read-only on the context and writes only
+ * its own rows, so rows may be rendered concurrently; the result does not
+ * depend on how rows are split between threads.
+ */
+#ifndef GROTTO_SHADE_H
+#define GROTTO_SHADE_H
+
+#include "grotto/core.h"
+#include "grotto/geom.h"
+#include "grotto/image.h"
+#include "grotto/raster.h"
+#include "grotto/scene.h"
+#include "grotto/sky.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Rays per vertex of the sky-visibility precompute. */
+#define GR_FL_SKYVIS_RAYS 64
+
+typedef struct gr_first_light {
+    const gr_scene *scene;
+    const gr_mesh *mesh;   /* may have 0 triangles (open sea) */
+    const gr_sky *sky;
+    gr_sun sun;
+    gr_camera cam;
+    gr_vec3 *normals;      /* n_verts, caller-owned, filled by prepare */
+    float *skyvis;         /* n_verts * 3: sky irradiance at each vertex */
+} gr_first_light;
+
+/* Sets up the context for an image of width x height. normals and skyvis
+ * point at n_verts and 3 * n_verts elements the caller owns. Does not yet
+ * run the precompute. GR_OK or GR_EINVAL (bad camera). */
+GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
+                            const gr_sky *sky, int width, int height, gr_vec3 *normals,
+                            float *skyvis, gr_error *err);
+
+/* Precomputes the sky irradiance of vertices [v0, v1). Independent per
+ * vertex: may be called concurrently on disjoint ranges. */
+GR_API void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1);
+
+/* Renders rows [y0, y1) into img (width and height as given to init). */
+GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img);
+
+/* Radiance along one camera ray (for tests and probes). */
+GR_API gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GROTTO_SHADE_H */

@@ -1,6 +1,9 @@
 # grotto - one GNU Makefile.
 #
 #   make                 build/grotto (the CLI) and build/libgrotto.a
+#   make render          install what is missing, build, render grotto.png
+#   make check           install what is missing, then `make test` with gcc,
+#                        with clang, and without OpenMP
 #   make test            build and run every test (unit, golden, CLI, install)
 #   make golden          regenerate tests/golden/ (say why in the commit)
 #   make install PREFIX=/usr/local DESTDIR=
@@ -26,6 +29,12 @@ AR := $(CROSS_COMPILE)ar
 endif
 AR ?= ar
 BUILD ?= build
+V ?= 0
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
 PREFIX ?= /usr/local
 DESTDIR ?=
 RUN ?=
@@ -36,7 +45,8 @@ DEBUG ?= 0
 # Probes: does the compiler take -fopenmp; is stb_image_write installed.
 OPENMP_PROBE := $(shell printf 'int main(void){return 0;}\n' | $(CC) -fopenmp -x c - -o /dev/null 2>/dev/null && echo 1 || echo 0)
 OPENMP ?= $(OPENMP_PROBE)
-PNG_PROBE := $(shell printf '\#include <stb/stb_image_write.h>\nint main(void){return 0;}\n' | $(CC) -x c - -fsyntax-only 2>/dev/null && echo 1 || echo 0)
+HASH := \#
+PNG_PROBE := $(shell printf '$(HASH)include <stb/stb_image_write.h>\nint main(void){return 0;}\n' | $(CC) -x c - -fsyntax-only 2>/dev/null && echo 1 || echo 0)
 PNG ?= $(PNG_PROBE)
 
 WARN := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
@@ -75,37 +85,74 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 SUPPORT_SRC := $(wildcard tests/support/*.c)
 SUPPORT_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(SUPPORT_SRC))
 
-.PHONY: all test golden install uninstall clean check-symbols check-install tests
+.PHONY: all test golden install uninstall clean check-install tests render check deps core
 all: $(LIB) $(CLI)
+
+# Objects depend on the flags they were built with, so switching CC, PNG or
+# OPENMP rebuilds them.
+FLAGS_STAMP := $(BUILD)/.flags
+FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(OMP_FLAGS) PNG=$(PNG)
+$(shell mkdir -p $(BUILD) && (printf '%s\n' '$(FLAGS_NOW)' | cmp -s - $(FLAGS_STAMP) || printf '%s\n' '$(FLAGS_NOW)' > $(FLAGS_STAMP)))
+$(LIB_OBJ) $(CLI_OBJ) $(SUPPORT_OBJ): $(FLAGS_STAMP)
+
+# The freestanding part alone (no io/), for bare-metal targets.
+core: $(BUILD)/libgrotto-core.a
+$(BUILD)/libgrotto-core.a: $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
+	@rm -f $@
+	@$(if $(Q),echo "  AR      $@")
+	$(Q)$(AR) rcs $@ $^
+
+deps:
+	@CC=$(CC) sh tools/deps.sh build
+
+# The README's first command: the built-in scene to grotto.png.
+render: deps
+	@$(MAKE) --no-print-directory all
+	./$(CLI) render -o grotto.png
+
+# The README's second command (and CI's): every test, three ways.
+check:
+	@CC=$(CC) sh tools/deps.sh test
+	@$(MAKE) --no-print-directory test
+	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang
+	@$(MAKE) --no-print-directory test OPENMP=0 BUILD=$(BUILD)/serial
+	@echo "check: every test passed with gcc, clang and without OpenMP"
 
 $(BUILD)/obj/src/io/%.o: src/io/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
 
 $(BUILD)/obj/src/cli/%.o: src/cli/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -c $< -o $@
 
 $(BUILD)/obj/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -ffreestanding -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -ffreestanding -c $< -o $@
 
 $(BUILD)/obj/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support -DGR_PNG=$(PNG) -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support -DGR_PNG=$(PNG) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@
-	$(AR) rcs $@ $^
+	@rm -f $@
+	@$(if $(Q),echo "  AR      $@")
+	$(Q)$(AR) rcs $@ $^
 
 # No -lm: the library and the CLI must link without libm.
 $(CLI): $(CLI_OBJ) $(LIB)
-	$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(LIB) -o $@
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(LIB) -o $@
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUPPORT_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $< $(SUPPORT_OBJ) $(LIB) -lcmocka -lm -o $@
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $< $(SUPPORT_OBJ) $(LIB) -lcmocka -lm -o $@
 
 tests: $(TEST_BIN) $(CLI)
 
@@ -124,9 +171,9 @@ golden: $(BUILD)/tests/shade/test_golden
 # Installs into a scratch prefix and builds demos/hello.c through pkg-config.
 check-install: $(LIB) $(CLI)
 	@rm -rf $(BUILD)/stage
-	@$(MAKE) --no-print-directory install DESTDIR=$(CURDIR)/$(BUILD)/stage PREFIX=/usr >/dev/null
+	@$(MAKE) --no-print-directory install DESTDIR=$(CURDIR)/$(BUILD)/stage PREFIX=/opt/grotto >/dev/null
 	@PKG_CONFIG_SYSROOT_DIR=$(CURDIR)/$(BUILD)/stage \
-	 PKG_CONFIG_LIBDIR=$(CURDIR)/$(BUILD)/stage/usr/lib/pkgconfig \
+	 PKG_CONFIG_LIBDIR=$(CURDIR)/$(BUILD)/stage/opt/grotto/lib/pkgconfig \
 	 sh -c '$(CC) -std=c99 -Wall -Wextra -Werror demos/hello.c $$($(PKG_CONFIG) --cflags --libs --static grotto) -o $(BUILD)/hello'
 	@./$(BUILD)/hello $(BUILD)/hello.ppm >/dev/null
 	@echo "check-install: demos/hello.c built through pkg-config and ran"

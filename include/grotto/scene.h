@@ -38,7 +38,8 @@ typedef struct gr_sun_desc {
      * direction = (cos e sin a, sin e, -cos e cos a), so azimuth 0 looks
      * down -z and 90 down +x. */
     gr_vec3 direction;
-    gr_real elevation, azimuth; /* degrees; valid when from_angles */
+    gr_real elevation, azimuth; /* degrees; derived from direction when
+                                   the file gave that (io/scene.c) */
     int from_angles;            /* 1 if the file gave elevation/azimuth */
     /* The paper's L^sun: irradiance normal to the beam, per channel, in the
      * scene's radiometric unit (W/m^2 if the sky is in W/(m^2 sr)). A disc
@@ -59,6 +60,7 @@ typedef struct gr_sky_desc {
     gr_real turbidity;        /* analytic: 1.7..10, default 2.5 */
     gr_real intensity;        /* analytic and envmap: scale factor, >= 0 */
     char envmap[GR_PATH_MAX]; /* envmap: path as written in the file */
+    int envmap_line;          /* where envmap was set: see gr_scene.source */
 } gr_sky_desc;
 
 typedef struct gr_water_desc {
@@ -83,6 +85,11 @@ typedef struct gr_cave_desc {
     int none;              /* 1: no occluder at all (open sea) */
     char obj[GR_PATH_MAX]; /* otherwise: OBJ path as written in the file */
     gr_vec3 albedo;        /* [0, 1]: diffuse reflectance of the rock */
+    /* >= 0: irradiance added on the rock, a stand-in for the light the
+     * water sends up into the cave, which first light does not compute
+     * (the transmission of issue 6 will); 0 shows direct light only. */
+    gr_vec3 ambient;
+    int obj_line; /* where cave.mesh was set: see gr_scene.source */
 } gr_cave_desc;
 
 typedef enum gr_method {
@@ -113,6 +120,13 @@ typedef struct gr_scene {
      * (the scene file's directory, with a trailing '/'; "" for the
      * built-in scene and the current directory). */
     char base_dir[GR_PATH_MAX];
+    /* The scene file named in messages: gr_scene_parse sets it to its
+     * name ("" for the built-in scene). cave.obj_line and sky.envmap_line
+     * say where those paths were set, so a missing file can be blamed on
+     * its line: > 0 is a line of source, 0 the default (never set), -1 a
+     * gr_scene_set override. Bookkeeping only: gr_scene_format does not
+     * print these. */
+    char source[GR_PATH_MAX];
 } gr_scene;
 
 /* Fills *s with the built-in Blue-Grotto scene: every default of

@@ -39,11 +39,14 @@ typedef struct gr_first_light {
     gr_sun sun;
     gr_camera cam;
     gr_vec3 *normals;      /* n_verts, caller-owned, filled by prepare */
-    float *skyvis;         /* n_verts * 3: sky irradiance at each vertex */
+    /* n_verts * 6: sky irradiance (RGB) at each vertex on the side its
+     * normal points to, then on the other side; double-sided, because an
+     * OBJ's winding may face either way. */
+    float *skyvis;
 } gr_first_light;
 
 /* Sets up the context for an image of width x height. normals and skyvis
- * point at n_verts and 3 * n_verts elements the caller owns. Does not yet
+ * point at n_verts and 6 * n_verts elements the caller owns. Does not yet
  * run the precompute. GR_OK or GR_EINVAL (bad camera). */
 GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
                             const gr_sky *sky, int width, int height, gr_vec3 *normals,

@@ -39,10 +39,16 @@ typedef struct gr_sky {
     gr_real intensity;        /* scale of analytic and envmap */
     const gr_envmap *envmap;  /* GR_SKY_ENVMAP only; not owned */
     gr_vec3 sun_dir;          /* unit, toward the sun */
-    /* Analytic model state (Preetham, Shirley, Smits 1999): the Perez
-     * coefficients A..E for Y, x, y and the zenith values. */
+    /* Analytic model state (Preetham, Shirley, Smits 1999), set by
+     * gr_sky_init for GR_SKY_ANALYTIC (zero for the other kinds): the Perez coefficients A..E for Y, x, y;
+     * the zenith values (Y in kcd/m^2, x, y); zenith[k] / F_k(0, theta_s),
+     * the factor that turns the Perez function into absolute values; and
+     * the sun direction the model uses (sun_dir with its elevation clamped
+     * to >= 0, since the model is invalid for a sun below the horizon). */
     gr_real perez[3][5];
     gr_real zenith[3];
+    gr_real perez_scale[3];
+    gr_vec3 model_sun;
 } gr_sky;
 
 /* Sets up *sky from the scene's sky and sun. envmap must be non-NULL for
@@ -51,10 +57,10 @@ GR_API gr_status gr_sky_init(gr_sky *sky, const gr_sky_desc *desc, const gr_sun_
                              const gr_envmap *envmap, gr_error *err);
 
 /* Sky radiance (linear RGB, the scene's unit) arriving from direction d
- * (unit, pointing away from the viewer toward the sky). Below the horizon
- * the analytic sky returns the radiance of its horizon dimmed (a stand-in
- * for the ground/sea: documented in docs/scene.md); the sun disc itself is
- * not part of the sky. */
+ * (pointing away from the viewer toward the sky). Below the horizon
+ * the analytic sky returns half the radiance of its horizon at the same
+ * azimuth (a stand-in for the ground/sea: docs/sky.md); the sun disc itself
+ * is not part of the sky. d need not be unit; zero or NaN gives black. */
 GR_API gr_vec3 gr_sky_radiance(const gr_sky *sky, gr_vec3 d);
 
 /* The sun as used while rendering. */

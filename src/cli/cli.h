@@ -1,0 +1,65 @@
+/*
+ * cli.h - shared pieces of the grotto program (not part of the library).
+ */
+#ifndef GROTTO_CLI_H
+#define GROTTO_CLI_H
+
+#include "grotto/geom.h"
+#include "grotto/io.h"
+#include "grotto/scene.h"
+#include "grotto/sky.h"
+
+/* Exit codes: 0 success, 1 a runtime failure (out of memory, cannot write
+ * the output), 2 a usage or input error. */
+enum { EXIT_RUNTIME = 1, EXIT_INPUT = 2 };
+
+/* Prints "grotto: <msg>" on one line of stderr and returns the exit code
+ * for status st (input errors 2, runtime errors 1). */
+int cli_fail(gr_status st, const char *msg);
+/* Same, for a usage error: always 2, with a hint to --help. */
+int cli_usage(const char *fmt, const char *arg);
+
+/* Scene options shared by the commands that read a scene. */
+typedef struct cli_scene_opts {
+    const char *path;      /* NULL: the built-in scene */
+    const char *sets[256]; /* --set assignments in order */
+    int n_sets;
+} cli_scene_opts;
+
+/* Loads the scene (or the built-in one), applies the --set overrides,
+ * validates. Returns GR_OK or an error in err. */
+gr_status cli_load_scene(const cli_scene_opts *o, gr_scene *s, gr_error *err);
+
+/* Everything a scene points at, loaded: the cave mesh and the sky. */
+typedef struct cli_world {
+    gr_mesh mesh;
+    gr_mesh_data obj;        /* when the cave came from an OBJ file */
+    gr_vec3 *builtin_verts;  /* when it is the built-in cave */
+    uint32_t *builtin_idx;
+    gr_envmap envmap;        /* when the sky is an environment map */
+    gr_sky sky;
+} cli_world;
+
+gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err);
+void cli_free_world(cli_world *w);
+
+/* Progress on stderr: only when stderr is a terminal and not quiet. */
+typedef struct cli_progress {
+    int enabled;
+    const char *what;
+    double start, last;
+} cli_progress;
+
+void cli_progress_begin(cli_progress *p, const char *what, int quiet);
+void cli_progress_update(cli_progress *p, double fraction);
+void cli_progress_end(cli_progress *p);
+double cli_now(void);
+
+int cli_render(int argc, char **argv);
+int cli_scene(int argc, char **argv);
+int cli_mesh(int argc, char **argv);
+void cli_help_render(void);
+void cli_help_scene(void);
+void cli_help_mesh(void);
+
+#endif /* GROTTO_CLI_H */

@@ -1,0 +1,168 @@
+/*
+ * common.c - what the commands share: loading a scene with its overrides,
+ * loading what it points at (cave mesh, environment map), and the
+ * progress line.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+gr_status cli_load_scene(const cli_scene_opts *o, gr_scene *s, gr_error *err)
+{
+    gr_status st = GR_OK;
+    int i = 0;
+
+    if (o->path != NULL) {
+        st = gr_scene_load(o->path, s, err);
+    } else {
+        gr_scene_default(s);
+    }
+    for (i = 0; st == GR_OK && i < o->n_sets; i++) {
+        st = gr_scene_set(s, o->sets[i], err);
+    }
+    if (st == GR_OK) {
+        st = gr_scene_validate(s, err);
+    }
+    return st;
+}
+
+/* Prefixes err->msg with "SCENE:LINE: key: " when the scene came from a
+ * file, so a missing or malformed referenced file names where it was set. */
+static void blame_key(const gr_scene *s, int line, const char *key, gr_error *err)
+{
+    char tmp[GR_PATH_MAX + sizeof err->msg + 64];
+    size_t n = 0;
+    if (err == NULL) {
+        return;
+    }
+    if (s->source[0] != '\0' && line > 0) {
+        snprintf(tmp, sizeof tmp, "%s:%d: %s: %s", s->source, line, key, err->msg);
+    } else {
+        snprintf(tmp, sizeof tmp, "%s: %s", key, err->msg);
+    }
+    n = strlen(tmp);
+    if (n >= sizeof err->msg) {
+        n = sizeof err->msg - 1;
+    }
+    memcpy(err->msg, tmp, n);
+    err->msg[n] = '\0';
+}
+
+gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
+{
+    gr_status st = GR_OK;
+    char path[GR_PATH_MAX];
+
+    memset(w, 0, sizeof *w);
+    if (s->cave.builtin) {
+        uint32_t nv = 0, nt = 0;
+        gr_cave_builtin_counts(&nv, &nt);
+        w->builtin_verts = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
+        w->builtin_idx = (uint32_t *)malloc(sizeof(uint32_t) * 3u * nt);
+        if (w->builtin_verts == NULL || w->builtin_idx == NULL) {
+            cli_free_world(w);
+            return gr_error_set(err, GR_ENOMEM, "out of memory building the built-in cave");
+        }
+        gr_cave_builtin_build(w->builtin_verts, w->builtin_idx, &w->mesh);
+    } else if (!s->cave.none) {
+        st = gr_scene_resolve_path(s, s->cave.obj, path, sizeof path, err);
+        if (st == GR_OK) {
+            st = gr_obj_load(path, NULL, &w->obj, err);
+            if (st == GR_EIO) {
+                blame_key(s, s->cave.obj_line, "cave.mesh", err);
+            }
+        }
+        if (st == GR_OK) {
+            w->mesh = gr_mesh_data_view(&w->obj);
+            st = gr_mesh_validate(&w->mesh, err);
+        }
+        if (st != GR_OK) {
+            cli_free_world(w);
+            return st;
+        }
+    }
+    if (s->sky.kind == GR_SKY_ENVMAP) {
+        st = gr_scene_resolve_path(s, s->sky.envmap, path, sizeof path, err);
+        if (st == GR_OK) {
+            st = gr_envmap_load(path, NULL, &w->envmap, err);
+            if (st == GR_EIO) {
+                blame_key(s, s->sky.envmap_line, "sky.envmap", err);
+            }
+        }
+        if (st != GR_OK) {
+            cli_free_world(w);
+            return st;
+        }
+    }
+    st = gr_sky_init(&w->sky, &s->sky, &s->sun, (s->sky.kind == GR_SKY_ENVMAP) ? &w->envmap : NULL,
+                     err);
+    if (st != GR_OK) {
+        cli_free_world(w);
+    }
+    return st;
+}
+
+void cli_free_world(cli_world *w)
+{
+    free(w->builtin_verts);
+    free(w->builtin_idx);
+    w->builtin_verts = NULL;
+    w->builtin_idx = NULL;
+    if (w->obj.verts != NULL || w->obj.idx != NULL) {
+        gr_mesh_data_free(&w->obj);
+    }
+    if (w->envmap.rgb != NULL) {
+        gr_envmap_free(&w->envmap, NULL);
+    }
+}
+
+double cli_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ((double)ts.tv_nsec * 1e-9);
+}
+
+void cli_progress_begin(cli_progress *p, const char *what, int quiet)
+{
+    p->enabled = !quiet && isatty(STDERR_FILENO);
+    p->what = what;
+    p->start = cli_now();
+    p->last = 0.0;
+}
+
+void cli_progress_update(cli_progress *p, double fraction)
+{
+    double now = 0.0, elapsed = 0.0;
+    if (!p->enabled) {
+        return;
+    }
+    now = cli_now();
+    if (now - p->last < 0.1 && fraction < 1.0) {
+        return;
+    }
+    p->last = now;
+    elapsed = now - p->start;
+    if (fraction > 0.0) {
+        double left = (elapsed / fraction) - elapsed;
+        fprintf(stderr, "\rgrotto: %s %3d%%  %.1f s elapsed, %.1f s left   ", p->what,
+                (int)(fraction * 100.0), elapsed, left);
+    } else {
+        fprintf(stderr, "\rgrotto: %s   0%%", p->what);
+    }
+    fflush(stderr);
+}
+
+void cli_progress_end(cli_progress *p)
+{
+    if (p->enabled) {
+        /* Clear the line so the next output starts clean. */
+        fprintf(stderr, "\r%70s\r", "");
+        fflush(stderr);
+    }
+}

@@ -1,0 +1,177 @@
+/*
+ * scene.c - the built-in scene (every default of docs/scene.md), the sun
+ * direction convention, and the cross-field checks of a gr_scene.
+ *
+ * Pure computation (compiled freestanding): no libc, only grotto headers.
+ * gr_scene_default is the ONE place the defaults live; demos/blue-grotto.ini
+ * writes the same numbers out and tests/io/test_scene.c checks that parsing
+ * it gives this struct bit for bit, so a retuned number here must be
+ * retuned there (and in the tables of docs/scene.md) too.
+ *
+ * Invariant: after gr_scene_default every byte of the struct is defined
+ * (zeroed first, strings NUL-padded), so two default scenes compare equal
+ * with memcmp and the parser's round trip can be checked bit for bit.
+ */
+#include "grotto/scene.h"
+
+/* Degrees to radians in float: GR_PIF / 180 without a double constant. */
+#define DEG2RAD (GR_PIF / 180.0f)
+
+static void set_path(char *dst, const char *src)
+{
+    /* Copies src and NUL-pads the rest of the buffer (see the invariant). */
+    size_t i = 0;
+    for (; i + 1 < GR_PATH_MAX && src[i] != '\0'; i++) {
+        dst[i] = src[i];
+    }
+    for (; i < GR_PATH_MAX; i++) {
+        dst[i] = '\0';
+    }
+}
+
+gr_vec3 gr_sun_direction_from_angles(gr_real elevation_deg, gr_real azimuth_deg)
+{
+    /* direction = (cos e sin a, sin e, -cos e cos a): azimuth 0 looks down
+     * -z (into the cave), 90 down +x, 180 down +z (out to the open sea). */
+    gr_real e = elevation_deg * DEG2RAD;
+    gr_real a = azimuth_deg * DEG2RAD;
+    gr_real ce = gr_cosf(e);
+    return gr_v3(ce * gr_sinf(a), gr_sinf(e), -(ce * gr_cosf(a)));
+}
+
+void gr_scene_default(gr_scene *s)
+{
+    /* Zero every byte first (padding and string tails included). */
+    unsigned char *p = (unsigned char *)s;
+    size_t i = 0;
+    for (i = 0; i < sizeof *s; i++) {
+        p[i] = 0;
+    }
+
+    /* ==== THE DEFAULTS: the built-in Blue-Grotto-like scene ============
+     * Metres, right-handed, y up, the still water surface at y = 0. The
+     * cave runs along -z from its entrance wall at z = 0; outside (the open
+     * sea) is z > 0. Keep docs/scene.md and demos/blue-grotto.ini in step. */
+
+    /* [camera]: inside the cave, 22 m back from the entrance, looking at
+     * the bright opening just above the water line. */
+    s->camera.position = gr_v3(0.0f, 1.5f, -22.0f);
+    s->camera.look_at = gr_v3(0.0f, 0.8f, 0.0f);
+    s->camera.up = gr_v3(0.0f, 1.0f, 0.0f);
+    s->camera.vfov = 55.0f; /* degrees */
+
+    /* [image] */
+    s->image.width = 640;
+    s->image.height = 480;
+    s->image.exposure = 0.0f; /* stops */
+
+    /* [sun]: azimuth 180 gives the direction a +z component, so the sun
+     * stands over the open sea in front of the cliff and lights the water
+     * outside the entrance, which is what lights the grotto. */
+    s->sun.elevation = 55.0f;
+    s->sun.azimuth = 180.0f;
+    s->sun.from_angles = 1;
+    s->sun.direction = gr_sun_direction_from_angles(s->sun.elevation, s->sun.azimuth);
+    s->sun.radiance = gr_v3(20.0f, 19.0f, 17.5f); /* L^sun, irradiance normal to the beam */
+    s->sun.angular_radius = 0.265f;               /* degrees: the real sun's disc */
+
+    /* [sky] */
+    s->sky.kind = GR_SKY_ANALYTIC;
+    s->sky.color = gr_v3(0.5f, 0.6f, 0.8f); /* used by model = constant only */
+    s->sky.turbidity = 2.5f;
+    s->sky.intensity = 1.0f;
+    set_path(s->sky.envmap, "");
+    s->sky.envmap_line = 0;
+
+    /* [water]: sigma_a is pure water (Pope & Fry 1997), read at 650, 550
+     * and 450 nm for R, G, B: 0.340, 0.0565, 0.00922 1/m. Red dies within
+     * a few metres, blue travels far: the grotto's blue. (A later issue
+     * re-enters spectral presets properly.) sigma_s is a clear-sea guess
+     * with a slight blue bias; g = 0.9 is the usual strongly forward
+     * peaked sea-water phase function. */
+    s->water.ior = 1.34f;
+    s->water.sigma_a = gr_v3(0.340f, 0.0565f, 0.00922f);
+    s->water.sigma_s = gr_v3(0.003f, 0.004f, 0.006f);
+    s->water.g = 0.9f;
+    s->water.depth = 16.0f; /* m: floor at y = -16 */
+    s->water.floor_albedo = gr_v3(0.6f, 0.55f, 0.45f); /* pale sand */
+
+    /* [waves] */
+    s->waves.model = GR_WAVES_FLAT;
+
+    /* [cave] */
+    s->cave.builtin = 1;
+    s->cave.none = 0;
+    set_path(s->cave.obj, "");
+    s->cave.obj_line = 0;
+    s->cave.albedo = gr_v3(0.3f, 0.27f, 0.24f);   /* limestone in shadow */
+    s->cave.ambient = gr_v3(0.02f, 0.05f, 0.08f); /* stand-in for the blue glow */
+
+    /* [render]: the precompute sizes are the paper's: N = 32 x 32 floor
+     * points, K = 32 x 32 x 8 volume points, M = 3072 rays per point,
+     * 4 SH bands (16 coefficients), 32 steps along each view ray. */
+    s->render.method = GR_METHOD_FIRST_LIGHT;
+    s->render.threads = 0; /* all cores */
+    s->render.seed = 1u;
+    s->render.floor_grid[0] = 32;
+    s->render.floor_grid[1] = 32;
+    s->render.volume_grid[0] = 32;
+    s->render.volume_grid[1] = 32;
+    s->render.volume_grid[2] = 8;
+    s->render.rays = 3072;
+    s->render.sh_bands = 4;
+    s->render.steps = 32;
+
+    /* ==== end of the defaults =========================================== */
+
+    set_path(s->base_dir, "");
+    set_path(s->source, "");
+}
+
+/* |a x b|^2 / (|a|^2 |b|^2) = sin^2 of the angle between a and b. */
+static gr_real sin2_between(gr_vec3 a, gr_vec3 b)
+{
+    gr_vec3 c = gr_v3_cross(a, b);
+    gr_real d = gr_v3_dot(a, a) * gr_v3_dot(b, b);
+    if (!(d > 0.0f)) {
+        return 0.0f;
+    }
+    return gr_v3_dot(c, c) / d;
+}
+
+gr_status gr_scene_validate(const gr_scene *s, gr_error *err)
+{
+    gr_vec3 view;
+    if (s == NULL) {
+        return gr_error_set(err, GR_EINVAL, "no scene");
+    }
+    view = gr_v3_sub(s->camera.look_at, s->camera.position);
+    /* 1e-12 m^2: a view direction shorter than a micrometre cannot be
+     * normalised reliably in float. */
+    if (!(gr_v3_dot(view, view) > 1e-12f)) {
+        return gr_error_set(err, GR_EINVAL,
+                            "camera.look_at equals camera.position: the camera looks nowhere");
+    }
+    /* sin^2 < 1e-8: closer than 1e-4 rad to parallel leaves no usable
+     * right vector (a zero up fails here too). */
+    if (!(sin2_between(view, s->camera.up) >= 1e-8f)) {
+        return gr_error_set(err, GR_EINVAL,
+                            "camera.up is zero or parallel to the view direction "
+                            "(camera.look_at - camera.position)");
+    }
+    if (!(gr_v3_dot(s->sun.direction, s->sun.direction) > 1e-12f)) {
+        return gr_error_set(err, GR_EINVAL, "sun.direction is the zero vector");
+    }
+    if (s->sky.kind == GR_SKY_ENVMAP && s->sky.envmap[0] == '\0') {
+        return gr_error_set(err, GR_EINVAL,
+                            "sky.model = envmap needs sky.envmap (a PFM or .hdr file)");
+    }
+    if (s->cave.builtin && s->cave.none) {
+        return gr_error_set(err, GR_EINVAL, "cave.mesh: builtin and none both set");
+    }
+    if (!s->cave.builtin && !s->cave.none && s->cave.obj[0] == '\0') {
+        return gr_error_set(err, GR_EINVAL, "cave.mesh: empty path (use builtin or none)");
+    }
+    gr_error_clear(err);
+    return GR_OK;
+}

@@ -1,0 +1,239 @@
+/*
+ * first_light.c - the first renderer: a ray per pixel against the cave and
+ * the flat sea, occluded reflection of sky and sun, plainly shaded rock.
+ *
+ * What it computes (Kakuta et al. eq. 1-3 with T L_T left out):
+ *   water (y = 0, flat, normal +y):  L = R(cos_i) L_R, with R the exact
+ *     unpolarised Fresnel reflectance air -> water and L_R the sky and the
+ *     sun disc along the mirror direction, or, where an occlusion ray along
+ *     the mirror direction hits the cave, the rock's radiance at that hit
+ *     (the paper shows black there; a real wall shows its own light).
+ *   rock (diffuse, albedo a):  L = a / pi * (E_sun + E_sky + E_ambient):
+ *     E_sun = L^sun cos(theta) V(sun) with a shadow ray; E_sky from a
+ *     per-vertex precompute (below), interpolated with the hit's
+ *     barycentrics; E_ambient the scene's cave.ambient stand-in for the
+ *     light the water sends up, which first light does not compute.
+ *   under the water (y < 0): nothing yet (transmission is issue 6), so
+ *     rock below the waterline is black.
+ * Sky irradiance per vertex: E = integral of L_sky V cos over the
+ * hemisphere, estimated with GR_FL_SKYVIS_RAYS cosine-distributed rays
+ * (E ~ pi / n * sum of L_sky over unoccluded rays), stratified on an 8 x 8
+ * grid with jitter from a hash of (seed, vertex, ray): the same numbers on
+ * every machine and thread count. Both sides of every vertex are
+ * precomputed, since a mesh's winding may face either way.
+ * Self-intersection policy: secondary rays start at the hit point moved
+ * GR_FL_EPS along the normal on the side they leave from, with tmin 0.
+ * Determinism: every pixel is a pure function of the scene; rows are
+ * independent, so any split over threads gives the same bits.
+ */
+#include "grotto/shade.h"
+#include "grotto/optics.h"
+
+#define GR_FL_EPS GR_R(1e-3) /* m: offset of secondary ray origins */
+#define GR_FL_FAR GR_R(1e30) /* "infinite" tmax */
+
+gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
+                     const gr_sky *sky, int width, int height, gr_vec3 *normals, float *skyvis,
+                     gr_error *err)
+{
+    gr_status st = GR_OK;
+    uint32_t i = 0;
+
+    fl->scene = scene;
+    fl->mesh = mesh;
+    fl->sky = sky;
+    fl->normals = normals;
+    fl->skyvis = skyvis;
+    gr_sun_init(&fl->sun, &scene->sun);
+    st = gr_camera_init(&fl->cam, &scene->camera, width, height, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (mesh->n_verts > 0) {
+        gr_mesh_vertex_normals(mesh, normals);
+    }
+    for (i = 0; i < 6u * mesh->n_verts; i++) {
+        skyvis[i] = 0.0f;
+    }
+    return GR_OK;
+}
+
+/* Any two unit vectors t, b with (t, b, n) orthonormal. */
+static void basis(gr_vec3 n, gr_vec3 *t, gr_vec3 *b)
+{
+    gr_vec3 a = (gr_absr(n.x) > GR_R(0.9)) ? gr_v3(0.0f, 1.0f, 0.0f) : gr_v3(1.0f, 0.0f, 0.0f);
+    *t = gr_v3_normalize(gr_v3_cross(a, n));
+    *b = gr_v3_cross(n, *t);
+}
+
+static int occluded(const gr_mesh *mesh, gr_vec3 org, gr_vec3 dir)
+{
+    gr_ray r;
+    r.org = org;
+    r.dir = dir;
+    r.tmin = GR_R(0.0);
+    r.tmax = GR_FL_FAR;
+    return gr_mesh_occluded(mesh, &r);
+}
+
+/* Sky irradiance on the side n of a point p. */
+static gr_vec3 sky_irradiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, uint32_t vertex,
+                              uint32_t side)
+{
+    gr_vec3 t, b, sum = gr_v3(0.0f, 0.0f, 0.0f);
+    gr_vec3 org = gr_v3_madd(p, n, GR_FL_EPS);
+    uint64_t key = ((uint64_t)fl->scene->render.seed << 32) ^ ((uint64_t)vertex << 1) ^ side;
+    int i = 0;
+    const int grid = 8; /* grid * grid == GR_FL_SKYVIS_RAYS */
+
+    basis(n, &t, &b);
+    for (i = 0; i < GR_FL_SKYVIS_RAYS; i++) {
+        uint64_t h = gr_hash64(gr_hash64(key) + (uint64_t)i);
+        gr_real u1 = (GR_R((i % grid)) + gr_hash_unit(h)) / GR_R(8.0);
+        gr_real u2 = (GR_R((i / grid)) + gr_hash_unit(gr_hash64(h))) / GR_R(8.0);
+        /* Cosine-distributed direction (Malley's method: uniform on the
+         * disc, projected up to the hemisphere). */
+        gr_real r = gr_sqrtf(u1);
+        gr_real phi = GR_R(2.0) * GR_PIF * u2;
+        gr_real x = r * gr_cosf(phi), y = r * gr_sinf(phi);
+        gr_real z = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - u1));
+        gr_vec3 d = gr_v3_add(gr_v3_add(gr_v3_scale(t, x), gr_v3_scale(b, y)), gr_v3_scale(n, z));
+        if (!occluded(fl->mesh, org, d)) {
+            sum = gr_v3_add(sum, gr_sky_radiance(fl->sky, d));
+        }
+    }
+    return gr_v3_scale(sum, GR_PIF / (gr_real)GR_FL_SKYVIS_RAYS);
+}
+
+void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
+{
+    uint32_t v = 0;
+    for (v = v0; v < v1 && v < fl->mesh->n_verts; v++) {
+        gr_vec3 p = fl->mesh->verts[v];
+        gr_vec3 n = fl->normals[v];
+        uint32_t side = 0;
+        for (side = 0; side < 2; side++) {
+            gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
+            /* Under the water first light has no light at all. */
+            if (p.y >= GR_R(0.0)) {
+                e = sky_irradiance(fl, p, (side == 0) ? n : gr_v3_scale(n, GR_R(-1.0)), v, side);
+            }
+            fl->skyvis[(6 * v) + (3 * side) + 0] = e.x;
+            fl->skyvis[(6 * v) + (3 * side) + 1] = e.y;
+            fl->skyvis[(6 * v) + (3 * side) + 2] = e.z;
+        }
+    }
+}
+
+/* Radiance leaving rock hit h toward -d (d the ray direction). */
+static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const gr_hit *h)
+{
+    const gr_mesh *m = fl->mesh;
+    const gr_scene *s = fl->scene;
+    uint32_t i0 = m->idx[3 * h->prim], i1 = m->idx[(3 * h->prim) + 1];
+    uint32_t i2 = m->idx[(3 * h->prim) + 2];
+    gr_real w0 = GR_R(1.0) - h->u - h->v;
+    gr_vec3 p = gr_v3_madd(ray->org, ray->dir, h->t);
+    gr_vec3 n = gr_v3_add(gr_v3_add(gr_v3_scale(fl->normals[i0], w0), gr_v3_scale(fl->normals[i1], h->u)),
+                          gr_v3_scale(fl->normals[i2], h->v));
+    gr_vec3 e = s->cave.ambient;
+    gr_real cos_sun = GR_R(0.0);
+    uint32_t side = 0;
+    int k = 0;
+
+    if (p.y < GR_R(0.0)) {
+        return gr_v3(0.0f, 0.0f, 0.0f);
+    }
+    /* Shade the side the ray arrives from. An interpolated normal can
+     * disagree with that side near silhouettes; the geometric normal
+     * decides. */
+    {
+        gr_vec3 gn = gr_v3_cross(gr_v3_sub(m->verts[i1], m->verts[i0]),
+                                 gr_v3_sub(m->verts[i2], m->verts[i0]));
+        if (gr_v3_dot(gn, ray->dir) > GR_R(0.0)) {
+            side = 1;
+            gn = gr_v3_scale(gn, GR_R(-1.0));
+            n = gr_v3_scale(n, GR_R(-1.0));
+        }
+        n = gr_v3_normalize(n);
+        if (gr_v3_dot(n, gn) <= GR_R(0.0)) {
+            n = gr_v3_normalize(gn);
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        const float *sv = &fl->skyvis[3 * side];
+        gr_real add = (w0 * sv[(6 * i0) + k]) + (h->u * sv[(6 * i1) + k]) + (h->v * sv[(6 * i2) + k]);
+        if (k == 0) {
+            e.x += add;
+        } else if (k == 1) {
+            e.y += add;
+        } else {
+            e.z += add;
+        }
+    }
+    cos_sun = gr_v3_dot(n, fl->sun.dir);
+    if (cos_sun > GR_R(0.0) && !occluded(m, gr_v3_madd(p, n, GR_FL_EPS), fl->sun.dir)) {
+        e = gr_v3_madd(e, fl->sun.irradiance, cos_sun);
+    }
+    return gr_v3_scale(gr_v3_mul(e, s->cave.albedo), GR_R(1.0) / GR_PIF);
+}
+
+/* Light arriving along ray from what it meets first: rock, or the sky and
+ * the sun disc. Water is not considered (the caller handles the sea). */
+static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray)
+{
+    gr_hit h;
+    if (fl->mesh->n_tris > 0 && gr_mesh_intersect(fl->mesh, ray, &h)) {
+        return rock_radiance(fl, ray, &h);
+    }
+    return gr_v3_add(gr_sky_radiance(fl->sky, ray->dir), gr_sun_radiance(&fl->sun, ray->dir));
+}
+
+gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
+{
+    gr_vec3 black = gr_v3(0.0f, 0.0f, 0.0f);
+    gr_real t_water = GR_FL_FAR;
+    gr_hit h;
+    int rock = 0;
+
+    /* The camera under the water sees nothing yet. */
+    if (!(ray->org.y > GR_R(0.0))) {
+        return black;
+    }
+    if (ray->dir.y < GR_R(0.0)) {
+        t_water = -ray->org.y / ray->dir.y;
+    }
+    rock = (fl->mesh->n_tris > 0) && gr_mesh_intersect(fl->mesh, ray, &h);
+    if (rock && h.t <= t_water) {
+        return rock_radiance(fl, ray, &h);
+    }
+    if (t_water < GR_FL_FAR) {
+        gr_vec3 n = gr_v3(0.0f, 1.0f, 0.0f);
+        gr_vec3 p = gr_v3_madd(ray->org, ray->dir, t_water);
+        gr_vec3 d = gr_v3_normalize(ray->dir);
+        gr_real fr = gr_fresnel_dielectric(-d.y, fl->scene->water.ior);
+        gr_ray refl;
+        p.y = GR_R(0.0);
+        refl.org = gr_v3_madd(p, n, GR_FL_EPS);
+        refl.dir = gr_reflect(d, n);
+        refl.tmin = GR_R(0.0);
+        refl.tmax = GR_FL_FAR;
+        return gr_v3_scale(trace_above(fl, &refl), fr);
+    }
+    return trace_above(fl, ray);
+}
+
+void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
+{
+    int x = 0, y = 0;
+    for (y = y0; y < y1 && y < img->height; y++) {
+        for (x = 0; x < img->width; x++) {
+            gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+            gr_vec3 c = gr_fl_radiance(fl, &r);
+            float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
+            px[0] = c.x;
+            px[1] = c.y;
+            px[2] = c.z;
+        }
+    }
+}

@@ -1,0 +1,143 @@
+#!/bin/sh
+# End-to-end checks of the grotto program: exit codes, one-line errors that
+# name file and line, no partial output files, format choice, determinism
+# across thread counts, and the scene/mesh round trips.
+set -u
+BUILD=${BUILD:-build}
+RUN=${RUN:-}
+G="$RUN $(pwd)/$BUILD/grotto"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+failed=0
+SMALL="--size 48x36 --quiet"
+
+ok() { pass=$((pass + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+
+# expect CODE PATTERN -- command...: exit status CODE, and when CODE != 0
+# exactly one line on stderr matching PATTERN (grep -E).
+expect() {
+    code=$1; pat=$2; shift 3
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -ne "$code" ]; then
+        bad "$* -> exit $got, want $code: $(head -c 300 "$T/err")"
+        return
+    fi
+    if [ "$code" -ne 0 ]; then
+        lines=$(wc -l <"$T/err")
+        if [ "$lines" -ne 1 ] || ! grep -qE "$pat" "$T/err"; then
+            bad "$* -> stderr should be one line matching '$pat', got: $(cat "$T/err")"
+            return
+        fi
+    fi
+    ok
+}
+
+absent() { if [ -e "$1" ]; then bad "$1 should not exist"; else ok; fi; }
+
+expect 0 '' -- $G --help
+expect 0 '' -- $G --version
+grep -q '^grotto [0-9]' "$T/out" && ok || bad "--version prints 'grotto X.Y.Z'"
+expect 0 '' -- $G help render
+grep -q 'usage: grotto render' "$T/out" && ok || bad "help render shows usage"
+expect 2 '^grotto: unknown command' -- $G frobnicate
+expect 2 '^grotto: unknown option' -- $G render --frob
+expect 2 '^grotto: ' -- $G
+
+# Renders in every format, with the sizes asked for.
+expect 0 '' -- $G render $SMALL -o "$T/a.ppm"
+head -c 15 "$T/a.ppm" | grep -q 'P6' && ok || bad "PPM magic"
+[ "$(sed -n 2p "$T/a.ppm")" = "48 36" ] && ok || bad "PPM size 48 36"
+expect 0 '' -- $G render $SMALL -o "$T/a.pfm"
+[ "$(head -c 2 "$T/a.pfm")" = "PF" ] && ok || bad "PFM magic"
+if $G render $SMALL -o "$T/a.png" 2>"$T/err"; then
+    [ "$(od -An -tx1 -N4 "$T/a.png" | tr -d ' ')" = "89504e47" ] && ok || bad "PNG magic"
+else
+    grep -q 'libstb-dev' "$T/err" && ok || bad "PNG without stb should say so"
+fi
+
+# Bit-identical for any thread count.
+expect 0 '' -- $G render $SMALL --threads 1 -o "$T/t1.ppm"
+expect 0 '' -- $G render $SMALL --threads 2 -o "$T/t2.ppm"
+expect 0 '' -- $G render $SMALL --threads 3 -o "$T/t3.ppm"
+cmp -s "$T/t1.ppm" "$T/t2.ppm" && cmp -s "$T/t1.ppm" "$T/t3.ppm" && ok || bad "threads change the image"
+cmp -s "$T/t1.ppm" "$T/a.ppm" && ok || bad "default threads change the image"
+
+# Bad output names: nothing written.
+expect 2 'unknown image format' -- $G render $SMALL -o "$T/a.jpg"
+absent "$T/a.jpg"
+expect 1 'nodir' -- $G render $SMALL -o "$T/nodir/a.ppm"
+absent "$T/nodir"
+ls "$T" | grep -q 'tmp-' && bad "temporary file left behind" || ok
+
+# A malformed scene file: one line naming file and line, exit 2, no output.
+printf '[camera]\nvfov = 55\n[water]\nior = 1.x\n' >"$T/bad.ini"
+expect 2 'bad\.ini:4:' -- $G render "$T/bad.ini" $SMALL -o "$T/b.ppm"
+absent "$T/b.ppm"
+printf '[waterr]\nior = 1.3\n' >"$T/bad2.ini"
+expect 2 'bad2\.ini:1:.*unknown section' -- $G render "$T/bad2.ini" $SMALL -o "$T/b.ppm"
+expect 2 'scene\.ini|nope\.ini' -- $G render "$T/nope.ini" $SMALL -o "$T/b.ppm"
+expect 2 'water\.ior' -- $G render $SMALL --set water.ior=abc -o "$T/b.ppm"
+expect 2 'out of range' -- $G render $SMALL --set water.ior=7 -o "$T/b.ppm"
+expect 2 'size' -- $G render --size 10 -o "$T/b.ppm"
+absent "$T/b.ppm"
+
+# An existing output survives a failed render untouched.
+cp "$T/a.ppm" "$T/keep.ppm"
+expect 2 'bad\.ini:4:' -- $G render "$T/bad.ini" $SMALL -o "$T/keep.ppm"
+cmp -s "$T/a.ppm" "$T/keep.ppm" && ok || bad "a failed render changed the existing output"
+
+# A malformed OBJ: names the OBJ and its line.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9001\n' >"$T/cave.obj"
+printf '[cave]\nmesh = cave.obj\n' >"$T/objscene.ini"
+expect 2 'cave\.obj:5:.*9001' -- $G render "$T/objscene.ini" $SMALL -o "$T/c.ppm"
+absent "$T/c.ppm"
+printf '[cave]\nmesh = missing.obj\n' >"$T/noobj.ini"
+expect 2 'noobj\.ini:2:.*missing\.obj' -- $G render "$T/noobj.ini" $SMALL -o "$T/c.ppm"
+absent "$T/c.ppm"
+
+# A malformed PFM environment map: names the file.
+printf 'PF\n4 2\n-1\n' >"$T/sky.pfm"
+printf 'abc' >>"$T/sky.pfm"
+printf '[sky]\nmodel = envmap\nenvmap = sky.pfm\n' >"$T/envscene.ini"
+expect 2 'sky\.pfm' -- $G render "$T/envscene.ini" $SMALL -o "$T/d.ppm"
+absent "$T/d.ppm"
+
+# A good PFM environment map renders.
+python3 - "$T/good.pfm" <<'PY' 2>/dev/null || printf 'PF\n1 1\n-1\n\000\000\000?\000\000\000?\000\000\000?' >"$T/good.pfm"
+import struct, sys
+w, h = 8, 4
+with open(sys.argv[1], "wb") as f:
+    f.write(b"PF\n%d %d\n-1\n" % (w, h))
+    for r in range(h):
+        for c in range(w):
+            f.write(struct.pack("<3f", 0.2 + 0.1 * r, 0.3, 0.5))
+PY
+printf '[sky]\nmodel = envmap\nenvmap = good.pfm\n' >"$T/goodenv.ini"
+expect 0 '' -- $G render "$T/goodenv.ini" $SMALL -o "$T/e.ppm"
+
+# scene: the printed built-in scene reads back to itself.
+expect 0 '' -- $G scene
+cp "$T/out" "$T/builtin.ini"
+expect 0 '' -- $G scene "$T/builtin.ini"
+cmp -s "$T/out" "$T/builtin.ini" && ok || bad "grotto scene does not round-trip"
+expect 0 '' -- $G render "$T/builtin.ini" $SMALL -o "$T/f.ppm"
+cmp -s "$T/f.ppm" "$T/a.ppm" && ok || bad "the printed scene renders differently"
+
+# mesh: the written cave, read back as an OBJ, renders the same image.
+expect 0 '' -- $G mesh -o "$T/grotto.obj"
+grep -q '^f ' "$T/grotto.obj" && ok || bad "mesh writes faces"
+printf '[cave]\nmesh = grotto.obj\n' >"$T/objcave.ini"
+expect 0 '' -- $G render "$T/objcave.ini" $SMALL -o "$T/g.ppm"
+cmp -s "$T/g.ppm" "$T/a.ppm" && ok || bad "the exported cave renders differently"
+expect 2 'needs -o' -- $G mesh
+
+# The demo scenes render.
+for s in demos/*.ini; do
+    expect 0 '' -- $G render "$s" $SMALL -o "$T/demo.ppm"
+done
+
+echo "cli: $pass passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,30 @@
+#!/bin/sh
+# Installs what a build or the tests need and the machine lacks, through
+# apt-get (non-interactive; needs root). Does nothing when all is present.
+#   tools/deps.sh build   the PNG writer's header (libstb-dev)
+#   tools/deps.sh test    also cmocka, pkg-config and clang
+set -eu
+what=${1:-build}
+pkgs=""
+need() { # need PACKAGE TEST...
+    pkg=$1; shift
+    if ! "$@" >/dev/null 2>&1; then pkgs="$pkgs $pkg"; fi
+}
+have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -x c -fsyntax-only - ; }
+
+need libstb-dev have_header stb/stb_image_write.h
+if [ "$what" = test ]; then
+    need libcmocka-dev have_header cmocka.h
+    need pkg-config command -v pkg-config
+    need clang command -v clang
+    need python3 command -v python3
+fi
+[ -z "$pkgs" ] && exit 0
+if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null 2>&1; then
+    echo "grotto: missing packages:$pkgs; install them (as root: apt-get install$pkgs)" >&2
+    exit 1
+fi
+echo "grotto: installing$pkgs" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq >/dev/null
+apt-get install -y -qq --no-install-recommends $pkgs >/dev/null

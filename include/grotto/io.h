@@ -67,10 +67,13 @@ typedef struct gr_mesh_data {
     const gr_allocator *alloc; /* what allocated them */
 } gr_mesh_data;
 
-/* Parses OBJ text: v (x y z [w]), f with 3+ corners (fan-triangulated),
- * 1-based or negative indices, the forms v, v/vt, v//vn, v/vt/vn; vt, vn,
- * o, g, s, usemtl, mtllib, l and p are accepted and ignored. Anything else
- * is an error with its line. Limits: 2^28 vertices and triangles. */
+/* Parses OBJ text: v (x y z [w], or x y z r g b with the colour ignored),
+ * f with 3+ corners (fan-triangulated), 1-based or negative indices, the
+ * forms v, v/vt, v//vn, v/vt/vn; vt, vn, o, g, s, usemtl, mtllib, l and p
+ * are accepted and ignored. Anything else is an error with its line; so is
+ * a file with no faces (GR_EFORMAT "NAME: no faces"). Positive indices may
+ * refer forward to later vertices. text need not be NUL-terminated.
+ * Limits: 2^28 vertices and triangles. */
 GR_API gr_status gr_obj_parse(const char *text, size_t len, const char *name, const gr_allocator *a,
                               gr_mesh_data *out, gr_error *err);
 GR_API gr_status gr_obj_load(const char *path, const gr_allocator *a, gr_mesh_data *out,
@@ -87,8 +90,10 @@ GR_API gr_status gr_obj_write(const char *path, const gr_mesh *mesh, gr_error *e
 /* PFM ("PF" colour, "Pf" grey expanded to RGB; either byte order; rows are
  * stored bottom-up in the file and returned top-down) and Radiance .hdr
  * (RGBE, "32-bit_rle_rgbe", -Y H +X W orientation, new-style RLE and flat
- * scanlines). Limits: 32768 x 32768 texels. Non-finite or negative values
- * are an error. */
+ * scanlines; values divided by the product of the EXPOSURE lines, which
+ * restores radiance). Limits: 32768 x 32768 texels. Non-finite or negative
+ * values are an error. out->rgb is 3 * width * height floats allocated
+ * through a; release it with gr_envmap_free(out, a). */
 GR_API gr_status gr_pfm_parse(const unsigned char *data, size_t len, const char *name,
                               const gr_allocator *a, gr_envmap *out, gr_error *err);
 GR_API gr_status gr_hdr_parse(const unsigned char *data, size_t len, const char *name,

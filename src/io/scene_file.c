@@ -1,5 +1,5 @@
 /*
- * io/scene.c - scene files: parse, load, --set overrides, print back,
+ * scene_file.c - scene files: parse, load, --set overrides, print back,
  * resolve the paths a scene names. The format is documented in
  * docs/scene.md; in short:
  *

@@ -1,0 +1,535 @@
+/*
+ * test_cave.c - the built-in Blue-Grotto-like cave.
+ *
+ * Sizes and bytes (counts as built, pinned counts, a pinned checksum of the
+ * vertex and index bits, which must be the same on every platform), the
+ * mesh is valid and inside its documented box, and the shape does what the
+ * renderer relies on: the chamber is closed except for the two openings
+ * (rays from inside either hit rock or leave through a hole), the openings
+ * are clear, the rock band between them blocks, light from outside reaches
+ * deep inside through the entrance, and vertex normals point out of the
+ * rock into open space.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "grotto/geom.h"
+
+/* Pinned: change them only with the cave, and say so in docs/cave.md. */
+#define CAVE_VERTS 693u
+#define CAVE_TRIS 1190u
+#define CAVE_CHECKSUM 0xa052177a1ed18abcULL
+
+/* The openings, as documented: x0, x1, y0, y1 in the slab 0 <= z <= 2.5. */
+static const float upper_hole[4] = {-1.0f, 1.0f, -0.3f, 1.0f};
+static const float lower_hole[4] = {-2.25f, 2.25f, -6.3f, -1.8f};
+
+typedef struct cave {
+    gr_vec3 *v;
+    uint32_t *idx;
+    gr_vec3 *n;
+    gr_mesh m;
+} cave;
+
+static int setup(void **state)
+{
+    cave *c = calloc(1, sizeof *c);
+    uint32_t nv, nt;
+    gr_cave_builtin_counts(&nv, &nt);
+    c->v = calloc(nv, sizeof *c->v);
+    c->idx = calloc(3 * (size_t)nt, sizeof *c->idx);
+    c->n = calloc(nv, sizeof *c->n);
+    gr_cave_builtin_build(c->v, c->idx, &c->m);
+    gr_mesh_vertex_normals(&c->m, c->n);
+    *state = c;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    cave *c = *state;
+    free(c->v);
+    free(c->idx);
+    free(c->n);
+    free(c);
+    return 0;
+}
+
+static uint64_t rng_state;
+static float rnds(void)
+{
+    rng_state += 1u;
+    return (gr_hash_unit(gr_hash64(rng_state)) * 2.0f) - 1.0f;
+}
+/* A random direction, uniform on the sphere (rejection from the cube). */
+static gr_vec3 rnd_dir(void)
+{
+    for (;;) {
+        gr_vec3 d = gr_v3(rnds(), rnds(), rnds());
+        float l2 = gr_v3_dot(d, d);
+        if (l2 > 1e-4f && l2 <= 1.0f) {
+            return gr_v3_scale(d, 1.0f / sqrtf(l2));
+        }
+    }
+}
+
+static gr_ray mkray(gr_vec3 o, gr_vec3 d, float tmax)
+{
+    gr_ray r;
+    r.org = o;
+    r.dir = d;
+    r.tmin = 0.0f;
+    r.tmax = tmax;
+    return r;
+}
+
+/* FNV-1a over 32-bit words, fed as integers: independent of byte order. */
+static uint64_t fnv_word(uint64_t h, uint32_t w)
+{
+    int i;
+    for (i = 0; i < 4; i++) {
+        h ^= (w >> (8 * i)) & 0xffu;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+static uint64_t cave_checksum(const cave *c)
+{
+    uint64_t h = 0xcbf29ce484222325ULL;
+    uint32_t i;
+    for (i = 0; i < c->m.n_verts; i++) {
+        float f[3];
+        uint32_t w[3];
+        f[0] = c->v[i].x;
+        f[1] = c->v[i].y;
+        f[2] = c->v[i].z;
+        memcpy(w, f, sizeof w);
+        h = fnv_word(fnv_word(fnv_word(h, w[0]), w[1]), w[2]);
+    }
+    for (i = 0; i < 3 * c->m.n_tris; i++) {
+        h = fnv_word(h, c->idx[i]);
+    }
+    return h;
+}
+
+/* ---- sizes and bytes ------------------------------------------------------ */
+
+static void test_counts(void **state)
+{
+    cave *c = *state;
+    uint32_t nv = 0, nt = 0, i;
+    gr_vec3 *v;
+    uint32_t *idx;
+    gr_mesh m;
+    gr_cave_builtin_counts(&nv, &nt);
+    assert_int_equal(nv, CAVE_VERTS);
+    assert_int_equal(nt, CAVE_TRIS);
+    assert_int_equal(c->m.n_verts, nv);
+    assert_int_equal(c->m.n_tris, nt);
+    assert_ptr_equal(c->m.verts, c->v);
+    assert_ptr_equal(c->m.idx, c->idx);
+    /* Build writes exactly that much: guard cells past the end stay. */
+    v = malloc((nv + 4) * sizeof *v);
+    idx = malloc((3 * (size_t)nt + 4) * sizeof *idx);
+    for (i = 0; i < 4; i++) {
+        v[nv + i] = gr_v3(123.0f, 456.0f, 789.0f);
+        idx[3 * nt + i] = 0xdeadbeefu;
+    }
+    gr_cave_builtin_build(v, idx, &m);
+    for (i = 0; i < 4; i++) {
+        assert_true(v[nv + i].x == 123.0f && v[nv + i].y == 456.0f && v[nv + i].z == 789.0f);
+        assert_int_equal(idx[3 * nt + i], 0xdeadbeefu);
+    }
+    /* Either count pointer may be NULL. */
+    gr_cave_builtin_counts(NULL, &nt);
+    gr_cave_builtin_counts(&nv, NULL);
+    assert_int_equal(nv, CAVE_VERTS);
+    assert_int_equal(nt, CAVE_TRIS);
+    /* Every vertex is used by some triangle. */
+    {
+        unsigned char *used = calloc(nv, 1);
+        for (i = 0; i < 3 * nt; i++) {
+            used[idx[i]] = 1;
+        }
+        for (i = 0; i < nv; i++) {
+            if (!used[i]) {
+                fail_msg("vertex %u is on no triangle", (unsigned)i);
+            }
+        }
+        free(used);
+    }
+    free(v);
+    free(idx);
+}
+
+static void test_valid_and_bounded(void **state)
+{
+    cave *c = *state;
+    gr_error err;
+    uint32_t i;
+    assert_int_equal(gr_mesh_validate(&c->m, &err), GR_OK);
+    for (i = 0; i < c->m.n_verts; i++) {
+        gr_vec3 p = c->v[i];
+        assert_true(isfinite(p.x) && isfinite(p.y) && isfinite(p.z));
+        assert_true(p.x >= -60.0f && p.x <= 60.0f);
+        assert_true(p.y >= -42.0f && p.y <= 25.0f);
+        assert_true(p.z >= -70.0f && p.z <= 2.5f);
+        /* Below the cliff top, everything but the cliff and the inner face
+         * lies at z <= 0.05 (the tube pokes 5 cm into the slab). */
+        if (p.z > 0.05f && p.y < 25.0f) {
+            assert_true(p.z == 2.5f || (fabsf(p.x) <= 2.25f && p.y >= -6.3f && p.y <= 1.0f));
+        }
+    }
+    /* No degenerate triangles. */
+    for (i = 0; i < c->m.n_tris; i++) {
+        gr_vec3 a = c->v[c->idx[3 * i]], b = c->v[c->idx[3 * i + 1]], d = c->v[c->idx[3 * i + 2]];
+        gr_vec3 n = gr_v3_cross(gr_v3_sub(b, a), gr_v3_sub(d, a));
+        assert_true(gr_v3_dot(n, n) > 1e-6f);
+    }
+}
+
+static void test_deterministic(void **state)
+{
+    cave *c = *state;
+    uint32_t nv = c->m.n_verts, nt = c->m.n_tris;
+    gr_vec3 *v = malloc(nv * sizeof *v);
+    uint32_t *idx = malloc(3 * (size_t)nt * sizeof *idx);
+    gr_mesh m;
+    uint64_t sum;
+    memset(v, 0xa5, nv * sizeof *v);
+    gr_cave_builtin_build(v, idx, &m);
+    assert_memory_equal(v, c->v, nv * sizeof *v);
+    assert_memory_equal(idx, c->idx, 3 * (size_t)nt * sizeof *idx);
+    free(v);
+    free(idx);
+    sum = cave_checksum(c);
+    if (sum != CAVE_CHECKSUM) {
+        fail_msg("cave checksum 0x%016llx, pinned 0x%016llx", (unsigned long long)sum,
+                 (unsigned long long)CAVE_CHECKSUM);
+    }
+}
+
+/* ---- the shape ---------------------------------------------------------------- */
+
+static int in_rect(const float *r, float x, float y, float tol)
+{
+    return x >= r[0] - tol && x <= r[1] + tol && y >= r[2] - tol && y <= r[3] + tol;
+}
+
+/* A ray that hits nothing must have left through an opening: it crosses
+ * both faces of the slab inside the same hole. */
+static void assert_escape_through_hole(gr_ray r)
+{
+    float t0, t1;
+    gr_vec3 p0, p1;
+    if (!(r.dir.z > 0.0f)) {
+        fail_msg("ray (%g %g %g) -> (%g %g %g) escapes away from the entrance", (double)r.org.x,
+                 (double)r.org.y, (double)r.org.z, (double)r.dir.x, (double)r.dir.y,
+                 (double)r.dir.z);
+    }
+    t0 = (0.0f - r.org.z) / r.dir.z;
+    t1 = (2.5f - r.org.z) / r.dir.z;
+    p0 = gr_v3_madd(r.org, r.dir, t0);
+    p1 = gr_v3_madd(r.org, r.dir, t1);
+    if (!((in_rect(upper_hole, p0.x, p0.y, 1e-3f) && in_rect(upper_hole, p1.x, p1.y, 1e-3f))
+          || (in_rect(lower_hole, p0.x, p0.y, 1e-3f) && in_rect(lower_hole, p1.x, p1.y, 1e-3f)))) {
+        fail_msg("ray (%g %g %g) -> (%g %g %g) escapes at z=0 (%g, %g), z=2.5 (%g, %g)",
+                 (double)r.org.x, (double)r.org.y, (double)r.org.z, (double)r.dir.x,
+                 (double)r.dir.y, (double)r.dir.z, (double)p0.x, (double)p0.y, (double)p1.x,
+                 (double)p1.y);
+    }
+}
+
+/* n random directions from o: each hits rock or escapes through a hole.
+ * Returns how many escaped. */
+static int shoot_from(const cave *c, gr_vec3 o, int n)
+{
+    int i, escaped = 0;
+    for (i = 0; i < n; i++) {
+        gr_ray r = mkray(o, rnd_dir(), INFINITY);
+        gr_hit h;
+        int hit = gr_mesh_intersect(&c->m, &r, &h);
+        assert_int_equal(gr_mesh_occluded(&c->m, &r), hit);
+        if (!hit) {
+            assert_escape_through_hole(r);
+            escaped++;
+        }
+    }
+    return escaped;
+}
+
+static void test_closed_from_camera(void **state)
+{
+    cave *c = *state;
+    rng_state = 1u;
+    /* The default camera; a few rays of 20k leave through the holes
+     * (their solid angle from 22 m is about 0.005 + 0.04 sr). */
+    assert_true(shoot_from(c, gr_v3(0.0f, 1.5f, -22.0f), 20000) < 200);
+    rng_state = 2u;
+    shoot_from(c, gr_v3(0.0f, 3.0f, -30.0f), 10000);
+    /* Points all over the chamber, above and below the water. */
+    {
+        static const float pts[][3] = {{0.0f, 3.0f, -30.0f}, {0.0f, 10.0f, -25.0f},
+                                       {5.0f, 0.5f, -40.0f}, {-4.0f, -10.0f, -12.0f},
+                                       {0.0f, -30.0f, -50.0f}, {2.0f, 4.0f, -2.0f},
+                                       {0.0f, 0.4f, -0.5f}, {0.0f, -4.0f, -0.5f}};
+        size_t k;
+        for (k = 0; k < sizeof pts / sizeof pts[0]; k++) {
+            rng_state = 100u + k;
+            shoot_from(c, gr_v3(pts[k][0], pts[k][1], pts[k][2]), 5000);
+        }
+    }
+}
+
+static void test_openings_clear(void **state)
+{
+    cave *c = *state;
+    gr_vec3 cam = gr_v3(0.0f, 1.5f, -22.0f);
+    int i, j;
+    gr_ray r;
+    gr_hit h;
+    /* From the camera to the upper hole's centre: nothing before z = 2.5
+     * (and nothing after: open sea). */
+    r = mkray(cam, gr_v3_sub(gr_v3(0.0f, 0.4f, 1.25f), cam), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 0);
+    /* A bundle across the upper hole, kept 5 cm off its rim. */
+    for (j = 0; j <= 8; j++) {
+        for (i = 0; i <= 8; i++) {
+            gr_vec3 p = gr_v3(-0.95f + 1.9f * (float)i / 8.0f, -0.25f + 1.2f * (float)j / 8.0f, 1.25f);
+            gr_vec3 d = gr_v3_sub(p, cam);
+            /* Only rays that stay inside the hole all through the slab. */
+            gr_vec3 p0 = gr_v3_madd(cam, d, (0.0f - cam.z) / d.z);
+            gr_vec3 p1 = gr_v3_madd(cam, d, (2.5f - cam.z) / d.z);
+            if (!in_rect(upper_hole, p0.x, p0.y, -1e-3f) || !in_rect(upper_hole, p1.x, p1.y, -1e-3f)) {
+                continue;
+            }
+            r = mkray(cam, d, (2.5f - cam.z) / d.z);
+            assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+        }
+    }
+    /* Through the submerged opening from inside. */
+    r = mkray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 0.0f, 15.0f), 1.0f);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+    for (j = 0; j <= 6; j++) {
+        for (i = 0; i <= 6; i++) {
+            gr_vec3 o = gr_v3(-2.2f + 4.4f * (float)i / 6.0f, -6.25f + 4.4f * (float)j / 6.0f, -10.0f);
+            r = mkray(o, gr_v3(0.0f, 0.0f, 1.0f), 15.0f);
+            assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+        }
+    }
+    /* The rock band between the openings blocks: a ray from inside toward
+     * (0, -1, 5) enters the submerged tunnel and meets its lintel; a level
+     * ray at y = -1 meets the slab's inner face at z = 0. */
+    r = mkray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 3.0f, 15.0f), 1.0f);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    {
+        gr_vec3 p = gr_v3_madd(r.org, r.dir, h.t);
+        assert_true(fabsf(p.y - (-1.8f)) < 1e-4f && p.z > 0.0f && p.z < 2.5f);
+    }
+    r = mkray(gr_v3(0.0f, -1.0f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    assert_true(fabsf(h.t - 10.0f) < 1e-5f);
+    /* Just above and below the band, the openings. */
+    r = mkray(gr_v3(0.0f, -0.2f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+    r = mkray(gr_v3(0.0f, -1.9f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+    /* Beside the upper hole: rock. */
+    r = mkray(gr_v3(1.1f, 0.4f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
+}
+
+static void test_from_outside(void **state)
+{
+    cave *c = *state;
+    gr_ray r;
+    gr_hit h;
+    gr_vec3 p;
+    /* Through the entrance, deep into the chamber: the back wall. */
+    r = mkray(gr_v3(0.0f, 0.4f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    p = gr_v3_madd(r.org, r.dir, h.t);
+    assert_true(p.z < -50.0f);
+    /* Through the submerged opening likewise. */
+    r = mkray(gr_v3(0.0f, -4.0f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    assert_true(r.org.z - h.t < -50.0f);
+    /* Everywhere else the cliff, at z = 2.5 exactly. */
+    r = mkray(gr_v3(10.0f, 3.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    assert_true(fabsf(h.t - 27.5f) < 1e-5f);
+    assert_true(c->n[c->idx[3 * h.prim]].z > 0.99f);
+    r = mkray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, -0.1f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
+    /* From the sky: the cliff top at y = 25, above the chamber too. */
+    r = mkray(gr_v3(3.0f, 100.0f, -30.0f), gr_v3(0.0f, -1.0f, 0.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    assert_true(fabsf(h.t - 75.0f) < 1e-5f);
+    /* Beyond the cliff's sides and top, open sky. */
+    r = mkray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, 1.0f, 0.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+    r = mkray(gr_v3(0.0f, 26.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
+}
+
+/* The chamber's size along its length, measured by rays from its axis. */
+static void test_dimensions(void **state)
+{
+    cave *c = *state;
+    float zs[] = {-3.0f, -28.0f, -52.0f};
+    float wmin[] = {13.0f, 23.0f, 10.0f}, wmax[] = {17.5f, 29.0f, 16.0f};
+    float hmin[] = {5.0f, 11.5f, 6.0f}, hmax[] = {7.5f, 14.5f, 9.5f};
+    size_t k;
+    for (k = 0; k < 3; k++) {
+        gr_vec3 o = gr_v3(0.0f, 1.0f, zs[k]);
+        gr_ray r;
+        gr_hit h;
+        float left, right, up;
+        r = mkray(o, gr_v3(-1.0f, 0.0f, 0.0f), INFINITY);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        left = h.t;
+        r.dir = gr_v3(1.0f, 0.0f, 0.0f);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        right = h.t;
+        r.dir = gr_v3(0.0f, 1.0f, 0.0f);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        up = h.t + 1.0f;
+        if (left + right < wmin[k] || left + right > wmax[k] || up < hmin[k] || up > hmax[k]) {
+            fail_msg("at z = %g: width %g, roof %g", (double)zs[k], (double)(left + right), (double)up);
+        }
+        /* The walls reach down: 30 m below the water, still walls. */
+        r.org = gr_v3(0.0f, -30.0f, zs[k]);
+        r.dir = gr_v3(1.0f, 0.0f, 0.0f);
+        assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
+        r.dir = gr_v3(-1.0f, 0.0f, 0.0f);
+        assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
+    }
+    /* Length: from the entrance's inner face to the back wall, along the
+     * axis at the water line. */
+    {
+        gr_ray r = mkray(gr_v3(0.0f, 0.5f, -1.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+        gr_hit h;
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        assert_true(h.t + 1.0f > 54.0f && h.t + 1.0f < 60.0f);
+    }
+}
+
+static void test_normals_face_open_space(void **state)
+{
+    cave *c = *state;
+    uint32_t i, n_tube = 0;
+    for (i = 0; i < c->m.n_verts; i++) {
+        gr_vec3 p = c->v[i], n = c->n[i];
+        assert_true(fabsf(sqrtf(gr_v3_dot(n, n)) - 1.0f) < 1e-5f);
+        /* The tube's vertices (the slab's are at z = 0 and 2.5, the cap's
+         * centre is behind z = -57, the cliff top at y = 25): the normal
+         * points toward a point inside, below the axis. */
+        if (p.z <= 0.05f && p.z != 0.0f && p.z > -57.0f && p.y < 25.0f) {
+            gr_vec3 inside = gr_v3(0.0f, -14.0f, p.z);
+            n_tube++;
+            if (gr_v3_dot(n, gr_v3_sub(p, inside)) >= 0.0f) {
+                fail_msg("vertex %u (%g %g %g): normal (%g %g %g) points into the rock", (unsigned)i,
+                         (double)p.x, (double)p.y, (double)p.z, (double)n.x, (double)n.y, (double)n.z);
+            }
+        }
+    }
+    assert_int_equal(n_tube, 24u * 20u);
+    /* The flat parts: exact axis normals. */
+    for (i = 0; i < c->m.n_tris; i++) {
+        uint32_t k;
+        for (k = 0; k < 3; k++) {
+            gr_vec3 n = c->n[c->idx[3 * i + k]];
+            int all_out = 1, all_in = 1, all_top = 1;
+            uint32_t j;
+            for (j = 0; j < 3; j++) {
+                gr_vec3 q = c->v[c->idx[3 * i + j]];
+                all_out &= q.z == 2.5f;
+                all_in &= q.z == 0.0f;
+                all_top &= q.y == 25.0f;
+            }
+            if (all_out) {
+                assert_true(n.z == 1.0f);
+            } else if (all_in) {
+                assert_true(n.z == -1.0f);
+            } else if (all_top) {
+                assert_true(n.y == 1.0f);
+            }
+        }
+    }
+    /* Tunnel walls face into their tunnels: the submerged tunnel's floor
+     * faces up, its lintel down, its sides toward x = 0. */
+    {
+        gr_ray r;
+        gr_hit h;
+        const uint32_t *t;
+        r = mkray(gr_v3(0.0f, -4.0f, 1.25f), gr_v3(0.0f, -1.0f, 0.0f), INFINITY);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        assert_true(fabsf(h.t - 2.3f) < 1e-5f);
+        t = c->idx + 3 * h.prim;
+        assert_true(c->n[t[0]].y == 1.0f && c->n[t[1]].y == 1.0f && c->n[t[2]].y == 1.0f);
+        r.dir = gr_v3(0.0f, 1.0f, 0.0f);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        t = c->idx + 3 * h.prim;
+        assert_true(c->n[t[0]].y == -1.0f);
+        r.dir = gr_v3(1.0f, 0.0f, 0.0f);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        t = c->idx + 3 * h.prim;
+        assert_true(c->n[t[0]].x == -1.0f);
+        r.dir = gr_v3(-1.0f, 0.0f, 0.0f);
+        assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+        t = c->idx + 3 * h.prim;
+        assert_true(c->n[t[0]].x == 1.0f);
+    }
+    /* Geometric normals agree with the shading side: every triangle hit
+     * from inside the chamber is seen from its front. */
+    {
+        int i2;
+        rng_state = 3u;
+        for (i2 = 0; i2 < 5000; i2++) {
+            gr_ray r = mkray(gr_v3(0.0f, 2.0f, -25.0f), rnd_dir(), INFINITY);
+            gr_hit h;
+            if (gr_mesh_intersect(&c->m, &r, &h)) {
+                const uint32_t *t = c->idx + 3 * h.prim;
+                gr_vec3 a = c->v[t[0]], b = c->v[t[1]], d = c->v[t[2]];
+                gr_vec3 gn = gr_v3_cross(gr_v3_sub(b, a), gr_v3_sub(d, a));
+                assert_true(gr_v3_dot(gn, r.dir) < 0.0f);
+            }
+        }
+        /* And from the sea outside. */
+        for (i2 = 0; i2 < 5000; i2++) {
+            gr_vec3 d = rnd_dir();
+            gr_ray r = mkray(gr_v3(0.0f, 3.0f, 30.0f), d, INFINITY);
+            gr_hit h;
+            if (d.z < 0.0f && gr_mesh_intersect(&c->m, &r, &h)) {
+                const uint32_t *t = c->idx + 3 * h.prim;
+                gr_vec3 a = c->v[t[0]], b = c->v[t[1]], e = c->v[t[2]];
+                gr_vec3 gn = gr_v3_cross(gr_v3_sub(b, a), gr_v3_sub(e, a));
+                assert_true(gr_v3_dot(gn, r.dir) < 0.0f);
+            }
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_counts),
+        cmocka_unit_test(test_valid_and_bounded),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_closed_from_camera),
+        cmocka_unit_test(test_openings_clear),
+        cmocka_unit_test(test_from_outside),
+        cmocka_unit_test(test_dimensions),
+        cmocka_unit_test(test_normals_face_open_space),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -85,7 +85,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 SUPPORT_SRC := $(wildcard tests/support/*.c)
 SUPPORT_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(SUPPORT_SRC))
 
-.PHONY: all test golden install uninstall clean check-install tests render check deps core
+.PHONY: all test golden install uninstall clean check-install tests render check deps core cross-check
 all: $(LIB) $(CLI)
 
 # Objects depend on the flags they were built with, so switching CC, PNG or
@@ -116,7 +116,13 @@ check:
 	@$(MAKE) --no-print-directory test
 	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang
 	@$(MAKE) --no-print-directory test OPENMP=0 BUILD=$(BUILD)/serial
-	@echo "check: every test passed with gcc, clang and without OpenMP"
+	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
+	@echo "check: every test passed with gcc, clang, without OpenMP, and on aarch64"
+
+# The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the
+# same bytes as the host: bit-exactness across architectures.
+cross-check: $(CLI)
+	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cross_check.sh
 
 $(BUILD)/obj/src/io/%.o: src/io/%.c
 	@mkdir -p $(dir $@)
@@ -194,3 +200,6 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))
+
+# Keep the test objects make would otherwise delete as intermediates.
+.SECONDARY:

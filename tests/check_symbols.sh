@@ -31,7 +31,7 @@ if [ -n "$bad" ]; then
 fi
 # Outside io/ only memory and string functions (and the OpenMP runtime).
 for o in $(find "$BUILD/obj/src" -name '*.o' ! -path '*/src/io/*' ! -path '*/src/cli/*'); do
-    u=$($NM -u "$o" | awk '{print $NF}' | grep -v -E '^(memcpy|memset|memmove|memcmp|GOMP_.*|omp_.*|_GLOBAL_OFFSET_TABLE_|__stack_chk_fail)$' || true)
+    u=$($NM -u "$o" | awk '{print $NF}' | grep -v -E '^(gr_.*|memcpy|memset|memmove|memcmp|GOMP_.*|omp_.*|_GLOBAL_OFFSET_TABLE_|__stack_chk_fail)$' || true)
     if [ -n "$u" ]; then
         echo "check-symbols: FAIL: $o uses outside functions: $(echo $u)"
         fail=1

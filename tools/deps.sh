@@ -2,7 +2,8 @@
 # Installs what a build or the tests need and the machine lacks, through
 # apt-get (non-interactive; needs root). Does nothing when all is present.
 #   tools/deps.sh build   the PNG writer's header (libstb-dev)
-#   tools/deps.sh test    also cmocka, pkg-config and clang
+#   tools/deps.sh test    also cmocka, pkg-config, clang, python3, and the
+#                         aarch64 cross compiler with qemu-user
 set -eu
 what=${1:-build}
 pkgs=""
@@ -18,6 +19,8 @@ if [ "$what" = test ]; then
     need pkg-config command -v pkg-config
     need clang command -v clang
     need python3 command -v python3
+    need gcc-aarch64-linux-gnu command -v aarch64-linux-gnu-gcc
+    need qemu-user command -v qemu-aarch64
 fi
 [ -z "$pkgs" ] && exit 0
 if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null 2>&1; then

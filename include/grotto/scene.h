@@ -39,7 +39,7 @@ typedef struct gr_sun_desc {
      * down -z and 90 down +x. */
     gr_vec3 direction;
     gr_real elevation, azimuth; /* degrees; derived from direction when
-                                   the file gave that (io/scene.c) */
+                                   the file gave that (io/scene_file.c) */
     int from_angles;            /* 1 if the file gave elevation/azimuth */
     /* The paper's L^sun: irradiance normal to the beam, per channel, in the
      * scene's radiometric unit (W/m^2 if the sky is in W/(m^2 sr)). A disc
@@ -85,9 +85,11 @@ typedef struct gr_cave_desc {
     int none;              /* 1: no occluder at all (open sea) */
     char obj[GR_PATH_MAX]; /* otherwise: OBJ path as written in the file */
     gr_vec3 albedo;        /* [0, 1]: diffuse reflectance of the rock */
-    /* >= 0: irradiance added on the rock, a stand-in for the light the
-     * water sends up into the cave, which first light does not compute
-     * (the transmission of issue 6 will); 0 shows direct light only. */
+    /* >= 0: a stand-in for the light the water sends up into the cave,
+     * which first light does not compute (the transmission of issue 6
+     * will): irradiance on rock facing straight down from a uniform
+     * glowing plane below, ambient * (1 - n.y) / 2 for normal n; 0 shows
+     * direct light only. */
     gr_vec3 ambient;
     int obj_line; /* where cave.mesh was set: see gr_scene.source */
 } gr_cave_desc;

@@ -51,8 +51,7 @@ int main(int argc, char **argv)
     const char *cmd = (argc > 1) ? argv[1] : NULL;
 
     if (cmd == NULL) {
-        help_main(stderr);
-        return EXIT_INPUT;
+        return cli_usage("missing command: render, scene, mesh or help%s", "");
     }
     if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0) {
         help_main(stdout);

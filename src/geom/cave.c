@@ -2,17 +2,19 @@
  * cave.c - the built-in Blue-Grotto-like sea cave, generated in code.
  *
  * The shape (metres, y up, water at y = 0; docs/cave.md has the table):
- *   - a chamber: a closed, rough tube along -z from z = +0.05 (just inside
- *     the entrance slab, so no crack can open between tube and slab) to
- *     z = -56, capped at the back with a shallow dome. Each of its
+ *   - a chamber: a closed, rough tube along -z from z = 0 (its mouth ring
+ *     lies in the entrance slab's inner face and is that face's outer
+ *     edge) to z = -56, capped at the back with a shallow dome. Each of its
  *     TUBE_STATIONS cross-sections is a ring of TUBE_RING vertices: vertical
  *     walls from y = -40 (below any sea floor a scene sets; the floor is a
  *     separate plane) up to the water line, a half-ellipse vault above it,
  *     and a bottom edge at y = -40 that closes the ring. Half-width, vault
  *     height and a sideways meander vary smoothly along the cave;
- *   - the entrance slab between z = 0 (inner face, x in [-12, 12],
- *     y in [-42, 12], bigger than the tube's mouth) and z = 2.5 (the
- *     cliff, x in [-60, 60], y in [-40, 25]), pierced by the entrance hole
+ *   - the entrance slab between z = 0 (the inner face, exactly the
+ *     tube's mouth: a grid over x in [-3.5, 3.5], y in [-7.5, 2] zipped to
+ *     the mouth ring) and z = 2.5 (the cliff, x in [-60, 60],
+ *     y in [-40, 25], receding by up to 0.4 m of smooth relief away from
+ *     the openings and its outline), pierced by the entrance hole
  *     (x in [-1, 1], y in [-0.3, 1]) and, below a rock band, the submerged
  *     opening (x in [-2.25, 2.25], y in [-6.3, -1.8]); each opening is
  *     lined with a tunnel of four walls;
@@ -22,7 +24,9 @@
  * edges, with the hole cells left out; tunnel walls and the cliff top are
  * cut at the same grid lines, so every edge on a boundary between two
  * surfaces is shared with identical endpoints (no T-junctions, which the
- * watertight test of mesh.c needs to be crack-free). Rock roughness: each
+ * watertight test of mesh.c needs to be crack-free). The inner face's
+ * grid is joined to the tube's mouth ring by a zipper over the ring's own
+ * vertices (build_inner_face). Rock roughness: each
  * tube vertex moves along its cross-section normal (and a little along z)
  * by two octaves of hash-based 3-D value noise (lattice values from the
  * splitmix64 finaliser gr_hash64, smoothstep-blended, cf. Perlin 1985),
@@ -36,7 +40,8 @@
  * tunnel), so gr_mesh_vertex_normals points out of the rock. Surfaces meet
  * at creases with their own vertices (a slab face and a tunnel wall do not
  * share vertices), so normals stay flat there; the tube shares its ring
- * vertices, so its normals are smooth.
+ * vertices, so its normals are smooth, and its mouth ring is shared with
+ * the inner face, so normals there lean into the chamber.
  *
  * Determinism: only float +, -, *, /, the correctly rounded gr_sqrtf and
  * the exact gr_floorf, integer hashing, and no trigonometry (the vault
@@ -49,7 +54,7 @@
 
 #define TUBE_STATIONS 24
 #define TUBE_RING 20
-#define TUBE_FRONT_Z 0.05f   /* a little inside the slab: no leak */
+#define TUBE_FRONT_Z 0.0f    /* the mouth ring lies in the slab's inner face */
 #define TUBE_BACK_Z (-56.0f) /* the back wall of the chamber */
 #define CAVE_LENGTH 56.0f    /* f = -z / CAVE_LENGTH runs 0..1 */
 #define WALL_BOTTOM (-40.0f) /* below any sea floor */
@@ -60,15 +65,23 @@
 #define NOISE_SEED 0x6772746f63617665ULL /* "grtocave" */
 
 /* The slab grids. The lines at +-2.25, +-1 (x) and -6.3, -1.8, -0.3, 1
- * (y) are the hole edges and must appear in both faces. */
-static const float inner_x[] = {-12.0f, -6.0f, -2.25f, -1.0f, 1.0f, 2.25f, 6.0f, 12.0f};
-static const float inner_y[] = {-42.0f, -20.0f, -6.3f, -1.8f, -0.3f, 1.0f, 5.0f, 12.0f};
-static const float outer_x[] = {-60.0f, -25.0f, -8.0f, -2.25f, -1.0f, 1.0f, 2.25f, 8.0f, 25.0f, 60.0f};
-static const float outer_y[] = {-40.0f, -20.0f, -6.3f, -1.8f, -0.3f, 1.0f, 8.0f, 25.0f};
+ * (y) are the hole edges and must appear in both faces. The inner grid
+ * covers only a rectangle around the openings, well inside the mouth ring;
+ * a zipper joins its boundary to the ring (build_inner_face). */
+static const float inner_x[] = {-3.5f, -2.25f, -1.0f, 1.0f, 2.25f, 3.5f};
+static const float inner_y[] = {-7.5f, -6.3f, -1.8f, -0.3f, 1.0f, 2.0f};
+/* The cliff's lines are denser above the water and near the entrance,
+ * where its relief (cliff_relief) is seen from the sea; below the water
+ * nothing sees it. */
+static const float outer_x[] = {-60.0f, -15.0f, -9.0f, -5.0f, -2.25f, -1.0f,
+                                1.0f,   2.25f,  5.0f,  9.0f, 15.0f,  60.0f};
+static const float outer_y[] = {-40.0f, -6.3f, -1.8f, -0.3f, 1.0f, 3.5f, 6.5f, 10.0f, 14.5f, 25.0f};
 #define N_INNER_X (sizeof inner_x / sizeof inner_x[0])
 #define N_INNER_Y (sizeof inner_y / sizeof inner_y[0])
 #define N_OUTER_X (sizeof outer_x / sizeof outer_x[0])
 #define N_OUTER_Y (sizeof outer_y / sizeof outer_y[0])
+/* Vertices on the inner rectangle's boundary. */
+#define N_RECT_LOOP (2 * (N_INNER_X + N_INNER_Y) - 4)
 
 /* The two openings: x0, x1, y0, y1. */
 static const float holes[2][4] = {
@@ -94,6 +107,10 @@ typedef struct builder {
     gr_vec3 *verts; /* NULL: count only */
     uint32_t *idx;
     uint32_t nv, nt;
+    /* The tube's mouth ring (station 0), kept even when only counting, so
+     * the inner face can be zipped to it: its first index and positions. */
+    uint32_t mouth_first;
+    gr_vec3 mouth[TUBE_RING];
 } builder;
 
 static uint32_t add_vert(builder *b, gr_vec3 p)
@@ -226,6 +243,7 @@ static void build_tube(builder *b)
 {
     uint32_t first = b->nv, centre;
     int s, k;
+    b->mouth_first = first;
     for (s = 0; s < TUBE_STATIONS; s++) {
         float z = TUBE_FRONT_Z
                   - (((float)s * (TUBE_FRONT_Z - TUBE_BACK_Z)) / (float)(TUBE_STATIONS - 1));
@@ -240,10 +258,14 @@ static void build_tube(builder *b)
             ring_point(k, hw, roof, &x, &y, &nx, &ny);
             p = gr_v3(xc + x, y, z);
             d = amp * rock_noise(p, NOISE_SEED);
-            /* The mouth ring keeps z = 0.05 exactly, so the tube surely
-             * reaches into the slab. */
+            /* The mouth ring keeps z = 0 exactly: it is the outer edge of
+             * the slab's inner face, which shares its vertices. */
             dz = (s == 0) ? 0.0f : (0.4f * amp * rock_noise(p, NOISE_SEED + 1u));
-            add_vert(b, gr_v3(p.x + (d * nx), p.y + (d * ny), p.z + dz));
+            p = gr_v3(p.x + (d * nx), p.y + (d * ny), p.z + dz);
+            if (s == 0) {
+                b->mouth[k] = p;
+            }
+            add_vert(b, p);
         }
     }
     /* The back cap: a fan from a point 2.5 m behind the last ring. */
@@ -286,16 +308,38 @@ static int in_hole(float x, float y)
     return 0;
 }
 
+/* The cliff's relief at (x, y): how far (m, 0 to 0.4) the cliff face
+ * recedes into the rock from z = 2.5, so that seen from the sea it is not
+ * a perfect plane. It is exactly 0 on the openings' rims (the tunnels'
+ * outer edges stay shared, uncracked) with a flat margin of 1 m round
+ * them, and on the cliff's outline (its top edge is the cliff top's front
+ * edge); in between it rises smoothly. Receding keeps the cliff within
+ * z <= 2.5 and the slab at least 2.1 m thick. */
+static float cliff_relief(float x, float y)
+{
+    float ax = gr_absr(x);
+    /* Chebyshev distance from the box round both openings. */
+    float d = gr_maxr(gr_maxr(ax - 2.25f, 0.0f), gr_maxr(gr_maxr(-6.3f - y, y - 1.0f), 0.0f));
+    float w = smooth01((d - 1.0f) / 4.0f) * smooth01((60.0f - ax) / 15.0f)
+              * smooth01((CLIFF_TOP - y) / 5.0f) * smooth01((y - WALL_BOTTOM) / 10.0f);
+    /* rock_noise is within about [-1.15, 1.15]: map it to [0, 1]. */
+    float n = gr_clampr((rock_noise(gr_v3(x, y, SLAB_OUT_Z), NOISE_SEED + 2u) + 1.15f) / 2.3f, 0.0f,
+                        1.0f);
+    return 0.4f * w * n;
+}
+
 /* A grid in the plane z = const over xs x ys, hole cells left out, facing
- * +z (front = 1) or -z (front = 0). */
+ * +z (front = 1) or -z (front = 0); with rough, each vertex recedes by
+ * cliff_relief toward -z. */
 static void build_grid(builder *b, const float *xs, size_t nx, const float *ys, size_t ny, float z,
-                       int front)
+                       int front, int rough)
 {
     uint32_t first = b->nv;
     size_t i, j;
     for (j = 0; j < ny; j++) {
         for (i = 0; i < nx; i++) {
-            add_vert(b, gr_v3(xs[i], ys[j], z));
+            float dz = rough ? cliff_relief(xs[i], ys[j]) : 0.0f;
+            add_vert(b, gr_v3(xs[i], ys[j], z - dz));
         }
     }
     for (j = 0; j + 1 < ny; j++) {
@@ -312,6 +356,100 @@ static void build_grid(builder *b, const float *xs, size_t nx, const float *ys, 
             } else {
                 add_quad(b, v00, v01, v11, v10);
             }
+        }
+    }
+}
+
+/* A pseudo-angle of (dx, dy) in [0, 4): 0 straight down, increasing
+ * counter-clockwise seen from +z (1 along +x, 2 up, 3 along -x). It is
+ * monotonic in the true angle and needs only +, -, / and |.|, so the
+ * zipper's choices are the same bits everywhere (atan2 would not be). */
+static float pseudo_angle(float dx, float dy)
+{
+    float p = dx / (gr_absr(dx) + gr_absr(dy));
+    if (dy > 0.0f) {
+        return 2.0f - p;
+    }
+    return (dx >= 0.0f) ? p : 4.0f + p;
+}
+
+/* The slab's inner face (z = 0, facing -z, into the chamber): the grid
+ * over the rectangle inner_x x inner_y with the hole cells left out, and
+ * the annulus between that rectangle and the tube's mouth ring. The face
+ * ends exactly at the ring, so none of its vertices lies in the rock
+ * outside the tube (where sky rays would escape and their irradiance would
+ * be interpolated into the visible face as a bright halo), and no edge can
+ * crack: the annulus uses the ring's own vertices. Sharing them (rather
+ * than copying) also bends the ring's vertex normals into the chamber, so
+ * rays cast from a ring vertex start inside the cave, not in the rock.
+ * The annulus is a zipper (contour stitching as in Fuchs, Kedem and
+ * Uselton 1977, but with a greedy angle rule instead of their optimal
+ * search): both loops run counter-clockwise seen from +z, each sorted
+ * by pseudo-angle around the rectangle's centre, around which both are
+ * star-shaped (the ring is a nearly convex ellipse-and-walls outline with
+ * at most ~0.4 m of roughness, far outside the rectangle); each step
+ * advances along whichever loop's next vertex comes first, emitting one
+ * triangle. */
+static void build_inner_face(builder *b)
+{
+    uint32_t first = b->nv;
+    uint32_t rect[N_RECT_LOOP], ring[TUBE_RING];
+    float ar[N_RECT_LOOP], ao[TUBE_RING];
+    float cx = 0.5f * (inner_x[0] + inner_x[N_INNER_X - 1]);
+    float cy = 0.5f * (inner_y[0] + inner_y[N_INNER_Y - 1]);
+    size_t i, j, n = 0, r0 = 0, o0 = 0;
+
+    build_grid(b, inner_x, N_INNER_X, inner_y, N_INNER_Y, SLAB_IN_Z, 0, 0);
+    /* The rectangle's boundary counter-clockwise from +z: the bottom row
+     * left to right, the right column up, the top row right to left, the
+     * left column down. */
+    for (i = 0; i + 1 < N_INNER_X; i++) {
+        rect[n++] = first + (uint32_t)i;
+    }
+    for (j = 0; j + 1 < N_INNER_Y; j++) {
+        rect[n++] = first + (uint32_t)((j * N_INNER_X) + (N_INNER_X - 1));
+    }
+    for (i = N_INNER_X - 1; i > 0; i--) {
+        rect[n++] = first + (uint32_t)(((N_INNER_Y - 1) * N_INNER_X) + i);
+    }
+    for (j = N_INNER_Y - 1; j > 0; j--) {
+        rect[n++] = first + (uint32_t)(j * N_INNER_X);
+    }
+    for (i = 0; i < N_RECT_LOOP; i++) {
+        uint32_t v = rect[i] - first;
+        ar[i] = pseudo_angle(inner_x[v % N_INNER_X] - cx, inner_y[v / N_INNER_X] - cy);
+    }
+    /* The ring runs clockwise from +z (see build_tube): take it
+     * backwards. */
+    for (i = 0; i < TUBE_RING; i++) {
+        size_t k = TUBE_RING - 1 - i;
+        ring[i] = b->mouth_first + (uint32_t)k;
+        ao[i] = pseudo_angle(b->mouth[k].x - cx, b->mouth[k].y - cy);
+    }
+    /* Start each loop at its smallest pseudo-angle, just past straight
+     * down. */
+    for (i = 1; i < N_RECT_LOOP; i++) {
+        r0 = (ar[i] < ar[r0]) ? i : r0;
+    }
+    for (i = 1; i < TUBE_RING; i++) {
+        o0 = (ao[i] < ao[o0]) ? i : o0;
+    }
+    i = 0;
+    j = 0;
+    while (i < N_RECT_LOOP || j < TUBE_RING) {
+        size_t ri = (r0 + i) % N_RECT_LOOP, ri1 = (r0 + i + 1) % N_RECT_LOOP;
+        size_t oj = (o0 + j) % TUBE_RING, oj1 = (o0 + j + 1) % TUBE_RING;
+        /* The next vertex's angle, one turn on (+4) once it wraps round
+         * to the start. */
+        float next_r = ar[ri1] + ((i + 1 == N_RECT_LOOP) ? 4.0f : 0.0f);
+        float next_o = ao[oj1] + ((j + 1 == TUBE_RING) ? 4.0f : 0.0f);
+        /* Both triangles are clockwise seen from +z: they face -z. */
+        if (j == TUBE_RING || (i < N_RECT_LOOP && next_r <= next_o)) {
+            add_tri(b, rect[ri], rect[ri1], ring[oj]);
+            i++;
+        } else {
+            add_tri(b, rect[ri], ring[oj1], ring[oj]);
+            j++;
         }
     }
 }
@@ -375,8 +513,8 @@ static void build_plateau(builder *b)
 static void build(builder *b)
 {
     build_tube(b);
-    build_grid(b, inner_x, N_INNER_X, inner_y, N_INNER_Y, SLAB_IN_Z, 0);
-    build_grid(b, outer_x, N_OUTER_X, outer_y, N_OUTER_Y, SLAB_OUT_Z, 1);
+    build_inner_face(b);
+    build_grid(b, outer_x, N_OUTER_X, outer_y, N_OUTER_Y, SLAB_OUT_Z, 1, 1);
     build_tunnel(b, holes[0]);
     build_tunnel(b, holes[1]);
     build_plateau(b);
@@ -389,6 +527,7 @@ void gr_cave_builtin_counts(uint32_t *n_verts, uint32_t *n_tris)
     b.idx = NULL;
     b.nv = 0;
     b.nt = 0;
+    b.mouth_first = 0;
     build(&b);
     if (n_verts != NULL) {
         *n_verts = b.nv;
@@ -405,6 +544,7 @@ void gr_cave_builtin_build(gr_vec3 *verts, uint32_t *idx, gr_mesh *mesh)
     b.idx = idx;
     b.nv = 0;
     b.nt = 0;
+    b.mouth_first = 0;
     build(&b);
     if (mesh != NULL) {
         mesh->verts = verts;

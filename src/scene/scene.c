@@ -55,15 +55,15 @@ void gr_scene_default(gr_scene *s)
 
     /* [camera]: inside the cave, 22 m back from the entrance, looking at
      * the bright opening just above the water line. */
-    s->camera.position = gr_v3(0.0f, 1.5f, -22.0f);
-    s->camera.look_at = gr_v3(0.0f, 0.8f, 0.0f);
+    s->camera.position = gr_v3(5.0f, 1.2f, -24.0f);
+    s->camera.look_at = gr_v3(0.0f, 2.5f, 0.0f);
     s->camera.up = gr_v3(0.0f, 1.0f, 0.0f);
-    s->camera.vfov = 55.0f; /* degrees */
+    s->camera.vfov = 65.0f; /* degrees */
 
     /* [image] */
     s->image.width = 640;
     s->image.height = 480;
-    s->image.exposure = 0.0f; /* stops */
+    s->image.exposure = 2.0f; /* stops: the cave is dark; the entrance saturates */
 
     /* [sun]: azimuth 180 gives the direction a +z component, so the sun
      * stands over the open sea in front of the cliff and lights the water
@@ -105,7 +105,7 @@ void gr_scene_default(gr_scene *s)
     set_path(s->cave.obj, "");
     s->cave.obj_line = 0;
     s->cave.albedo = gr_v3(0.3f, 0.27f, 0.24f);   /* limestone in shadow */
-    s->cave.ambient = gr_v3(0.02f, 0.05f, 0.08f); /* stand-in for the blue glow */
+    s->cave.ambient = gr_v3(0.04f, 0.09f, 0.15f); /* stand-in for the blue glow */
 
     /* [render]: the precompute sizes are the paper's: N = 32 x 32 floor
      * points, K = 32 x 32 x 8 volume points, M = 3072 rays per point,

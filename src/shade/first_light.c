@@ -12,7 +12,9 @@
  *     E_sun = L^sun cos(theta) V(sun) with a shadow ray; E_sky from a
  *     per-vertex precompute (below), interpolated with the hit's
  *     barycentrics; E_ambient the scene's cave.ambient stand-in for the
- *     light the water sends up, which first light does not compute.
+ *     light the water sends up, which first light does not compute: the
+ *     irradiance from a uniform glowing plane below, cave.ambient on a
+ *     surface facing down, scaled by the view factor (1 - n.y) / 2.
  *   under the water (y < 0): nothing yet (transmission is issue 6), so
  *     rock below the waterline is black.
  * Sky irradiance per vertex: E = integral of L_sky V cos over the
@@ -136,7 +138,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
     gr_vec3 p = gr_v3_madd(ray->org, ray->dir, h->t);
     gr_vec3 n = gr_v3_add(gr_v3_add(gr_v3_scale(fl->normals[i0], w0), gr_v3_scale(fl->normals[i1], h->u)),
                           gr_v3_scale(fl->normals[i2], h->v));
-    gr_vec3 e = s->cave.ambient;
+    gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
     gr_real cos_sun = GR_R(0.0);
     uint32_t side = 0;
     int k = 0;
@@ -160,6 +162,10 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
             n = gr_v3_normalize(gn);
         }
     }
+    /* The stand-in for the glow of the water: light from an infinite
+     * uniform plane below, whose view factor to a surface with normal n
+     * is (1 - n.y) / 2 (1 facing down, 1/2 vertical, 0 facing up). */
+    e = gr_v3_scale(s->cave.ambient, (GR_R(1.0) - n.y) * GR_R(0.5));
     for (k = 0; k < 3; k++) {
         const float *sv = &fl->skyvis[3 * side];
         gr_real add = (w0 * sv[(6 * i0) + k]) + (h->u * sv[(6 * i1) + k]) + (h->v * sv[(6 * i2) + k]);

@@ -7,8 +7,11 @@
  * renderer relies on: the chamber is closed except for the two openings
  * (rays from inside either hit rock or leave through a hole), the openings
  * are clear, the rock band between them blocks, light from outside reaches
- * deep inside through the entrance, and vertex normals point out of the
- * rock into open space.
+ * deep inside through the entrance, vertex normals point out of the rock
+ * into open space, the slab's inner face is exactly the tube's mouth (no
+ * vertex of it in the rock beside the tube, every triangle facing the
+ * chamber, sharing the mouth ring), and the surface is closed: every edge
+ * off the outer outline is met by one other, running the other way.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -23,13 +26,16 @@
 #include "grotto/geom.h"
 
 /* Pinned: change them only with the cave, and say so in docs/cave.md. */
-#define CAVE_VERTS 693u
-#define CAVE_TRIS 1190u
-#define CAVE_CHECKSUM 0xa052177a1ed18abcULL
+#define CAVE_VERTS 709u
+#define CAVE_TRIS 1258u
+#define CAVE_CHECKSUM 0xbfa042fc155a80e9ULL
 
 /* The openings, as documented: x0, x1, y0, y1 in the slab 0 <= z <= 2.5. */
 static const float upper_hole[4] = {-1.0f, 1.0f, -0.3f, 1.0f};
 static const float lower_hole[4] = {-2.25f, 2.25f, -6.3f, -1.8f};
+/* The inner face's grid round both openings; beyond it, out to the tube's
+ * mouth ring, the zipper. */
+static const float inner_rect[4] = {-3.5f, 3.5f, -7.5f, 2.0f};
 
 typedef struct cave {
     gr_vec3 *v;
@@ -182,10 +188,11 @@ static void test_valid_and_bounded(void **state)
         assert_true(p.x >= -60.0f && p.x <= 60.0f);
         assert_true(p.y >= -42.0f && p.y <= 25.0f);
         assert_true(p.z >= -70.0f && p.z <= 2.5f);
-        /* Below the cliff top, everything but the cliff and the inner face
-         * lies at z <= 0.05 (the tube pokes 5 cm into the slab). */
-        if (p.z > 0.05f && p.y < 25.0f) {
-            assert_true(p.z == 2.5f || (fabsf(p.x) <= 2.25f && p.y >= -6.3f && p.y <= 1.0f));
+        /* Below the cliff top, everything but the cliff (z = 2.5, receding
+         * by at most 0.4 m) and the tunnels lies at z <= 0 (the tube ends
+         * in the inner face). */
+        if (p.z > 0.0f && p.y < 25.0f) {
+            assert_true(p.z >= 2.1f || (fabsf(p.x) <= 2.25f && p.y >= -6.3f && p.y <= 1.0f));
         }
     }
     /* No degenerate triangles. */
@@ -363,11 +370,16 @@ static void test_from_outside(void **state)
     r = mkray(gr_v3(0.0f, -4.0f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(r.org.z - h.t < -50.0f);
-    /* Everywhere else the cliff, at z = 2.5 exactly. */
+    /* Everywhere else the cliff, at z = 2.5 less its relief of at most
+     * 0.4 m, facing the sea. */
     r = mkray(gr_v3(10.0f, 3.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
+    assert_true(h.t >= 27.5f - 1e-5f && h.t <= 27.9f + 1e-5f);
+    assert_true(c->n[c->idx[3 * h.prim]].z > 0.95f);
+    /* Round the entrance the cliff is flat: the tunnels meet it there. */
+    r = mkray(gr_v3(1.5f, 0.5f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(fabsf(h.t - 27.5f) < 1e-5f);
-    assert_true(c->n[c->idx[3 * h.prim]].z > 0.99f);
     r = mkray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, -0.1f, -1.0f), INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
     /* From the sky: the cliff top at y = 25, above the chamber too. */
@@ -430,10 +442,12 @@ static void test_normals_face_open_space(void **state)
     for (i = 0; i < c->m.n_verts; i++) {
         gr_vec3 p = c->v[i], n = c->n[i];
         assert_true(fabsf(sqrtf(gr_v3_dot(n, n)) - 1.0f) < 1e-5f);
-        /* The tube's vertices (the slab's are at z = 0 and 2.5, the cap's
-         * centre is behind z = -57, the cliff top at y = 25): the normal
-         * points toward a point inside, below the axis. */
-        if (p.z <= 0.05f && p.z != 0.0f && p.z > -57.0f && p.y < 25.0f) {
+        /* The tube's vertices (the cliff's are at z >= 2.1, the cap's
+         * centre is behind z = -57, the cliff top at y = 25, the inner
+         * face's own vertices in the rectangle round the openings; the
+         * mouth ring at z = 0 is the tube's): the normal points toward a
+         * point inside, below the axis. */
+        if (p.z <= 0.0f && p.z > -57.0f && p.y < 25.0f && !(p.z == 0.0f && in_rect(inner_rect, p.x, p.y, 0.0f))) {
             gr_vec3 inside = gr_v3(0.0f, -14.0f, p.z);
             n_tube++;
             if (gr_v3_dot(n, gr_v3_sub(p, inside)) >= 0.0f) {
@@ -457,9 +471,18 @@ static void test_normals_face_open_space(void **state)
                 all_top &= q.y == 25.0f;
             }
             if (all_out) {
-                assert_true(n.z == 1.0f);
+                /* The flat cliff round the openings: its outer vertices
+                 * also touch the relief, which tilts them a little. */
+                assert_true(n.z > 0.95f);
             } else if (all_in) {
-                assert_true(n.z == -1.0f);
+                /* The mouth ring's vertices are the tube's too: their
+                 * normals lean into the chamber. */
+                gr_vec3 q = c->v[c->idx[3 * i + k]];
+                if (in_rect(inner_rect, q.x, q.y, 0.0f)) {
+                    assert_true(n.z == -1.0f);
+                } else {
+                    assert_true(n.z < -0.1f);
+                }
             } else if (all_top) {
                 assert_true(n.y == 1.0f);
             }
@@ -519,6 +542,148 @@ static void test_normals_face_open_space(void **state)
     }
 }
 
+/* Is triangle t all in the inner face's plane z = 0? (The tunnels also
+ * reach z = 2.5, the tube z < 0.) */
+static int inner_face_tri(const cave *c, uint32_t t)
+{
+    uint32_t k;
+    for (k = 0; k < 3; k++) {
+        if (c->v[c->idx[3 * t + k]].z != 0.0f) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The inner face ends at the tube's mouth ring: it faces the chamber
+ * everywhere (no flipped or folded zipper triangle), none of its vertices
+ * lies outside the ring (in the rock beside the tube, where sky rays would
+ * escape and light the face with a halo), it shares the ring's vertices
+ * with the tube, and its area is the ring's less the openings' (so its
+ * triangles do not overlap). */
+static void test_inner_face_ends_at_mouth(void **state)
+{
+    cave *c = *state;
+    uint32_t i, k, n_edges = 0, n_face = 0;
+    uint32_t *ea = calloc(3 * (size_t)c->m.n_tris, sizeof *ea);
+    uint32_t *eb = calloc(3 * (size_t)c->m.n_tris, sizeof *eb);
+    unsigned char *on_face = calloc(c->m.n_verts, 1);
+    double ring_area = 0.0, face_area = 0.0;
+    /* The mouth ring's edges: edges in z = 0 of tube triangles (those
+     * reaching z < 0), directed as the tube winds them. */
+    for (i = 0; i < c->m.n_tris; i++) {
+        const uint32_t *t = c->idx + 3 * i;
+        int tube = 0;
+        for (k = 0; k < 3; k++) {
+            tube |= c->v[t[k]].z < 0.0f;
+        }
+        for (k = 0; tube && k < 3; k++) {
+            uint32_t a = t[k], b = t[(k + 1) % 3];
+            if (c->v[a].z == 0.0f && c->v[b].z == 0.0f) {
+                ea[n_edges] = a;
+                eb[n_edges] = b;
+                n_edges++;
+                ring_area += 0.5 * (((double)c->v[a].x * (double)c->v[b].y) - ((double)c->v[b].x * (double)c->v[a].y));
+            }
+        }
+    }
+    assert_int_equal(n_edges, 20u);
+    ring_area = fabs(ring_area);
+    for (i = 0; i < c->m.n_tris; i++) {
+        const uint32_t *t = c->idx + 3 * i;
+        gr_vec3 gn;
+        if (!inner_face_tri(c, i)) {
+            continue;
+        }
+        n_face++;
+        gn = gr_v3_cross(gr_v3_sub(c->v[t[1]], c->v[t[0]]), gr_v3_sub(c->v[t[2]], c->v[t[0]]));
+        if (!(gn.z < -1e-3f)) {
+            fail_msg("inner-face triangle %u does not face -z (2 area %g)", (unsigned)i, (double)gn.z);
+        }
+        face_area += -0.5 * (double)gn.z;
+        for (k = 0; k < 3; k++) {
+            gr_vec3 p = c->v[t[k]];
+            float xmin = INFINITY, xmax = -INFINITY;
+            uint32_t e;
+            on_face[t[k]] = 1;
+            /* The ring's x-extent at this height. */
+            for (e = 0; e < n_edges; e++) {
+                gr_vec3 a = c->v[ea[e]], b = c->v[eb[e]];
+                if (p.y < fminf(a.y, b.y) || p.y > fmaxf(a.y, b.y)) {
+                    continue;
+                }
+                if (a.y == b.y) {
+                    xmin = fminf(xmin, fminf(a.x, b.x));
+                    xmax = fmaxf(xmax, fmaxf(a.x, b.x));
+                } else {
+                    float x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                    xmin = fminf(xmin, x);
+                    xmax = fmaxf(xmax, x);
+                }
+            }
+            if (!(p.x >= xmin - 1e-4f && p.x <= xmax + 1e-4f)) {
+                fail_msg("inner-face vertex %u (%g %g) outside the mouth ring [%g, %g]",
+                         (unsigned)t[k], (double)p.x, (double)p.y, (double)xmin, (double)xmax);
+            }
+        }
+    }
+    /* Grid 21 cells, zipper 20 + 20. */
+    assert_int_equal(n_face, 82u);
+    /* Every ring vertex is the inner face's too (no crack, no copy). */
+    for (i = 0; i < n_edges; i++) {
+        assert_true(on_face[ea[i]] && on_face[eb[i]]);
+    }
+    {
+        double holes = (2.0 * 1.3) + (4.5 * 4.5);
+        if (fabs(face_area - (ring_area - holes)) > 1e-4 * ring_area) {
+            fail_msg("inner face %g m^2, mouth ring %g less the openings %g", face_area, ring_area,
+                     holes);
+        }
+    }
+    free(ea);
+    free(eb);
+    free(on_face);
+}
+
+static int same_point(gr_vec3 a, gr_vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+/* Is the edge a - b on the mesh's open outline: the cliff's sides and
+ * foot, the cliff top's sides and back? */
+static int on_outline(gr_vec3 a, gr_vec3 b)
+{
+    int side = (a.x == b.x) && (fabsf(a.x) == 60.0f);
+    if (a.z >= 2.1f && b.z >= 2.1f) {
+        return side || (a.y == -40.0f && b.y == -40.0f);
+    }
+    return a.y == 25.0f && b.y == 25.0f && (side || (a.z == -70.0f && b.z == -70.0f));
+}
+
+/* No cracks and no T-junctions anywhere: every edge off the outline is
+ * met, by position, by exactly one other edge, running the other way (the
+ * two triangles agree on which side is open space); outline edges by
+ * none. */
+static void test_closed_surface(void **state)
+{
+    cave *c = *state;
+    uint32_t ne = 3 * c->m.n_tris, e, f;
+    for (e = 0; e < ne; e++) {
+        uint32_t t = e / 3, k = e % 3;
+        gr_vec3 a = c->v[c->idx[3 * t + k]], b = c->v[c->idx[3 * t + (k + 1) % 3]];
+        int same = 0, opposite = 0;
+        for (f = 0; f < ne; f++) {
+            uint32_t t2 = f / 3, k2 = f % 3;
+            gr_vec3 a2 = c->v[c->idx[3 * t2 + k2]], b2 = c->v[c->idx[3 * t2 + (k2 + 1) % 3]];
+            same += same_point(a, a2) && same_point(b, b2);
+            opposite += same_point(a, b2) && same_point(b, a2);
+        }
+        if (same != 1 || opposite != (on_outline(a, b) ? 0 : 1)) {
+            fail_msg("edge (%g %g %g) - (%g %g %g) of triangle %u: %d alike, %d opposite",
+                     (double)a.x, (double)a.y, (double)a.z, (double)b.x, (double)b.y, (double)b.z,
+                     (unsigned)t, same, opposite);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -530,6 +695,8 @@ int main(void)
         cmocka_unit_test(test_from_outside),
         cmocka_unit_test(test_dimensions),
         cmocka_unit_test(test_normals_face_open_space),
+        cmocka_unit_test(test_inner_face_ends_at_mouth),
+        cmocka_unit_test(test_closed_surface),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

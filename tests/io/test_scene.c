@@ -418,7 +418,7 @@ static void test_values_accepted(void **state)
     assert_int_equal(s.render.volume_grid[1], 9);
     assert_int_equal(s.render.volume_grid[2], 10);
     /* Keys not given keep their values. */
-    assert_true(s.camera.vfov == 55.0f);
+    assert_true(s.camera.vfov == 65.0f);
     assert_int_equal(err.code, GR_OK);
 }
 

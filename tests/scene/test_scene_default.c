@@ -38,8 +38,8 @@ static void test_defaults(void **state)
     assert_int_equal(gr_scene_validate(&s, &err), GR_OK);
     assert_int_equal(err.code, GR_OK);
 
-    assert_true(s.camera.position.z == -22.0f && s.camera.position.y == 1.5f);
-    assert_true(s.camera.vfov == 55.0f);
+    assert_true(s.camera.position.z == -24.0f && s.camera.position.y == 1.2f);
+    assert_true(s.camera.vfov == 65.0f);
     assert_int_equal(s.image.width, 640);
     assert_int_equal(s.image.height, 480);
     assert_int_equal(s.sun.from_angles, 1);

@@ -95,11 +95,26 @@ static int shared_arg(int argc, char **argv, int *i, cli_scene_opts *o, int *cod
     return 1;
 }
 
-static int set_override(gr_scene *s, const char *key, const char *value, gr_error *err)
+/* Applies an option that stands for a scene key (--threads N is
+ * render.threads=N); a bad value is reported as the option the user typed:
+ * "--threads -1: out of range [0, 256]". */
+static int set_override(gr_scene *s, const char *key, const char *value, const char *option,
+                        const char *typed, gr_error *err)
 {
     char buf[128];
+    const char *why = NULL;
     snprintf(buf, sizeof buf, "%s=%s", key, value);
-    return gr_scene_set(s, buf, err) == GR_OK;
+    if (gr_scene_set(s, buf, err) == GR_OK) {
+        return 1;
+    }
+    /* gr_scene_set says "--set KEY=VALUE: why". */
+    why = strstr(err->msg, ": ");
+    if (why != NULL) {
+        char tmp[sizeof err->msg];
+        snprintf(tmp, sizeof tmp, "%s %.64s: %.160s", option, typed, why + 2);
+        memcpy(err->msg, tmp, sizeof tmp);
+    }
+    return 0;
 }
 
 /* True if path ends in ext (case-insensitive). */
@@ -195,23 +210,25 @@ int cli_render(int argc, char **argv)
         }
         memcpy(wbuf, size, (size_t)(x - size));
         wbuf[x - size] = '\0';
-        if (!parse_uint(wbuf, 1000000, &wv) || !parse_uint(x + 1, 1000000, &hv)) {
+        if (!parse_uint(wbuf, 1000000000ul, &wv) || !parse_uint(x + 1, 1000000000ul, &hv)) {
             return cli_usage("--size '%s': expected WIDTHxHEIGHT, e.g. 640x480", size);
         }
         snprintf(wbuf, sizeof wbuf, "%lu", wv);
-        if (!set_override(&scene, "image.width", wbuf, &err)) {
+        if (!set_override(&scene, "image.width", wbuf, "--size", size, &err)) {
             st = err.code;
         } else {
             snprintf(wbuf, sizeof wbuf, "%lu", hv);
-            if (!set_override(&scene, "image.height", wbuf, &err)) {
+            if (!set_override(&scene, "image.height", wbuf, "--size", size, &err)) {
                 st = err.code;
             }
         }
     }
-    if (st == GR_OK && threads != NULL && !set_override(&scene, "render.threads", threads, &err)) {
+    if (st == GR_OK && threads != NULL &&
+        !set_override(&scene, "render.threads", threads, "--threads", threads, &err)) {
         st = err.code;
     }
-    if (st == GR_OK && seed != NULL && !set_override(&scene, "render.seed", seed, &err)) {
+    if (st == GR_OK && seed != NULL &&
+        !set_override(&scene, "render.seed", seed, "--seed", seed, &err)) {
         st = err.code;
     }
     if (st != GR_OK) {

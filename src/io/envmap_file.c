@@ -118,6 +118,27 @@ static int pfm_token(const unsigned char *d, size_t len, size_t *pos, char *buf,
     return n > 0;
 }
 
+/* The 1-based line of byte offset p (for messages about the text header;
+ * the pixel data counts as the line after it). */
+static int line_of(const unsigned char *d, size_t p)
+{
+    size_t i = 0;
+    int line = 1;
+    for (i = 0; i < p; i++) {
+        line += (d[i] == '\n');
+    }
+    return line;
+}
+
+/* Skips whitespace so that messages name the line of the next token. */
+static size_t skip_space(const unsigned char *d, size_t len, size_t p)
+{
+    while (p < len && is_space(d[p])) {
+        p++;
+    }
+    return p;
+}
+
 /* A decimal integer in [1, MAX_SIDE]; -1 otherwise. */
 static int parse_side(const char *s)
 {
@@ -161,24 +182,25 @@ gr_status gr_pfm_parse(const unsigned char *data, size_t len, const char *name,
     if (!pfm_token(data, len, &pos, tok, sizeof tok) || (w = parse_side(tok)) < 0 ||
         !pfm_token(data, len, &pos, tok, sizeof tok) || (h = parse_side(tok)) < 0) {
         return gr_error_set(err, GR_EFORMAT,
-                            "%s: PFM header: width and height must be integers in 1..%d",
-                            nm(name), MAX_SIDE);
+                            "%s:%d: PFM header: width and height must be integers in 1..%d",
+                            nm(name), line_of(data, skip_space(data, len, 2)), MAX_SIDE);
     }
     if (!pfm_token(data, len, &pos, tok, sizeof tok)) {
-        return gr_error_set(err, GR_EFORMAT, "%s: PFM header: missing scale", nm(name));
+        return gr_error_set(err, GR_EFORMAT, "%s:%d: PFM header: missing scale", nm(name),
+                            line_of(data, skip_space(data, len, pos)));
     }
     scale = strtod(tok, &end);
     if (end == tok || *end != '\0' || scale == 0.0 || scale != scale) {
         return gr_error_set(err, GR_EFORMAT,
-                            "%s: PFM header: bad scale '%s' (negative = little-endian, "
+                            "%s:%d: PFM header: bad scale '%s' (negative = little-endian, "
                             "positive = big-endian)",
-                            nm(name), tok);
+                            nm(name), line_of(data, pos), tok);
     }
     little = scale < 0.0;
     /* Exactly one whitespace byte ends the header. */
     if (pos >= len || !is_space(data[pos])) {
-        return gr_error_set(err, GR_EFORMAT, "%s: PFM header: no whitespace after the scale",
-                            nm(name));
+        return gr_error_set(err, GR_EFORMAT, "%s:%d: PFM header: no whitespace after the scale",
+                            nm(name), line_of(data, pos));
     }
     pos++;
     npx = (size_t)w * (size_t)h;
@@ -187,8 +209,9 @@ gr_status gr_pfm_parse(const unsigned char *data, size_t len, const char *name,
     }
     need = npx * (size_t)ch * 4u;
     if (len - pos < need) {
-        return gr_error_set(err, GR_EFORMAT, "%s: truncated: %zu bytes of pixel data, need %zu",
-                            nm(name), len - pos, need);
+        return gr_error_set(err, GR_EFORMAT,
+                            "%s:%d: truncated: %zu bytes of pixel data after the header, need %zu",
+                            nm(name), line_of(data, pos), len - pos, need);
     }
     st = alloc_map(name, w, h, a, &rgb, err);
     if (st != GR_OK) {

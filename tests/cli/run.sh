@@ -82,6 +82,10 @@ expect 2 'scene\.ini|nope\.ini' -- $G render "$T/nope.ini" $SMALL -o "$T/b.ppm"
 expect 2 'water\.ior' -- $G render $SMALL --set water.ior=abc -o "$T/b.ppm"
 expect 2 'out of range' -- $G render $SMALL --set water.ior=7 -o "$T/b.ppm"
 expect 2 'size' -- $G render --size 10 -o "$T/b.ppm"
+expect 2 '^grotto: --size 0x5: out of range' -- $G render --size 0x5 -o "$T/b.ppm"
+expect 2 '^grotto: --size 20000x5: out of range' -- $G render --size 20000x5 -o "$T/b.ppm"
+expect 2 '^grotto: --threads -1: out of range' -- $G render --threads -1 -o "$T/b.ppm"
+expect 2 '^grotto: --seed x: ' -- $G render --seed x -o "$T/b.ppm"
 absent "$T/b.ppm"
 
 # An existing output survives a failed render untouched.
@@ -102,7 +106,7 @@ absent "$T/c.ppm"
 printf 'PF\n4 2\n-1\n' >"$T/sky.pfm"
 printf 'abc' >>"$T/sky.pfm"
 printf '[sky]\nmodel = envmap\nenvmap = sky.pfm\n' >"$T/envscene.ini"
-expect 2 'sky\.pfm' -- $G render "$T/envscene.ini" $SMALL -o "$T/d.ppm"
+expect 2 'sky\.pfm:4:' -- $G render "$T/envscene.ini" $SMALL -o "$T/d.ppm"
 absent "$T/d.ppm"
 
 # A good PFM environment map renders.

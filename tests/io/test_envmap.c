@@ -162,37 +162,37 @@ static void test_pfm_errors(void **state)
     expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: not a PFM file (no PF or Pf magic)");
     b.n = 0;
     put_str(&b, "PF\n0 1\n-1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: width and height must be integers in 1..32768");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:2: PFM header: width and height must be integers in 1..32768");
     b.n = 0;
     put_str(&b, "PF\n32769 1\n-1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: width and height must be integers in 1..32768");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:2: PFM header: width and height must be integers in 1..32768");
     b.n = 0;
     put_str(&b, "PF\n-2 1\n-1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: width and height must be integers in 1..32768");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:2: PFM header: width and height must be integers in 1..32768");
     b.n = 0;
     put_str(&b, "PF\n2 1x\n-1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: width and height must be integers in 1..32768");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:2: PFM header: width and height must be integers in 1..32768");
     b.n = 0;
     put_str(&b, "PF\n2 1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: missing scale");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:3: PFM header: missing scale");
     b.n = 0;
     put_str(&b, "PF\n2 1\n0\n");
     expect_pfm_error(&b, GR_EFORMAT,
-                     "sky.pfm: PFM header: bad scale '0' (negative = little-endian, positive = big-endian)");
+                     "sky.pfm:3: PFM header: bad scale '0' (negative = little-endian, positive = big-endian)");
     b.n = 0;
     put_str(&b, "PF\n2 1\nabc\n");
     expect_pfm_error(&b, GR_EFORMAT,
-                     "sky.pfm: PFM header: bad scale 'abc' (negative = little-endian, positive = big-endian)");
+                     "sky.pfm:3: PFM header: bad scale 'abc' (negative = little-endian, positive = big-endian)");
     b.n = 0;
     put_str(&b, "PF\n2 1\n-1");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: PFM header: no whitespace after the scale");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:3: PFM header: no whitespace after the scale");
     b.n = 0;
     put_str(&b, "PF\n2 1\n-1\n");
     put_f32(&b, 1.0f, 1);
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: truncated: 4 bytes of pixel data, need 24");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:4: truncated: 4 bytes of pixel data after the header, need 24");
     b.n = 0;
     put_str(&b, "PF\n32768 32768\n-1\n");
-    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm: truncated: 0 bytes of pixel data, need 12884901888");
+    expect_pfm_error(&b, GR_EFORMAT, "sky.pfm:4: truncated: 0 bytes of pixel data after the header, need 12884901888");
     /* Bad values: texel (column, row from the top). */
     b.n = 0;
     put_str(&b, "PF\n2 2\n-1\n");

@@ -135,6 +135,11 @@ typedef struct gr_scene {
  * docs/scene.md. Cannot fail. */
 GR_API void gr_scene_default(gr_scene *s);
 
+/* Copies the string src into dst[0 .. GR_PATH_MAX), truncated to
+ * GR_PATH_MAX - 1 bytes, and NUL-pads the rest, so that two scenes with
+ * the same paths compare equal with memcmp. */
+GR_API void gr_scene_copy_path(char *dst, const char *src);
+
 /* The sun direction (unit, toward the sun) for an elevation and azimuth in
  * degrees, with the convention of gr_sun_desc. */
 GR_API gr_vec3 gr_sun_direction_from_angles(gr_real elevation_deg, gr_real azimuth_deg);

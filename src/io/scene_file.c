@@ -202,19 +202,6 @@ static char *trim(char *p, size_t *n)
     return p;
 }
 
-/* Copies src into a GR_PATH_MAX buffer, NUL-padding the rest so structs
- * compare equal with memcmp. src must fit (checked by the callers). */
-static void set_path(char *dst, const char *src)
-{
-    size_t i = 0;
-    for (; i + 1 < GR_PATH_MAX && src[i] != '\0'; i++) {
-        dst[i] = src[i];
-    }
-    for (; i < GR_PATH_MAX; i++) {
-        dst[i] = '\0';
-    }
-}
-
 static int find_section(const char *name)
 {
     int i = 0;
@@ -500,24 +487,24 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
             return m->code;
         }
         if (k->sp == SP_ENVMAP) {
-            set_path(s->sky.envmap, path);
+            gr_scene_copy_path(s->sky.envmap, path);
             s->sky.envmap_line = line;
         } else if (!quoted && strcmp(path, "builtin") == 0) {
             s->cave.builtin = 1;
             s->cave.none = 0;
-            set_path(s->cave.obj, "");
+            gr_scene_copy_path(s->cave.obj, "");
             s->cave.obj_line = line;
         } else if (!quoted && strcmp(path, "none") == 0) {
             s->cave.builtin = 0;
             s->cave.none = 1;
-            set_path(s->cave.obj, "");
+            gr_scene_copy_path(s->cave.obj, "");
             s->cave.obj_line = line;
         } else if (path[0] == '\0') {
             return vfail(m, GR_EFORMAT, 0, "empty path (use builtin or none)");
         } else {
             s->cave.builtin = 0;
             s->cave.none = 0;
-            set_path(s->cave.obj, path);
+            gr_scene_copy_path(s->cave.obj, path);
             s->cave.obj_line = line;
         }
         return GR_OK;
@@ -755,7 +742,7 @@ gr_status gr_scene_parse(const char *text, size_t len, const char *name, gr_scen
     /* Lines recorded against another file no longer name a line of this
      * one: forget them (0 = unknown). */
     if (strncmp(tmp.source, name, GR_PATH_MAX - 1) != 0) {
-        set_path(tmp.source, name);
+        gr_scene_copy_path(tmp.source, name);
         if (tmp.cave.obj_line > 0) {
             tmp.cave.obj_line = 0;
         }

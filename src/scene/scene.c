@@ -17,7 +17,7 @@
 /* Degrees to radians in float: GR_PIF / 180 without a double constant. */
 #define DEG2RAD (GR_PIF / 180.0f)
 
-static void set_path(char *dst, const char *src)
+void gr_scene_copy_path(char *dst, const char *src)
 {
     /* Copies src and NUL-pads the rest of the buffer (see the invariant). */
     size_t i = 0;
@@ -80,7 +80,7 @@ void gr_scene_default(gr_scene *s)
     s->sky.color = gr_v3(0.5f, 0.6f, 0.8f); /* used by model = constant only */
     s->sky.turbidity = 2.5f;
     s->sky.intensity = 1.0f;
-    set_path(s->sky.envmap, "");
+    gr_scene_copy_path(s->sky.envmap, "");
     s->sky.envmap_line = 0;
 
     /* [water]: sigma_a is pure water (Pope & Fry 1997), read at 650, 550
@@ -102,7 +102,7 @@ void gr_scene_default(gr_scene *s)
     /* [cave] */
     s->cave.builtin = 1;
     s->cave.none = 0;
-    set_path(s->cave.obj, "");
+    gr_scene_copy_path(s->cave.obj, "");
     s->cave.obj_line = 0;
     s->cave.albedo = gr_v3(0.3f, 0.27f, 0.24f);   /* limestone in shadow */
     s->cave.ambient = gr_v3(0.04f, 0.09f, 0.15f); /* stand-in for the blue glow */
@@ -124,8 +124,8 @@ void gr_scene_default(gr_scene *s)
 
     /* ==== end of the defaults =========================================== */
 
-    set_path(s->base_dir, "");
-    set_path(s->source, "");
+    gr_scene_copy_path(s->base_dir, "");
+    gr_scene_copy_path(s->source, "");
 }
 
 /* |a x b|^2 / (|a|^2 |b|^2) = sin^2 of the angle between a and b. */

@@ -24,7 +24,7 @@ int main(int argc, char **argv)
     uint32_t nv = 0, nt = 0;
     gr_vec3 *verts = NULL, *normals = NULL;
     uint32_t *idx = NULL;
-    float *skyvis = NULL;
+    gr_real *skyvis = NULL;
     int code = 1;
 
     if (argc != 2) {

@@ -42,7 +42,7 @@ typedef struct gr_first_light {
     /* n_verts * 6: sky irradiance (RGB) at each vertex on the side its
      * normal points to, then on the other side; double-sided, because an
      * OBJ's winding may face either way. */
-    float *skyvis;
+    gr_real *skyvis;
 } gr_first_light;
 
 /* Sets up the context for an image of width x height. normals and skyvis
@@ -50,7 +50,7 @@ typedef struct gr_first_light {
  * run the precompute. GR_OK or GR_EINVAL (bad camera). */
 GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
                             const gr_sky *sky, int width, int height, gr_vec3 *normals,
-                            float *skyvis, gr_error *err);
+                            gr_real *skyvis, gr_error *err);
 
 /* Precomputes the sky irradiance of vertices [v0, v1). Independent per
  * vertex: may be called concurrently on disjoint ranges. */

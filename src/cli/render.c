@@ -148,7 +148,7 @@ int cli_render(int argc, char **argv)
     gr_first_light fl;
     gr_image img;
     gr_vec3 *normals = NULL;
-    float *skyvis = NULL;
+    gr_real *skyvis = NULL;
     cli_progress prog;
     gr_status st = GR_OK;
     int rows_done = 0;
@@ -246,7 +246,7 @@ int cli_render(int argc, char **argv)
     img.height = scene.image.height;
     img.rgb = (float *)malloc(sizeof(float) * 3u * (size_t)img.width * (size_t)img.height);
     normals = (gr_vec3 *)malloc(sizeof(gr_vec3) * ((size_t)w.mesh.n_verts + 1u));
-    skyvis = (float *)malloc(sizeof(float) * 6u * ((size_t)w.mesh.n_verts + 1u));
+    skyvis = (gr_real *)malloc(sizeof(gr_real) * 6u * ((size_t)w.mesh.n_verts + 1u));
     if (img.rgb == NULL || normals == NULL || skyvis == NULL) {
         free(img.rgb);
         free(normals);

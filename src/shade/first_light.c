@@ -35,7 +35,7 @@
 #define GR_FL_FAR GR_R(1e30) /* "infinite" tmax */
 
 gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
-                     const gr_sky *sky, int width, int height, gr_vec3 *normals, float *skyvis,
+                     const gr_sky *sky, int width, int height, gr_vec3 *normals, gr_real *skyvis,
                      gr_error *err)
 {
     gr_status st = GR_OK;
@@ -55,7 +55,7 @@ gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *m
         gr_mesh_vertex_normals(mesh, normals);
     }
     for (i = 0; i < 6u * mesh->n_verts; i++) {
-        skyvis[i] = 0.0f;
+        skyvis[i] = GR_R(0.0);
     }
     return GR_OK;
 }
@@ -167,7 +167,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
      * is (1 - n.y) / 2 (1 facing down, 1/2 vertical, 0 facing up). */
     e = gr_v3_scale(s->cave.ambient, (GR_R(1.0) - n.y) * GR_R(0.5));
     for (k = 0; k < 3; k++) {
-        const float *sv = &fl->skyvis[3 * side];
+        const gr_real *sv = &fl->skyvis[3 * side];
         gr_real add = (w0 * sv[(6 * i0) + k]) + (h->u * sv[(6 * i1) + k]) + (h->v * sv[(6 * i2) + k]);
         if (k == 0) {
             e.x += add;

@@ -65,6 +65,16 @@ expect 0 '' -- $G render $SMALL --threads 3 -o "$T/t3.ppm"
 cmp -s "$T/t1.ppm" "$T/t2.ppm" && cmp -s "$T/t1.ppm" "$T/t3.ppm" && ok || bad "threads change the image"
 cmp -s "$T/t1.ppm" "$T/a.ppm" && ok || bad "default threads change the image"
 
+# Progress: silent when stderr is not a terminal; on a terminal (through
+# script(1), from util-linux, when present) a percent line; --quiet hushes it.
+$G render --size 48x36 -o "$T/p.ppm" 2>"$T/perr" && [ ! -s "$T/perr" ] && ok || bad "progress printed to a non-terminal"
+if command -v script >/dev/null 2>&1 && [ -z "$RUN" ]; then
+    script -qec "$G render --size 64x48 -o $T/p.ppm" "$T/tty" >/dev/null 2>&1
+    grep -q 'rendering.*%.*elapsed.*left' "$T/tty" && ok || bad "no progress line on a terminal"
+    script -qec "$G render --size 64x48 --quiet -o $T/p.ppm" "$T/tty2" >/dev/null 2>&1
+    grep -q 'rendering' "$T/tty2" && bad "--quiet still shows progress" || ok
+fi
+
 # Bad output names: nothing written.
 expect 2 'unknown image format' -- $G render $SMALL -o "$T/a.jpg"
 absent "$T/a.jpg"

@@ -36,7 +36,7 @@ typedef struct world {
     gr_scene scene;
     gr_vec3 *verts, *normals;
     uint32_t *idx;
-    float *skyvis;
+    gr_real *skyvis;
     gr_mesh mesh;
     gr_mesh_data obj;
     gr_sky sky;

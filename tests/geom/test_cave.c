@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "grotto/geom.h"
+#include "gr_test.h"
 
 /* Pinned: change them only with the cave, and say so in docs/cave.md. */
 #define CAVE_VERTS 709u
@@ -68,32 +69,16 @@ static int teardown(void **state)
     return 0;
 }
 
-static uint64_t rng_state;
-static float rnds(void)
-{
-    rng_state += 1u;
-    return (gr_hash_unit(gr_hash64(rng_state)) * 2.0f) - 1.0f;
-}
 /* A random direction, uniform on the sphere (rejection from the cube). */
 static gr_vec3 rnd_dir(void)
 {
     for (;;) {
-        gr_vec3 d = gr_v3(rnds(), rnds(), rnds());
+        gr_vec3 d = gr_v3(gr_test_rnds(), gr_test_rnds(), gr_test_rnds());
         float l2 = gr_v3_dot(d, d);
         if (l2 > 1e-4f && l2 <= 1.0f) {
             return gr_v3_scale(d, 1.0f / sqrtf(l2));
         }
     }
-}
-
-static gr_ray mkray(gr_vec3 o, gr_vec3 d, float tmax)
-{
-    gr_ray r;
-    r.org = o;
-    r.dir = d;
-    r.tmin = 0.0f;
-    r.tmax = tmax;
-    return r;
 }
 
 /* FNV-1a over 32-bit words, fed as integers: independent of byte order. */
@@ -261,7 +246,7 @@ static int shoot_from(const cave *c, gr_vec3 o, int n)
 {
     int i, escaped = 0;
     for (i = 0; i < n; i++) {
-        gr_ray r = mkray(o, rnd_dir(), INFINITY);
+        gr_ray r = gr_test_ray(o, rnd_dir(), 0.0f, INFINITY);
         gr_hit h;
         int hit = gr_mesh_intersect(&c->m, &r, &h);
         assert_int_equal(gr_mesh_occluded(&c->m, &r), hit);
@@ -276,11 +261,11 @@ static int shoot_from(const cave *c, gr_vec3 o, int n)
 static void test_closed_from_camera(void **state)
 {
     cave *c = *state;
-    rng_state = 1u;
+    gr_test_seed(1u);
     /* The default camera; a few rays of 20k leave through the holes
      * (their solid angle from 22 m is about 0.005 + 0.04 sr). */
     assert_true(shoot_from(c, gr_v3(0.0f, 1.5f, -22.0f), 20000) < 200);
-    rng_state = 2u;
+    gr_test_seed(2u);
     shoot_from(c, gr_v3(0.0f, 3.0f, -30.0f), 10000);
     /* Points all over the chamber, above and below the water. */
     {
@@ -290,7 +275,7 @@ static void test_closed_from_camera(void **state)
                                        {0.0f, 0.4f, -0.5f}, {0.0f, -4.0f, -0.5f}};
         size_t k;
         for (k = 0; k < sizeof pts / sizeof pts[0]; k++) {
-            rng_state = 100u + k;
+            gr_test_seed(100u + k);
             shoot_from(c, gr_v3(pts[k][0], pts[k][1], pts[k][2]), 5000);
         }
     }
@@ -305,7 +290,7 @@ static void test_openings_clear(void **state)
     gr_hit h;
     /* From the camera to the upper hole's centre: nothing before z = 2.5
      * (and nothing after: open sea). */
-    r = mkray(cam, gr_v3_sub(gr_v3(0.0f, 0.4f, 1.25f), cam), INFINITY);
+    r = gr_test_ray(cam, gr_v3_sub(gr_v3(0.0f, 0.4f, 1.25f), cam), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 0);
     /* A bundle across the upper hole, kept 5 cm off its rim. */
     for (j = 0; j <= 8; j++) {
@@ -318,40 +303,40 @@ static void test_openings_clear(void **state)
             if (!in_rect(upper_hole, p0.x, p0.y, -1e-3f) || !in_rect(upper_hole, p1.x, p1.y, -1e-3f)) {
                 continue;
             }
-            r = mkray(cam, d, (2.5f - cam.z) / d.z);
+            r = gr_test_ray(cam, d, 0.0f, (2.5f - cam.z) / d.z);
             assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
         }
     }
     /* Through the submerged opening from inside. */
-    r = mkray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 0.0f, 15.0f), 1.0f);
+    r = gr_test_ray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 0.0f, 15.0f), 0.0f, 1.0f);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
     for (j = 0; j <= 6; j++) {
         for (i = 0; i <= 6; i++) {
             gr_vec3 o = gr_v3(-2.2f + 4.4f * (float)i / 6.0f, -6.25f + 4.4f * (float)j / 6.0f, -10.0f);
-            r = mkray(o, gr_v3(0.0f, 0.0f, 1.0f), 15.0f);
+            r = gr_test_ray(o, gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 15.0f);
             assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
         }
     }
     /* The rock band between the openings blocks: a ray from inside toward
      * (0, -1, 5) enters the submerged tunnel and meets its lintel; a level
      * ray at y = -1 meets the slab's inner face at z = 0. */
-    r = mkray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 3.0f, 15.0f), 1.0f);
+    r = gr_test_ray(gr_v3(0.0f, -4.0f, -10.0f), gr_v3(0.0f, 3.0f, 15.0f), 0.0f, 1.0f);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     {
         gr_vec3 p = gr_v3_madd(r.org, r.dir, h.t);
         assert_true(fabsf(p.y - (-1.8f)) < 1e-4f && p.z > 0.0f && p.z < 2.5f);
     }
-    r = mkray(gr_v3(0.0f, -1.0f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, -1.0f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(fabsf(h.t - 10.0f) < 1e-5f);
     /* Just above and below the band, the openings. */
-    r = mkray(gr_v3(0.0f, -0.2f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, -0.2f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
-    r = mkray(gr_v3(0.0f, -1.9f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, -1.9f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
     /* Beside the upper hole: rock. */
-    r = mkray(gr_v3(1.1f, 0.4f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(1.1f, 0.4f, -10.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
 }
 
@@ -362,34 +347,34 @@ static void test_from_outside(void **state)
     gr_hit h;
     gr_vec3 p;
     /* Through the entrance, deep into the chamber: the back wall. */
-    r = mkray(gr_v3(0.0f, 0.4f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 0.4f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     p = gr_v3_madd(r.org, r.dir, h.t);
     assert_true(p.z < -50.0f);
     /* Through the submerged opening likewise. */
-    r = mkray(gr_v3(0.0f, -4.0f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, -4.0f, 10.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(r.org.z - h.t < -50.0f);
     /* Everywhere else the cliff, at z = 2.5 less its relief of at most
      * 0.4 m, facing the sea. */
-    r = mkray(gr_v3(10.0f, 3.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(10.0f, 3.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(h.t >= 27.5f - 1e-5f && h.t <= 27.9f + 1e-5f);
     assert_true(c->n[c->idx[3 * h.prim]].z > 0.95f);
     /* Round the entrance the cliff is flat: the tunnels meet it there. */
-    r = mkray(gr_v3(1.5f, 0.5f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(1.5f, 0.5f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(fabsf(h.t - 27.5f) < 1e-5f);
-    r = mkray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, -0.1f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, -0.1f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 1);
     /* From the sky: the cliff top at y = 25, above the chamber too. */
-    r = mkray(gr_v3(3.0f, 100.0f, -30.0f), gr_v3(0.0f, -1.0f, 0.0f), INFINITY);
+    r = gr_test_ray(gr_v3(3.0f, 100.0f, -30.0f), gr_v3(0.0f, -1.0f, 0.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
     assert_true(fabsf(h.t - 75.0f) < 1e-5f);
     /* Beyond the cliff's sides and top, open sky. */
-    r = mkray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, 1.0f, 0.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 3.0f, 30.0f), gr_v3(0.0f, 1.0f, 0.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
-    r = mkray(gr_v3(0.0f, 26.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 26.0f, 30.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_mesh_occluded(&c->m, &r), 0);
 }
 
@@ -406,7 +391,7 @@ static void test_dimensions(void **state)
         gr_ray r;
         gr_hit h;
         float left, right, up;
-        r = mkray(o, gr_v3(-1.0f, 0.0f, 0.0f), INFINITY);
+        r = gr_test_ray(o, gr_v3(-1.0f, 0.0f, 0.0f), 0.0f, INFINITY);
         assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
         left = h.t;
         r.dir = gr_v3(1.0f, 0.0f, 0.0f);
@@ -428,7 +413,7 @@ static void test_dimensions(void **state)
     /* Length: from the entrance's inner face to the back wall, along the
      * axis at the water line. */
     {
-        gr_ray r = mkray(gr_v3(0.0f, 0.5f, -1.0f), gr_v3(0.0f, 0.0f, -1.0f), INFINITY);
+        gr_ray r = gr_test_ray(gr_v3(0.0f, 0.5f, -1.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
         gr_hit h;
         assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
         assert_true(h.t + 1.0f > 54.0f && h.t + 1.0f < 60.0f);
@@ -494,7 +479,7 @@ static void test_normals_face_open_space(void **state)
         gr_ray r;
         gr_hit h;
         const uint32_t *t;
-        r = mkray(gr_v3(0.0f, -4.0f, 1.25f), gr_v3(0.0f, -1.0f, 0.0f), INFINITY);
+        r = gr_test_ray(gr_v3(0.0f, -4.0f, 1.25f), gr_v3(0.0f, -1.0f, 0.0f), 0.0f, INFINITY);
         assert_int_equal(gr_mesh_intersect(&c->m, &r, &h), 1);
         assert_true(fabsf(h.t - 2.3f) < 1e-5f);
         t = c->idx + 3 * h.prim;
@@ -516,9 +501,9 @@ static void test_normals_face_open_space(void **state)
      * from inside the chamber is seen from its front. */
     {
         int i2;
-        rng_state = 3u;
+        gr_test_seed(3u);
         for (i2 = 0; i2 < 5000; i2++) {
-            gr_ray r = mkray(gr_v3(0.0f, 2.0f, -25.0f), rnd_dir(), INFINITY);
+            gr_ray r = gr_test_ray(gr_v3(0.0f, 2.0f, -25.0f), rnd_dir(), 0.0f, INFINITY);
             gr_hit h;
             if (gr_mesh_intersect(&c->m, &r, &h)) {
                 const uint32_t *t = c->idx + 3 * h.prim;
@@ -530,7 +515,7 @@ static void test_normals_face_open_space(void **state)
         /* And from the sea outside. */
         for (i2 = 0; i2 < 5000; i2++) {
             gr_vec3 d = rnd_dir();
-            gr_ray r = mkray(gr_v3(0.0f, 3.0f, 30.0f), d, INFINITY);
+            gr_ray r = gr_test_ray(gr_v3(0.0f, 3.0f, 30.0f), d, 0.0f, INFINITY);
             gr_hit h;
             if (d.z < 0.0f && gr_mesh_intersect(&c->m, &r, &h)) {
                 const uint32_t *t = c->idx + 3 * h.prim;

@@ -20,24 +20,8 @@
 #include <string.h>
 
 #include "grotto/geom.h"
+#include "gr_test.h"
 
-static gr_ray mkray(gr_vec3 o, gr_vec3 d, float tmin, float tmax)
-{
-    gr_ray r;
-    r.org = o;
-    r.dir = d;
-    r.tmin = tmin;
-    r.tmax = tmax;
-    return r;
-}
-
-static uint64_t rng_state;
-static float rnd(void) /* [0, 1) */
-{
-    rng_state += 1u;
-    return gr_hash_unit(gr_hash64(rng_state));
-}
-static float rnds(void) { return (rnd() * 2.0f) - 1.0f; } /* [-1, 1) */
 
 static const gr_vec3 TA = {0.0f, 0.0f, 0.0f}, TB = {1.0f, 0.0f, 0.0f}, TC = {0.0f, 1.0f, 0.0f};
 
@@ -46,7 +30,7 @@ static const gr_vec3 TA = {0.0f, 0.0f, 0.0f}, TB = {1.0f, 0.0f, 0.0f}, TC = {0.0
 static void test_hit_exact(void **state)
 {
     gr_hit h;
-    gr_ray r = mkray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    gr_ray r = gr_test_ray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     (void)state;
     h.prim = 77u;
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 1);
@@ -61,7 +45,7 @@ static void test_hit_exact(void **state)
     assert_true(h.t == 2.5f);
 
     /* u belongs to vertex 1 (b), v to vertex 2 (c). */
-    r = mkray(gr_v3(0.5f, 0.125f, -3.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.5f, 0.125f, -3.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 1);
     assert_true(h.t == 3.0f);
     assert_true(h.u == 0.5f);
@@ -70,25 +54,25 @@ static void test_hit_exact(void **state)
     /* Along each major axis, both signs (the permutations of the shear). */
     {
         gr_vec3 a = gr_v3(0.0f, -1.0f, -1.0f), b = gr_v3(0.0f, 1.0f, -1.0f), c = gr_v3(0.0f, 0.0f, 1.0f);
-        r = mkray(gr_v3(-4.0f, 0.0f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
+        r = gr_test_ray(gr_v3(-4.0f, 0.0f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
         assert_int_equal(gr_ray_triangle(&r, a, b, c, &h), 1);
         assert_true(h.t == 4.0f);
-        r = mkray(gr_v3(4.0f, 0.0f, 0.0f), gr_v3(-1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
+        r = gr_test_ray(gr_v3(4.0f, 0.0f, 0.0f), gr_v3(-1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
         assert_int_equal(gr_ray_triangle(&r, a, b, c, &h), 1);
         assert_true(h.t == 4.0f);
         assert_true(h.u == 0.25f && h.v == 0.5f);
     }
     {
         gr_vec3 a = gr_v3(-1.0f, 0.0f, -1.0f), b = gr_v3(1.0f, 0.0f, -1.0f), c = gr_v3(0.0f, 0.0f, 1.0f);
-        r = mkray(gr_v3(0.0f, 7.0f, 0.0f), gr_v3(0.0f, -0.5f, 0.0f), 0.0f, 100.0f);
+        r = gr_test_ray(gr_v3(0.0f, 7.0f, 0.0f), gr_v3(0.0f, -0.5f, 0.0f), 0.0f, 100.0f);
         assert_int_equal(gr_ray_triangle(&r, a, b, c, &h), 1);
         assert_true(h.t == 14.0f);
-        r = mkray(gr_v3(0.0f, -7.0f, 0.0f), gr_v3(0.0f, 0.5f, 0.0f), 0.0f, 100.0f);
+        r = gr_test_ray(gr_v3(0.0f, -7.0f, 0.0f), gr_v3(0.0f, 0.5f, 0.0f), 0.0f, 100.0f);
         assert_int_equal(gr_ray_triangle(&r, a, b, c, &h), 1);
         assert_true(h.t == 14.0f);
     }
     /* hit may be NULL. */
-    r = mkray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, NULL), 1);
 }
 
@@ -98,21 +82,21 @@ static void test_miss(void **state)
     gr_ray r;
     (void)state;
     /* Beside the triangle, beyond the hypotenuse. */
-    r = mkray(gr_v3(0.6f, 0.6f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.6f, 0.6f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
-    r = mkray(gr_v3(-0.1f, 0.5f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(-0.1f, 0.5f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
     /* Pointing away: the plane is at t = -5. */
-    r = mkray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
     /* ... unless tmin allows negative t. */
     r.tmin = -100.0f;
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 1);
     assert_true(h.t == -5.0f);
     /* Parallel to the plane, in it and above it. */
-    r = mkray(gr_v3(-1.0f, 0.25f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(-1.0f, 0.25f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
-    r = mkray(gr_v3(-1.0f, 0.25f, 1.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(-1.0f, 0.25f, 1.0f), gr_v3(1.0f, 0.0f, 0.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
     /* NULL ray. */
     assert_int_equal(gr_ray_triangle(NULL, TA, TB, TC, &h), 0);
@@ -121,8 +105,8 @@ static void test_miss(void **state)
 static void test_double_sided(void **state)
 {
     gr_hit h1, h2;
-    gr_ray up = mkray(gr_v3(0.25f, 0.5f, -2.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 10.0f);
-    gr_ray down = mkray(gr_v3(0.25f, 0.5f, 2.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 10.0f);
+    gr_ray up = gr_test_ray(gr_v3(0.25f, 0.5f, -2.0f), gr_v3(0.0f, 0.0f, 1.0f), 0.0f, 10.0f);
+    gr_ray down = gr_test_ray(gr_v3(0.25f, 0.5f, 2.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 10.0f);
     (void)state;
     /* Both windings, from both sides. */
     assert_int_equal(gr_ray_triangle(&up, TA, TB, TC, &h1), 1);
@@ -138,7 +122,7 @@ static void test_double_sided(void **state)
 static void test_tmin_tmax_inclusive(void **state)
 {
     gr_hit h;
-    gr_ray r = mkray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 5.0f);
+    gr_ray r = gr_test_ray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 5.0f);
     (void)state;
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 1);
     assert_true(h.t == 5.0f);
@@ -173,19 +157,19 @@ static void test_degenerate_triangles(void **state)
     gr_ray r;
     (void)state;
     /* Collinear vertices, the ray through the segment they span. */
-    r = mkray(gr_v3(1.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(1.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, gr_v3(0.0f, 0.0f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f),
                                      gr_v3(2.0f, 0.0f, 0.0f), &h),
                      0);
-    r = mkray(gr_v3(0.5f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.5f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, gr_v3(0.0f, 0.0f, 0.0f), gr_v3(1.0f, 0.0f, 0.0f),
                                      gr_v3(1.0f, 0.0f, 0.0f), &h),
                      0);
     /* All three vertices the same point, the ray through it. */
-    r = mkray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TA, TA, &h), 0);
     /* A triangle seen exactly edge-on is no hit either. */
-    r = mkray(gr_v3(0.25f, -1.0f, 0.0f), gr_v3(0.0f, 1.0f, 0.0f), 0.0f, 100.0f);
+    r = gr_test_ray(gr_v3(0.25f, -1.0f, 0.0f), gr_v3(0.0f, 1.0f, 0.0f), 0.0f, 100.0f);
     assert_int_equal(gr_ray_triangle(&r, TA, TB, TC, &h), 0);
 }
 
@@ -208,22 +192,22 @@ static void test_bad_rays(void **state)
     m.n_verts = 3u;
     m.n_tris = 1u;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        r = mkray(gr_v3(0.0f, 0.0f, 5.0f), bad[i], 0.0f, INFINITY);
+        r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), bad[i], 0.0f, INFINITY);
         assert_int_equal(gr_ray_triangle(&r, v[0], v[1], v[2], &h), 0);
         assert_int_equal(gr_mesh_intersect(&m, &r, &h), 0);
         assert_int_equal(gr_mesh_occluded(&m, &r), 0);
     }
     /* A NaN or infinite origin. */
-    r = mkray(gr_v3(NAN, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+    r = gr_test_ray(gr_v3(NAN, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_ray_triangle(&r, v[0], v[1], v[2], &h), 0);
-    r = mkray(gr_v3(0.0f, INFINITY, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, INFINITY, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_ray_triangle(&r, v[0], v[1], v[2], &h), 0);
     /* A tiny but nonzero direction is fine. */
-    r = mkray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1e-20f), 0.0f, INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1e-20f), 0.0f, INFINITY);
     assert_int_equal(gr_ray_triangle(&r, v[0], v[1], v[2], &h), 1);
     assert_true(fabsf(h.t - 5e20f) < 5e14f);
     /* A NaN vertex makes its triangle miss. */
-    r = mkray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+    r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     assert_int_equal(gr_ray_triangle(&r, v[0], v[1], gr_v3(0.0f, NAN, 0.0f), &h), 0);
 }
 
@@ -256,18 +240,18 @@ static int ref_hit(gr_ray r, gr_vec3 a, gr_vec3 b, gr_vec3 c, double *t, double 
     return *margin >= 0.0;
 }
 
-static gr_vec3 rnd_vec(float s) { return gr_v3(rnds() * s, rnds() * s, rnds() * s); }
+static gr_vec3 rnd_vec(float s) { return gr_v3(gr_test_rnds() * s, gr_test_rnds() * s, gr_test_rnds() * s); }
 
 static void test_against_reference(void **state)
 {
     int i, hits = 0, misses = 0;
     (void)state;
-    rng_state = 1000u;
+    gr_test_seed(1000u);
     for (i = 0; i < 200000; i++) {
         gr_vec3 a = rnd_vec(2.0f), b = rnd_vec(2.0f), c = rnd_vec(2.0f);
         gr_vec3 o = rnd_vec(5.0f);
         gr_vec3 target = gr_v3_add(rnd_vec(1.5f), gr_v3_scale(gr_v3_add(a, gr_v3_add(b, c)), 1.0f / 3.0f));
-        gr_ray r = mkray(o, gr_v3_sub(target, o), 0.0f, INFINITY);
+        gr_ray r = gr_test_ray(o, gr_v3_sub(target, o), 0.0f, INFINITY);
         double t = 0.0, u = 0.0, v = 0.0, margin = 0.0;
         int ref = ref_hit(r, a, b, c, &t, &u, &v, &margin);
         gr_hit h;
@@ -295,7 +279,7 @@ static void test_empty_and_null(void **state)
 {
     gr_mesh m;
     gr_hit h;
-    gr_ray r = mkray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+    gr_ray r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     gr_vec3 n[1];
     (void)state;
     memset(&m, 0, sizeof m);
@@ -320,7 +304,7 @@ static void test_closest_anyhit_agree(void **state)
     gr_mesh m;
     int i, k, n_hit = 0;
     (void)state;
-    rng_state = 77u;
+    gr_test_seed(77u);
     for (i = 0; i < NT; i++) {
         gr_vec3 c = rnd_vec(4.0f);
         for (k = 0; k < 3; k++) {
@@ -334,7 +318,7 @@ static void test_closest_anyhit_agree(void **state)
     m.n_tris = NT;
     for (i = 0; i < 20000; i++) {
         gr_vec3 o = rnd_vec(8.0f);
-        gr_ray r = mkray(o, gr_v3_sub(rnd_vec(3.0f), o), rnd() * 0.3f, 0.5f + rnd());
+        gr_ray r = gr_test_ray(o, gr_v3_sub(rnd_vec(3.0f), o), gr_test_rnd() * 0.3f, 0.5f + gr_test_rnd());
         gr_hit h;
         int got = gr_mesh_intersect(&m, &r, &h), any = gr_mesh_occluded(&m, &r);
         int best = -1;
@@ -368,7 +352,7 @@ static void test_ties_lower_index(void **state)
     uint32_t idx[9] = {0, 1, 2, 3, 4, 5, 3, 5, 4};
     gr_mesh m;
     gr_hit h;
-    gr_ray r = mkray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+    gr_ray r = gr_test_ray(gr_v3(0.25f, 0.25f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
     (void)state;
     m.verts = v;
     m.idx = idx;
@@ -557,8 +541,8 @@ static int shoot_edges(const test_mesh *tm, gr_vec3 centre, int n_rays)
     gr_mesh m = as_mesh(tm);
     int i;
     for (i = 0; i < n_rays; i++) {
-        uint32_t tri = (uint32_t)(rnd() * (float)tm->nt) % tm->nt;
-        uint32_t e = (uint32_t)(rnd() * 3.0f) % 3u;
+        uint32_t tri = (uint32_t)(gr_test_rnd() * (float)tm->nt) % tm->nt;
+        uint32_t e = (uint32_t)(gr_test_rnd() * 3.0f) % 3u;
         gr_vec3 a = tm->v[tm->idx[3 * tri + e]], b = tm->v[tm->idx[3 * tri + (e + 1) % 3]];
         gr_vec3 p, d;
         gr_ray r;
@@ -570,16 +554,16 @@ static int shoot_edges(const test_mesh *tm, gr_vec3 centre, int n_rays)
         } else if (kind == 1) {
             p = gr_v3_scale(gr_v3_add(a, b), 0.5f); /* the midpoint (rounded) */
         } else {
-            p = gr_v3_madd(a, gr_v3_sub(b, a), rnd()); /* anywhere on the edge */
+            p = gr_v3_madd(a, gr_v3_sub(b, a), gr_test_rnd()); /* anywhere on the edge */
         }
         /* From inside. */
         d = gr_v3_sub(p, centre);
-        k = (i % 2 == 1) ? 0.37f + rnd() : 1.0f; /* a length that is not 1 */
-        r = mkray(centre, gr_v3_scale(d, k), 0.0f, INFINITY);
+        k = (i % 2 == 1) ? 0.37f + gr_test_rnd() : 1.0f; /* a length that is not 1 */
+        r = gr_test_ray(centre, gr_v3_scale(d, k), 0.0f, INFINITY);
         assert_int_equal(gr_mesh_occluded(&m, &r), 1);
         assert_int_equal(gr_mesh_intersect(&m, &r, &h), 1);
         /* From outside, through the centre: enters near p, at t = 2 / k. */
-        r = mkray(gr_v3_madd(centre, d, 3.0f), gr_v3_scale(d, -k), 0.0f, INFINITY);
+        r = gr_test_ray(gr_v3_madd(centre, d, 3.0f), gr_v3_scale(d, -k), 0.0f, INFINITY);
         if (gr_mesh_occluded(&m, &r) != 1 || gr_mesh_intersect(&m, &r, &h) != 1) {
             fail_msg("ray %d from outside slipped through (tri %u edge %u)", i, (unsigned)tri,
                      (unsigned)e);
@@ -596,7 +580,7 @@ static void test_watertight_cube(void **state)
     make_cube(&tm, 4);
     assert_int_equal(tm.nv, 6 * 16 + 2); /* V - E + F = 2 for the grid cube: 98 */
     assert_int_equal(tm.nt, 6 * 32);
-    rng_state = 5u;
+    gr_test_seed(5u);
     shoot_edges(&tm, gr_v3(0.0f, 0.0f, 0.0f), 50000);
     /* Off-centre origins too (the cube's edges are then not symmetric). */
     shoot_edges(&tm, gr_v3(0.3f, -0.2f, 0.1f), 20000);
@@ -607,7 +591,7 @@ static void test_watertight_cube(void **state)
         int c;
         for (c = 0; c < 8; c++) {
             gr_vec3 d = gr_v3((c & 1) ? 1.0f : -1.0f, (c & 2) ? 1.0f : -1.0f, (c & 4) ? 1.0f : -1.0f);
-            gr_ray r = mkray(gr_v3(0.0f, 0.0f, 0.0f), d, 0.0f, INFINITY);
+            gr_ray r = gr_test_ray(gr_v3(0.0f, 0.0f, 0.0f), d, 0.0f, INFINITY);
             gr_hit h;
             assert_int_equal(gr_mesh_intersect(&m, &r, &h), 1);
             assert_true(h.t == 1.0f);
@@ -623,7 +607,7 @@ static void test_watertight_icosphere(void **state)
     make_icosphere(&tm, 3, c, 1.7f);
     assert_int_equal(tm.nt, 1280);
     assert_int_equal(tm.nv, 642);
-    rng_state = 9u;
+    gr_test_seed(9u);
     shoot_edges(&tm, c, 50000);
     /* And a dense sweep of directions from an off-centre point. */
     {
@@ -631,8 +615,8 @@ static void test_watertight_icosphere(void **state)
         gr_vec3 o = gr_v3_add(c, gr_v3(0.2f, 0.1f, -0.3f));
         int i;
         for (i = 0; i < 20000; i++) {
-            gr_vec3 d = gr_v3(rnds(), rnds(), rnds());
-            gr_ray r = mkray(o, d, 0.0f, INFINITY);
+            gr_vec3 d = gr_v3(gr_test_rnds(), gr_test_rnds(), gr_test_rnds());
+            gr_ray r = gr_test_ray(o, d, 0.0f, INFINITY);
             if (gr_v3_dot(d, d) == 0.0f) {
                 continue;
             }
@@ -801,7 +785,7 @@ static void test_validate(void **state)
     assert_string_equal(err.msg, "triangle 5: vertex index 4096 out of range (mesh has 4096 vertices)");
     /* The loops skip bad triangles instead of reading out of bounds. */
     {
-        gr_ray r = mkray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
+        gr_ray r = gr_test_ray(gr_v3(0.0f, 0.0f, 5.0f), gr_v3(0.0f, 0.0f, -1.0f), 0.0f, INFINITY);
         gr_hit h;
         gr_vec3 nrm[4096];
         (void)gr_mesh_intersect(&m, &r, &h);

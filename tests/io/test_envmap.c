@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "grotto/io.h"
+#include "gr_test.h"
 
 /* ---- byte buffers ------------------------------------------------------------ */
 
@@ -445,31 +446,6 @@ static void test_hdr_errors(void **state)
 
 /* ---- files --------------------------------------------------------------------- */
 
-static char tmpdir[64];
-
-static int setup_dir(void **state)
-{
-    (void)state;
-    strcpy(tmpdir, "/tmp/grotto-test-envmap-XXXXXX");
-    return (mkdtemp(tmpdir) != NULL) ? 0 : -1;
-}
-
-static int teardown_dir(void **state)
-{
-    char cmd[128];
-    (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static void write_file(const char *path, const void *d, size_t n)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(d, 1, n, f), n);
-    assert_int_equal(fclose(f), 0);
-}
-
 static void test_load_by_content(void **state)
 {
     static buf b;
@@ -481,8 +457,8 @@ static void test_load_by_content(void **state)
     b.n = 0;
     put_str(&b, "Pf\n1 1\n-1\n");
     put_f32(&b, 2.0f, 1);
-    snprintf(path, sizeof path, "%s/sky.hdr", tmpdir);
-    write_file(path, b.d, b.n);
+    snprintf(path, sizeof path, "%s/sky.hdr", gr_test_tmpdir());
+    gr_test_write_file(path, b.d, b.n);
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_OK);
     assert_true(m.width == 1 && m.rgb[0] == 2.0f && m.rgb[2] == 2.0f);
     gr_envmap_free(&m, NULL);
@@ -490,14 +466,14 @@ static void test_load_by_content(void **state)
     b.n = 0;
     put_str(&b, "#?RADIANCE\n\n-Y 1 +X 1\n");
     put_byte(&b, 128); put_byte(&b, 128); put_byte(&b, 128); put_byte(&b, 129);
-    snprintf(path, sizeof path, "%s/sky.pfm", tmpdir);
-    write_file(path, b.d, b.n);
+    snprintf(path, sizeof path, "%s/sky.pfm", gr_test_tmpdir());
+    gr_test_write_file(path, b.d, b.n);
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_OK);
     assert_true(m.rgb[0] == 257.0f / 256.0f);
     gr_envmap_free(&m, NULL);
 
-    snprintf(path, sizeof path, "%s/sky.png", tmpdir);
-    write_file(path, "\x89PNG\r\n\x1a\n", 8);
+    snprintf(path, sizeof path, "%s/sky.png", gr_test_tmpdir());
+    gr_test_write_file(path, "\x89PNG\r\n\x1a\n", 8);
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_EFORMAT);
     assert_null(m.rgb);
     {
@@ -506,17 +482,17 @@ static void test_load_by_content(void **state)
                  "%s: unknown environment map format (expected PFM or Radiance .hdr)", path);
         assert_string_equal(err.msg, want);
     }
-    snprintf(path, sizeof path, "%s/empty.hdr", tmpdir);
-    write_file(path, "", 0);
+    snprintf(path, sizeof path, "%s/empty.hdr", gr_test_tmpdir());
+    gr_test_write_file(path, "", 0);
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_EFORMAT);
-    snprintf(path, sizeof path, "%s/missing.hdr", tmpdir);
+    snprintf(path, sizeof path, "%s/missing.hdr", gr_test_tmpdir());
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_EIO);
     assert_non_null(strstr(err.msg, "missing.hdr"));
     /* Errors name the file. */
     b.n = 0;
     put_str(&b, "#?RADIANCE\n\n-Y 1 +X 2\n");
-    snprintf(path, sizeof path, "%s/short.hdr", tmpdir);
-    write_file(path, b.d, b.n);
+    snprintf(path, sizeof path, "%s/short.hdr", gr_test_tmpdir());
+    gr_test_write_file(path, b.d, b.n);
     assert_int_equal(gr_envmap_load(path, NULL, &m, &err), GR_EFORMAT);
     {
         char want[256];
@@ -527,41 +503,16 @@ static void test_load_by_content(void **state)
 
 /* ---- allocation failures ------------------------------------------------------ */
 
-typedef struct counting {
-    long calls, fail_at, live;
-} counting;
-
-static void *count_realloc(void *ud, void *p, size_t old_size, size_t new_size)
-{
-    counting *c = (counting *)ud;
-    void *q = NULL;
-    if (new_size == 0) {
-        if (p != NULL) {
-            c->live -= (long)old_size;
-        }
-        free(p);
-        return NULL;
-    }
-    if (++c->calls == c->fail_at) {
-        return NULL;
-    }
-    q = realloc(p, new_size);
-    if (q != NULL) {
-        c->live += (long)new_size - (long)((p != NULL) ? old_size : 0);
-    }
-    return q;
-}
-
 static void test_alloc_failures(void **state)
 {
     static buf b;
-    counting c;
+    gr_test_counter c;
     gr_allocator a;
     gr_envmap m;
     gr_error err;
     long k = 0, total = 0;
     (void)state;
-    a.realloc = count_realloc;
+    a.realloc = gr_test_count_realloc;
     a.ud = &c;
     b.n = 0;
     put_str(&b, "#?RADIANCE\n\n-Y 1 +X 1\n");
@@ -602,5 +553,5 @@ int main(void)
         cmocka_unit_test(test_load_by_content),
         cmocka_unit_test(test_alloc_failures),
     };
-    return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
+    return cmocka_run_group_tests(tests, gr_test_tmpdir_setup, gr_test_tmpdir_teardown);
 }

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "grotto/io.h"
+#include "gr_test.h"
 
 #ifndef GR_PNG
 #define GR_PNG 0
@@ -51,41 +52,6 @@
 #pragma GCC diagnostic pop
 #endif
 #endif
-
-static char tmpdir[64];
-
-static int setup_dir(void **state)
-{
-    (void)state;
-    strcpy(tmpdir, "/tmp/grotto-test-imgw-XXXXXX");
-    return (mkdtemp(tmpdir) != NULL) ? 0 : -1;
-}
-
-static int teardown_dir(void **state)
-{
-    char cmd[128];
-    (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static unsigned char *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *d = NULL;
-    long sz = 0;
-    if (f == NULL) {
-        return NULL;
-    }
-    fseek(f, 0, SEEK_END);
-    sz = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    d = (unsigned char *)malloc((size_t)sz + 1);
-    assert_non_null(d);
-    *n = fread(d, 1, (size_t)sz, f);
-    fclose(f);
-    return d;
-}
 
 /* No "*.tmp-*" file in the directory. */
 static void assert_no_temporaries(const char *dir)
@@ -363,7 +329,7 @@ static void test_png_errors(void **state)
     {
         char path[128];
         char want[256];
-        snprintf(path, sizeof path, "%s/out.png", tmpdir);
+        snprintf(path, sizeof path, "%s/out.png", gr_test_tmpdir());
         assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EINVAL);
         snprintf(want, sizeof want,
                  "%s: PNG output needs stb_image_write (Debian package libstb-dev); write .ppm or "
@@ -395,9 +361,9 @@ static void test_write_by_extension(void **state)
         if (is_png && !gr_png_available()) {
             continue;
         }
-        snprintf(path, sizeof path, "%s/out.%s", tmpdir, ext[i]);
+        snprintf(path, sizeof path, "%s/out.%s", gr_test_tmpdir(), ext[i]);
         assert_int_equal(gr_image_write(path, &img, 0.5f, &err), GR_OK);
-        got = read_all(path, &gn);
+        got = gr_test_read_file(path, &gn);
         assert_non_null(got);
         if (ext[i][1] == 'p' || ext[i][1] == 'P') {
             assert_int_equal(gr_ppm_encode(&img, 0.5f, NULL, &want, &wn, &err), GR_OK);
@@ -411,9 +377,9 @@ static void test_write_by_extension(void **state)
         free(got);
         free(want);
     }
-    assert_no_temporaries(tmpdir);
+    assert_no_temporaries(gr_test_tmpdir());
 
-    snprintf(path, sizeof path, "%s/out.jpg", tmpdir);
+    snprintf(path, sizeof path, "%s/out.jpg", gr_test_tmpdir());
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EINVAL);
     {
         char w[256];
@@ -426,7 +392,7 @@ static void test_write_by_extension(void **state)
     assert_int_equal(gr_image_write("x.ppm.bak", &img, 0.0f, &err), GR_EINVAL);
     assert_string_equal(err.msg, "x.ppm.bak: unknown image format '.bak' (use .png, .ppm or .pfm)");
     img.height = -3;
-    snprintf(path, sizeof path, "%s/bad.ppm", tmpdir);
+    snprintf(path, sizeof path, "%s/bad.ppm", gr_test_tmpdir());
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EINVAL);
     {
         char w[256];
@@ -447,21 +413,21 @@ static void test_atomic_failures(void **state)
     struct stat st;
     (void)state;
     /* A directory that does not exist: GR_EIO, nothing created. */
-    snprintf(path, sizeof path, "%s/no/such/dir/out.ppm", tmpdir);
+    snprintf(path, sizeof path, "%s/no/such/dir/out.ppm", gr_test_tmpdir());
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EIO);
     assert_non_null(strstr(err.msg, "out.ppm"));
-    snprintf(sub, sizeof sub, "%s/no", tmpdir);
+    snprintf(sub, sizeof sub, "%s/no", gr_test_tmpdir());
     assert_int_equal(access(sub, F_OK), -1);
 
     /* An existing file stays as it was when the new image is refused. */
-    snprintf(path, sizeof path, "%s/keep.ppm", tmpdir);
+    snprintf(path, sizeof path, "%s/keep.ppm", gr_test_tmpdir());
     f = fopen(path, "wb");
     assert_non_null(f);
     fputs("old contents", f);
     fclose(f);
     img.width = 0;
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EINVAL);
-    got = read_all(path, &gn);
+    got = gr_test_read_file(path, &gn);
     assert_int_equal(gn, 12);
     assert_memory_equal(got, "old contents", 12);
     free(got);
@@ -469,21 +435,21 @@ static void test_atomic_failures(void **state)
     /* The rename itself fails (the target is a directory): the temporary
      * file, already written, is removed again and the directory kept. */
     img.width = 2;
-    snprintf(path, sizeof path, "%s/isdir.pfm", tmpdir);
+    snprintf(path, sizeof path, "%s/isdir.pfm", gr_test_tmpdir());
     assert_int_equal(mkdir(path, 0755), 0);
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_EIO);
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
-    assert_no_temporaries(tmpdir);
+    assert_no_temporaries(gr_test_tmpdir());
 
     /* Success replaces the old file. */
-    snprintf(path, sizeof path, "%s/keep.ppm", tmpdir);
+    snprintf(path, sizeof path, "%s/keep.ppm", gr_test_tmpdir());
     assert_int_equal(gr_image_write(path, &img, 0.0f, &err), GR_OK);
-    got = read_all(path, &gn);
+    got = gr_test_read_file(path, &gn);
     assert_int_equal(gn, 11 + 12);
     assert_memory_equal(got, "P6\n2 2\n255\n", 11);
     free(got);
-    assert_no_temporaries(tmpdir);
+    assert_no_temporaries(gr_test_tmpdir());
 }
 
 int main(void)
@@ -497,5 +463,5 @@ int main(void)
         cmocka_unit_test(test_write_by_extension),
         cmocka_unit_test(test_atomic_failures),
     };
-    return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
+    return cmocka_run_group_tests(tests, gr_test_tmpdir_setup, gr_test_tmpdir_teardown);
 }

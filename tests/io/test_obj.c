@@ -19,41 +19,7 @@
 #include <unistd.h>
 
 #include "grotto/io.h"
-
-/* ---- a counting allocator that can fail the Nth allocation --------------- */
-
-typedef struct counting {
-    long calls;   /* allocations and resizes so far */
-    long fail_at; /* 1-based call that fails; 0 = never */
-    long live;    /* bytes outstanding */
-    long blocks;  /* blocks outstanding */
-} counting;
-
-static void *count_realloc(void *ud, void *p, size_t old_size, size_t new_size)
-{
-    counting *c = (counting *)ud;
-    void *q = NULL;
-    if (new_size == 0) {
-        if (p != NULL) {
-            c->live -= (long)old_size;
-            c->blocks--;
-        }
-        free(p);
-        return NULL;
-    }
-    c->calls++;
-    if (c->fail_at != 0 && c->calls == c->fail_at) {
-        return NULL;
-    }
-    q = realloc(p, new_size);
-    if (q != NULL) {
-        c->live += (long)new_size - (long)((p != NULL) ? old_size : 0);
-        if (p == NULL) {
-            c->blocks++;
-        }
-    }
-    return q;
-}
+#include "gr_test.h"
 
 static gr_status parse(const char *text, gr_mesh_data *m, gr_error *err)
 {
@@ -315,14 +281,14 @@ static void test_alloc_failures(void **state)
 {
     size_t len = 0;
     char *text = big_obj(2000, &len);
-    counting c;
+    gr_test_counter c;
     gr_allocator a;
     gr_mesh_data m;
     gr_error err;
     long total = 0, k = 0;
     (void)state;
     memset(&c, 0, sizeof c);
-    a.realloc = count_realloc;
+    a.realloc = gr_test_count_realloc;
     a.ud = &c;
     assert_int_equal(gr_obj_parse(text, len, "big.obj", &a, &m, &err), GR_OK);
     assert_int_equal(m.n_verts, 2000);
@@ -353,23 +319,6 @@ static void test_alloc_failures(void **state)
 
 /* ---- files ------------------------------------------------------------------ */
 
-static char tmpdir[64];
-
-static int setup_dir(void **state)
-{
-    (void)state;
-    strcpy(tmpdir, "/tmp/grotto-test-obj-XXXXXX");
-    return (mkdtemp(tmpdir) != NULL) ? 0 : -1;
-}
-
-static int teardown_dir(void **state)
-{
-    char cmd[128];
-    (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
 static void test_write_and_load(void **state)
 {
     gr_vec3 v[4];
@@ -388,7 +337,7 @@ static void test_write_and_load(void **state)
     mesh.idx = idx;
     mesh.n_verts = 4;
     mesh.n_tris = 2;
-    snprintf(path, sizeof path, "%s/cave.obj", tmpdir);
+    snprintf(path, sizeof path, "%s/cave.obj", gr_test_tmpdir());
     assert_int_equal(gr_obj_write(path, &mesh, &err), GR_OK);
     assert_int_equal(gr_obj_load(path, NULL, &back, &err), GR_OK);
     assert_int_equal(back.n_verts, 4);
@@ -402,7 +351,7 @@ static void test_write_and_load(void **state)
 
     /* Bad meshes are refused and leave no file. */
     idx[5] = 4;
-    snprintf(path, sizeof path, "%s/bad.obj", tmpdir);
+    snprintf(path, sizeof path, "%s/bad.obj", gr_test_tmpdir());
     assert_int_equal(gr_obj_write(path, &mesh, &err), GR_EINVAL);
     assert_non_null(strstr(err.msg, "triangle 1 has index 4 (mesh has 4 vertices)"));
     assert_int_equal(access(path, F_OK), -1);
@@ -413,12 +362,12 @@ static void test_write_and_load(void **state)
     assert_int_equal(access(path, F_OK), -1);
 
     /* Loading a missing file is GR_EIO naming it. */
-    snprintf(path, sizeof path, "%s/missing.obj", tmpdir);
+    snprintf(path, sizeof path, "%s/missing.obj", gr_test_tmpdir());
     assert_int_equal(gr_obj_load(path, NULL, &back, &err), GR_EIO);
     assert_non_null(strstr(err.msg, "missing.obj"));
     assert_null(back.verts);
     /* Writing into a directory that does not exist fails cleanly. */
-    snprintf(path, sizeof path, "%s/nodir/cave.obj", tmpdir);
+    snprintf(path, sizeof path, "%s/nodir/cave.obj", gr_test_tmpdir());
     v[2].y = 0.0f;
     assert_int_equal(gr_obj_write(path, &mesh, &err), GR_EIO);
 }
@@ -430,7 +379,7 @@ static void test_load_error_names_path(void **state)
     gr_mesh_data m;
     gr_error err;
     (void)state;
-    snprintf(path, sizeof path, "%s/broken.obj", tmpdir);
+    snprintf(path, sizeof path, "%s/broken.obj", gr_test_tmpdir());
     f = fopen(path, "wb");
     assert_non_null(f);
     fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n", f);
@@ -459,5 +408,5 @@ int main(void)
         cmocka_unit_test(test_write_and_load),
         cmocka_unit_test(test_load_error_names_path),
     };
-    return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
+    return cmocka_run_group_tests(tests, gr_test_tmpdir_setup, gr_test_tmpdir_teardown);
 }

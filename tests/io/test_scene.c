@@ -20,6 +20,7 @@
 
 #include "grotto/io.h"
 #include "grotto/scene.h"
+#include "gr_test.h"
 
 /* ---- helpers --------------------------------------------------------------- */
 
@@ -751,24 +752,18 @@ static void test_demo_others(void **state)
     assert_int_equal(gr_scene_validate(&s, &err), GR_OK);
 }
 
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
-    assert_int_equal(fclose(f), 0);
-}
-
 static void test_load_and_resolve(void **state)
 {
     char dir[] = "/tmp/grotto-scene-XXXXXX";
     char path[128], want[512], out[GR_PATH_MAX];
+    const char *text = NULL;
     gr_scene s, before;
     gr_error err;
     (void)state;
     assert_non_null(mkdtemp(dir));
     snprintf(path, sizeof path, "%s/a.ini", dir);
-    write_text(path, "# test\n[sky]\nmodel = envmap\nenvmap = maps/sky.pfm\n[cave]\nmesh = c.obj\n");
+    text = "# test\n[sky]\nmodel = envmap\nenvmap = maps/sky.pfm\n[cave]\nmesh = c.obj\n";
+    gr_test_write_file(path, text, strlen(text));
     if (gr_scene_load(path, &s, &err) != GR_OK) {
         fail_msg("%s", err.msg);
     }
@@ -786,7 +781,8 @@ static void test_load_and_resolve(void **state)
     assert_int_equal(gr_scene_resolve_path(&s, "", out, sizeof out, &err), GR_EINVAL);
 
     /* A parse error names the file and line; the scene is untouched. */
-    write_text(path, "[water]\nior = 1.3\ng = 2\n");
+    text = "[water]\nior = 1.3\ng = 2\n";
+    gr_test_write_file(path, text, strlen(text));
     gr_scene_default(&s);
     set_ok(&s, "water.depth=3");
     before = s;

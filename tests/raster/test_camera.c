@@ -13,15 +13,9 @@
 #include <cmocka.h>
 
 #include "grotto/raster.h"
+#include "gr_test.h"
 
 #define PI 3.14159265358979323846
-
-static void assert_near(double got, double want, double tol)
-{
-    if (!(fabs(got - want) <= tol)) {
-        fail_msg("got %.9g, want %.9g (tol %.3g)", got, want, tol);
-    }
-}
 
 static double dotd(gr_vec3 a, gr_vec3 b)
 {
@@ -47,23 +41,23 @@ static void test_basis(void **state)
     (void)state;
     assert_int_equal(gr_camera_init(&cam, &d, 64, 48, &err), GR_OK);
     /* Looking down -z with y up: right is +x, up is +y. */
-    assert_near((double)cam.fwd.z, -1.0, 1e-7);
-    assert_near((double)cam.right.x, 1.0, 1e-7);
-    assert_near((double)cam.up.y, 1.0, 1e-7);
-    assert_near((double)cam.aspect, 64.0 / 48.0, 1e-7);
-    assert_near((double)cam.tan_half_h, tan(30.0 * PI / 180.0), 1e-6);
+    gr_test_assert_near((double)cam.fwd.z, -1.0, 1e-7);
+    gr_test_assert_near((double)cam.right.x, 1.0, 1e-7);
+    gr_test_assert_near((double)cam.up.y, 1.0, 1e-7);
+    gr_test_assert_near((double)cam.aspect, 64.0 / 48.0, 1e-7);
+    gr_test_assert_near((double)cam.tan_half_h, tan(30.0 * PI / 180.0), 1e-6);
 
     /* A skewed camera: orthonormal and right-handed, right = fwd x up. */
     d = desc_of(gr_v3(0.5f, 3.0f, 2.0f), gr_v3(-4.0f, -1.0f, -9.0f), gr_v3(0.3f, 1.0f, 0.2f), 45.0f);
     assert_int_equal(gr_camera_init(&cam, &d, 10, 10, &err), GR_OK);
-    assert_near(dotd(cam.fwd, cam.fwd), 1.0, 1e-6);
-    assert_near(dotd(cam.right, cam.right), 1.0, 1e-6);
-    assert_near(dotd(cam.up, cam.up), 1.0, 1e-6);
-    assert_near(dotd(cam.fwd, cam.right), 0.0, 1e-6);
-    assert_near(dotd(cam.fwd, cam.up), 0.0, 1e-6);
-    assert_near(dotd(cam.right, cam.up), 0.0, 1e-6);
+    gr_test_assert_near(dotd(cam.fwd, cam.fwd), 1.0, 1e-6);
+    gr_test_assert_near(dotd(cam.right, cam.right), 1.0, 1e-6);
+    gr_test_assert_near(dotd(cam.up, cam.up), 1.0, 1e-6);
+    gr_test_assert_near(dotd(cam.fwd, cam.right), 0.0, 1e-6);
+    gr_test_assert_near(dotd(cam.fwd, cam.up), 0.0, 1e-6);
+    gr_test_assert_near(dotd(cam.right, cam.up), 0.0, 1e-6);
     c = gr_v3_cross(cam.fwd, cam.up);
-    assert_near(dotd(c, cam.right), 1.0, 1e-6);
+    gr_test_assert_near(dotd(c, cam.right), 1.0, 1e-6);
     /* up leans toward the world up. */
     assert_true(dotd(cam.up, d.up) > 0.0);
 }
@@ -80,30 +74,30 @@ static void test_centre_and_corners(void **state)
 
     /* The centre pixel of an odd-sized image looks straight ahead. */
     r = gr_camera_ray(&cam, (float)(W / 2) + 0.5f, (float)(H / 2) + 0.5f);
-    assert_near((double)r.dir.x, 0.0, 1e-6);
-    assert_near((double)r.dir.y, 0.0, 1e-6);
-    assert_near((double)r.dir.z, -1.0, 1e-7);
+    gr_test_assert_near((double)r.dir.x, 0.0, 1e-6);
+    gr_test_assert_near((double)r.dir.y, 0.0, 1e-6);
+    gr_test_assert_near((double)r.dir.z, -1.0, 1e-7);
     assert_true(r.org.x == 0.0f && r.org.y == 0.0f && r.org.z == 0.0f);
     assert_true(r.tmin == 0.0f);
     assert_true(isinf(r.tmax) && r.tmax > 0.0f);
 
     /* Image corners: top-left (0, 0) is up-left. */
     r = gr_camera_ray(&cam, 0.0f, 0.0f);
-    assert_near((double)(r.dir.x / -r.dir.z), -aspect * th, 1e-5);
-    assert_near((double)(r.dir.y / -r.dir.z), th, 1e-5);
+    gr_test_assert_near((double)(r.dir.x / -r.dir.z), -aspect * th, 1e-5);
+    gr_test_assert_near((double)(r.dir.y / -r.dir.z), th, 1e-5);
     r = gr_camera_ray(&cam, (float)W, (float)H);
-    assert_near((double)(r.dir.x / -r.dir.z), aspect * th, 1e-5);
-    assert_near((double)(r.dir.y / -r.dir.z), -th, 1e-5);
+    gr_test_assert_near((double)(r.dir.x / -r.dir.z), aspect * th, 1e-5);
+    gr_test_assert_near((double)(r.dir.y / -r.dir.z), -th, 1e-5);
     /* Top edge centre: exactly half the vertical fov above the axis. */
     r = gr_camera_ray(&cam, (float)W * 0.5f, 0.0f);
-    assert_near(acos(-(double)r.dir.z) * 180.0 / PI, 25.0, 1e-3);
+    gr_test_assert_near(acos(-(double)r.dir.z) * 180.0 / PI, 25.0, 1e-3);
     assert_true(r.dir.y > 0.0f);
     /* Pixel (i, j) ray goes through its centre. */
     {
         int i = 7, j = 13;
         r = gr_camera_ray(&cam, (float)i + 0.5f, (float)j + 0.5f);
-        assert_near((double)(r.dir.x / -r.dir.z), (2.0 * (i + 0.5) / W - 1.0) * aspect * th, 1e-5);
-        assert_near((double)(r.dir.y / -r.dir.z), (1.0 - 2.0 * (j + 0.5) / H) * th, 1e-5);
+        gr_test_assert_near((double)(r.dir.x / -r.dir.z), (2.0 * (i + 0.5) / W - 1.0) * aspect * th, 1e-5);
+        gr_test_assert_near((double)(r.dir.y / -r.dir.z), (1.0 - 2.0 * (j + 0.5) / H) * th, 1e-5);
     }
 }
 
@@ -120,21 +114,21 @@ static void test_symmetry_and_unit(void **state)
             gr_ray a = gr_camera_ray(&cam, (float)i + 0.5f, (float)j + 0.5f);
             gr_ray b = gr_camera_ray(&cam, (float)(W - 1 - i) + 0.5f, (float)j + 0.5f);
             gr_ray c = gr_camera_ray(&cam, (float)i + 0.5f, (float)(H - 1 - j) + 0.5f);
-            assert_near(dotd(a.dir, a.dir), 1.0, 1e-6);
+            gr_test_assert_near(dotd(a.dir, a.dir), 1.0, 1e-6);
             /* Mirror in the column: same fwd and up parts, opposite right. */
-            assert_near(dotd(a.dir, cam.fwd), dotd(b.dir, cam.fwd), 1e-6);
-            assert_near(dotd(a.dir, cam.up), dotd(b.dir, cam.up), 1e-6);
-            assert_near(dotd(a.dir, cam.right), -dotd(b.dir, cam.right), 1e-6);
+            gr_test_assert_near(dotd(a.dir, cam.fwd), dotd(b.dir, cam.fwd), 1e-6);
+            gr_test_assert_near(dotd(a.dir, cam.up), dotd(b.dir, cam.up), 1e-6);
+            gr_test_assert_near(dotd(a.dir, cam.right), -dotd(b.dir, cam.right), 1e-6);
             /* Mirror in the row. */
-            assert_near(dotd(a.dir, cam.right), dotd(c.dir, cam.right), 1e-6);
-            assert_near(dotd(a.dir, cam.up), -dotd(c.dir, cam.up), 1e-6);
+            gr_test_assert_near(dotd(a.dir, cam.right), dotd(c.dir, cam.right), 1e-6);
+            gr_test_assert_near(dotd(a.dir, cam.up), -dotd(c.dir, cam.up), 1e-6);
         }
     }
     /* 1 x 1 image: the only pixel looks ahead. */
     assert_int_equal(gr_camera_init(&cam, &d, 1, 1, NULL), GR_OK);
     {
         gr_ray r = gr_camera_ray(&cam, 0.5f, 0.5f);
-        assert_near(dotd(r.dir, cam.fwd), 1.0, 1e-6);
+        gr_test_assert_near(dotd(r.dir, cam.fwd), 1.0, 1e-6);
     }
 }
 

@@ -26,6 +26,7 @@
 
 #include "grotto/io.h"
 #include "grotto/shade.h"
+#include "gr_test.h"
 
 #define GOLDEN_DIR "tests/golden/float"
 #define OUT_DIR "build/golden"
@@ -102,35 +103,6 @@ static void render(world *w, gr_image *img, int reverse)
     }
 }
 
-static unsigned char *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf = NULL;
-    long len = 0;
-    if (f == NULL) {
-        return NULL;
-    }
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    buf = malloc((size_t)len + 1);
-    if (buf != NULL && fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(f);
-    *n = (size_t)len;
-    return buf;
-}
-
-static void write_all(const char *path, const unsigned char *data, size_t n)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(data, 1, n, f), n);
-    assert_int_equal(fclose(f), 0);
-}
-
 /* Compares the PPM encoding of img with the golden file; on a mismatch
  * writes the actual and diff images and fails. */
 static void check_golden(const char *name, const gr_image *img, float exposure)
@@ -143,12 +115,12 @@ static void check_golden(const char *name, const gr_image *img, float exposure)
     snprintf(path, sizeof path, "%s/%s.ppm", GOLDEN_DIR, name);
     assert_int_equal(gr_ppm_encode(img, exposure, NULL, &ppm, &n, &err), GR_OK);
     if (getenv("GR_GOLDEN_UPDATE") != NULL) {
-        write_all(path, ppm, n);
+        gr_test_write_file(path, ppm, n);
         printf("golden: wrote %s\n", path);
         free(ppm);
         return;
     }
-    gold = read_all(path, &gn);
+    gold = gr_test_read_file(path, &gn);
     if (gold != NULL && gn == n && memcmp(gold, ppm, n) == 0) {
         free(gold);
         free(ppm);
@@ -158,7 +130,7 @@ static void check_golden(const char *name, const gr_image *img, float exposure)
     mkdir(OUT_DIR, 0777);
     snprintf(apath, sizeof apath, "%s/%s_actual.ppm", OUT_DIR, name);
     snprintf(dpath, sizeof dpath, "%s/%s_diff.ppm", OUT_DIR, name);
-    write_all(apath, ppm, n);
+    gr_test_write_file(apath, ppm, n);
     if (gold != NULL && gn == n) {
         unsigned char *diff = malloc(n);
         assert_non_null(diff);
@@ -171,7 +143,7 @@ static void check_golden(const char *name, const gr_image *img, float exposure)
             diff[i + 1] = same ? (unsigned char)(gold[i + 1] / 3) : 0;
             diff[i + 2] = same ? (unsigned char)(gold[i + 2] / 3) : 0;
         }
-        write_all(dpath, diff, n);
+        gr_test_write_file(dpath, diff, n);
         free(diff);
         print_error("golden: %s: %zu of %d pixels differ; see %s and %s\n", name, differ, W * H,
                     apath, dpath);
@@ -239,7 +211,7 @@ static void golden_detects_one_pixel(void **state)
         *px = (*px > 0.01f) ? 0.0f : 1000.0f;
     }
     assert_int_equal(gr_ppm_encode(&a, (float)w.scene.image.exposure, NULL, &ppm, &n, &err), GR_OK);
-    gold = read_all(GOLDEN_DIR "/builtin.ppm", &gn);
+    gold = gr_test_read_file(GOLDEN_DIR "/builtin.ppm", &gn);
     assert_non_null(gold);
     assert_int_equal(gn, n);
     assert_int_not_equal(memcmp(gold, ppm, n), 0);

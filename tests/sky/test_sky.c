@@ -13,25 +13,13 @@
 #include <cmocka.h>
 
 #include "grotto/sky.h"
+#include "gr_test.h"
 
 #define PI 3.14159265358979323846
 
-static void assert_near(double got, double want, double tol)
-{
-    if (!(fabs(got - want) <= tol)) {
-        fail_msg("got %.9g, want %.9g (tol %.3g)", got, want, tol);
-    }
-}
-
 static void assert_rel(double got, double want, double rel)
 {
-    assert_near(got, want, rel * fabs(want) + 1e-12);
-}
-
-static gr_vec3 unit(double x, double y, double z)
-{
-    double l = sqrt(x * x + y * y + z * z);
-    return gr_v3((float)(x / l), (float)(y / l), (float)(z / l));
+    gr_test_assert_near(got, want, rel * fabs(want) + 1e-12);
 }
 
 /* The direction of (u, v) under the sky.h convention, inverted by hand:
@@ -48,8 +36,8 @@ static void check_uv(gr_vec3 d, double want_u, double want_v)
 {
     float u = -1.0f, v = -1.0f;
     gr_envmap_uv(d, &u, &v);
-    assert_near((double)u, want_u, 1e-6);
-    assert_near((double)v, want_v, 1e-6);
+    gr_test_assert_near((double)u, want_u, 1e-6);
+    gr_test_assert_near((double)v, want_v, 1e-6);
 }
 
 static void test_uv_axes(void **state)
@@ -65,17 +53,17 @@ static void test_uv_axes(void **state)
     gr_envmap_uv(gr_v3(0.0f, 1.0f, 0.0f), &u, &v);
     assert_true(v == 0.0f && u >= 0.0f && u <= 1.0f); /* zenith: row 0 */
     gr_envmap_uv(gr_v3(0.0f, -1.0f, 0.0f), &u, &v);
-    assert_near((double)v, 1.0, 1e-7);
+    gr_test_assert_near((double)v, 1.0, 1e-7);
     assert_true(u >= 0.0f && u <= 1.0f);
     /* Between axes. */
-    check_uv(unit(1.0, 0.0, -1.0), 0.625, 0.5);
-    check_uv(unit(-1.0, 0.0, -1.0), 0.375, 0.5);
-    check_uv(unit(0.0, 1.0, -1.0), 0.5, 0.25);
-    check_uv(unit(1.0, -1.0, 0.0), 0.75, 0.75);
+    check_uv(gr_test_unit(1.0, 0.0, -1.0), 0.625, 0.5);
+    check_uv(gr_test_unit(-1.0, 0.0, -1.0), 0.375, 0.5);
+    check_uv(gr_test_unit(0.0, 1.0, -1.0), 0.5, 0.25);
+    check_uv(gr_test_unit(1.0, -1.0, 0.0), 0.75, 0.75);
     /* Against the formula in double. */
     for (i = 0; i < 200; i++) {
         double a = i * 0.731, b = i * 0.377;
-        gr_vec3 d = unit(cos(a) * cos(b), sin(b), sin(a) * cos(b) - 0.01);
+        gr_vec3 d = gr_test_unit(cos(a) * cos(b), sin(b), sin(a) * cos(b) - 0.01);
         double wu = (atan2((double)d.x, -(double)d.z) + PI) / (2.0 * PI);
         double wv = acos((double)d.y) / PI;
         check_uv(d, wu, wv);
@@ -111,9 +99,9 @@ static gr_envmap make_map(void)
 
 static void check_rgb(gr_vec3 got, double r, double g, double b, double tol)
 {
-    assert_near((double)got.x, r, tol);
-    assert_near((double)got.y, g, tol);
-    assert_near((double)got.z, b, tol);
+    gr_test_assert_near((double)got.x, r, tol);
+    gr_test_assert_near((double)got.y, g, tol);
+    gr_test_assert_near((double)got.z, b, tol);
 }
 
 static void test_lookup_centres(void **state)
@@ -157,7 +145,7 @@ static void test_lookup_bilinear(void **state)
     /* A quarter of the way: weights 3/4, 1/4. */
     {
         gr_vec3 g = gr_envmap_lookup(&m, dir_of_uv((2.5 + 0.25) / MW, 1.5 / MH));
-        assert_near((double)g.x, 0.75 * tex(2, 1, 0) + 0.25 * tex(3, 1, 0), 2e-3);
+        gr_test_assert_near((double)g.x, 0.75 * tex(2, 1, 0) + 0.25 * tex(3, 1, 0), 2e-3);
     }
 }
 
@@ -176,13 +164,13 @@ static void test_lookup_wrap_and_clamp(void **state)
         for (k = 0; k < 3; k++) {
             double want = 0.5 * (tex(0, r, k) + tex(MW - 1, r, k));
             float *ps = &seam.x, *pa = &a.x, *pb = &b.x, *pz = &plus_z.x;
-            assert_near((double)ps[k], want, 2e-3);
-            assert_near((double)pz[k], want, 2e-3);
+            gr_test_assert_near((double)ps[k], want, 2e-3);
+            gr_test_assert_near((double)pz[k], want, 2e-3);
             /* Continuous across it: 1e-4 in u is 8e-4 texels here, and the
              * columns either side differ by 70, so each side is within
              * 0.056 of the seam value. */
-            assert_near((double)pa[k], (double)ps[k], 0.06);
-            assert_near((double)pb[k], (double)ps[k], 0.06);
+            gr_test_assert_near((double)pa[k], (double)ps[k], 0.06);
+            gr_test_assert_near((double)pb[k], (double)ps[k], 0.06);
         }
     }
     /* Rows clamp: above the first row's centre and at the zenith the value
@@ -216,7 +204,7 @@ static void test_lookup_wrap_and_clamp(void **state)
         e.height = 1;
         e.rgb = one;
         for (i = 0; i < 50; i++) {
-            gr_vec3 g = gr_envmap_lookup(&e, unit(cos(i * 0.3), sin(i * 0.7), sin(i * 0.3)));
+            gr_vec3 g = gr_envmap_lookup(&e, gr_test_unit(cos(i * 0.3), sin(i * 0.7), sin(i * 0.3)));
             check_rgb(g, 0.25, 0.5, 2.0, 1e-6);
         }
     }
@@ -367,7 +355,7 @@ static void test_preetham_everywhere(void **state)
         for (e = 2; e < 90; e += 8) {
             for (a = 0; a < 360; a += 20) {
                 double el = e * PI / 180.0, az = a * PI / 180.0, rgb[3];
-                gr_vec3 dir = unit(cos(el) * sin(az), sin(el), -cos(el) * cos(az));
+                gr_vec3 dir = gr_test_unit(cos(el) * sin(az), sin(el), -cos(el) * cos(az));
                 gr_vec3 got = gr_sky_radiance(&sky, dir);
                 ref_sky(Ts[i], sky.sun_dir, dir, rgb);
                 /* float through exp/acos near the sun: a loose 5e-3. */
@@ -393,8 +381,8 @@ static void test_preetham_shape(void **state)
     for (e = 0; e <= 90; e += 10) {
         for (a = 5; a < 180; a += 25) {
             double el = e * PI / 180.0, a1 = (60.0 + a) * PI / 180.0, a2 = (60.0 - a) * PI / 180.0;
-            gr_vec3 p = gr_sky_radiance(&sky, unit(cos(el) * sin(a1), sin(el), -cos(el) * cos(a1)));
-            gr_vec3 q = gr_sky_radiance(&sky, unit(cos(el) * sin(a2), sin(el), -cos(el) * cos(a2)));
+            gr_vec3 p = gr_sky_radiance(&sky, gr_test_unit(cos(el) * sin(a1), sin(el), -cos(el) * cos(a1)));
+            gr_vec3 q = gr_sky_radiance(&sky, gr_test_unit(cos(el) * sin(a2), sin(el), -cos(el) * cos(a2)));
             assert_rel((double)p.x, (double)q.x, 1e-4);
             assert_rel((double)p.y, (double)q.y, 1e-4);
             assert_rel((double)p.z, (double)q.z, 1e-4);
@@ -421,7 +409,7 @@ static void test_preetham_shape(void **state)
     {
         gr_sky s2;
         gr_sky_desc d2 = analytic(2.5, 2.0);
-        gr_vec3 p, q, dir = unit(0.3, 0.5, -0.8);
+        gr_vec3 p, q, dir = gr_test_unit(0.3, 0.5, -0.8);
         assert_int_equal(gr_sky_init(&sky, &d, &s, NULL, NULL), GR_OK);
         assert_int_equal(gr_sky_init(&s2, &d2, &s, NULL, NULL), GR_OK);
         p = gr_sky_radiance(&sky, dir);
@@ -443,8 +431,8 @@ static void test_preetham_horizon_rules(void **state)
     for (a = 0; a < 360; a += 30) {
         double az = a * PI / 180.0;
         gr_vec3 h = gr_sky_radiance(&sky, gr_v3((float)sin(az), 0.0f, (float)-cos(az)));
-        gr_vec3 b = gr_sky_radiance(&sky, unit(sin(az), -0.7, -cos(az)));
-        gr_vec3 b2 = gr_sky_radiance(&sky, unit(sin(az), -0.01, -cos(az)));
+        gr_vec3 b = gr_sky_radiance(&sky, gr_test_unit(sin(az), -0.7, -cos(az)));
+        gr_vec3 b2 = gr_sky_radiance(&sky, gr_test_unit(sin(az), -0.01, -cos(az)));
         assert_true(gr_isfinitef(h.x) && h.x > 0.0f);
         assert_rel((double)b.x, 0.5 * (double)h.x, 1e-5);
         assert_rel((double)b.y, 0.5 * (double)h.y, 1e-5);
@@ -459,7 +447,7 @@ static void test_preetham_horizon_rules(void **state)
     /* The horizon is the limit from above. */
     {
         gr_vec3 h = gr_sky_radiance(&sky, gr_v3(1.0f, 0.0f, 0.0f));
-        gr_vec3 up = gr_sky_radiance(&sky, unit(1.0, 1e-4, 0.0));
+        gr_vec3 up = gr_sky_radiance(&sky, gr_test_unit(1.0, 1e-4, 0.0));
         assert_rel((double)up.y, (double)h.y, 1e-3);
     }
     /* A sun below the horizon is modelled as a sun on it. */
@@ -468,10 +456,10 @@ static void test_preetham_horizon_rules(void **state)
         gr_vec3 p, q;
         assert_int_equal(gr_sky_init(&sky, &d, &below, NULL, NULL), GR_OK);
         assert_int_equal(gr_sky_init(&flat, &d, &on, NULL, NULL), GR_OK);
-        assert_near((double)sky.model_sun.y, 0.0, 0.0);
+        gr_test_assert_near((double)sky.model_sun.y, 0.0, 0.0);
         for (a = 0; a < 360; a += 45) {
             double az = a * PI / 180.0;
-            gr_vec3 dir = unit(sin(az), 0.4, -cos(az));
+            gr_vec3 dir = gr_test_unit(sin(az), 0.4, -cos(az));
             p = gr_sky_radiance(&sky, dir);
             q = gr_sky_radiance(&flat, dir);
             assert_rel((double)p.x, (double)q.x, 1e-5);
@@ -500,7 +488,7 @@ static void test_preetham_horizon_rules(void **state)
                 for (e = -90; e <= 90; e += 6) {
                     for (a = 0; a < 360; a += 15) {
                         double el = e * PI / 180.0, az = a * PI / 180.0;
-                        gr_vec3 c = gr_sky_radiance(&sky, unit(cos(el) * sin(az), sin(el), -cos(el) * cos(az)));
+                        gr_vec3 c = gr_sky_radiance(&sky, gr_test_unit(cos(el) * sin(az), sin(el), -cos(el) * cos(az)));
                         assert_true(gr_isfinitef(c.x) && gr_isfinitef(c.y) && gr_isfinitef(c.z));
                         assert_true(c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f);
                     }
@@ -534,15 +522,15 @@ static void test_other_skies_and_errors(void **state)
     assert_int_equal(gr_sky_init(&sky, &d, &s, NULL, &err), GR_OK);
     c = gr_sky_radiance(&sky, gr_v3(0.0f, -1.0f, 0.0f));
     assert_true(c.x == 0.1f && c.y == 0.2f && c.z == 0.3f);
-    c = gr_sky_radiance(&sky, unit(1.0, 2.0, 3.0));
+    c = gr_sky_radiance(&sky, gr_test_unit(1.0, 2.0, 3.0));
     assert_true(c.x == 0.1f && c.y == 0.2f && c.z == 0.3f);
 
     d.kind = GR_SKY_ENVMAP;
     d.intensity = 2.0f;
     assert_int_equal(gr_sky_init(&sky, &d, &s, &m, &err), GR_OK);
     c = gr_sky_radiance(&sky, dir);
-    assert_near((double)c.x, 2.0 * tex(2, 1, 0), 4e-3);
-    assert_near((double)c.z, 2.0 * tex(2, 1, 2), 4e-3);
+    gr_test_assert_near((double)c.x, 2.0 * tex(2, 1, 0), 4e-3);
+    gr_test_assert_near((double)c.z, 2.0 * tex(2, 1, 2), 4e-3);
 
     /* Errors name the key. */
     memset(&err, 0, sizeof err);
@@ -583,8 +571,8 @@ static void test_other_skies_and_errors(void **state)
     s.direction = gr_v3(0.0f, 3.0f, 4.0f);
     d = analytic(2.5, 1.0);
     assert_int_equal(gr_sky_init(&sky, &d, &s, NULL, NULL), GR_OK);
-    assert_near((double)sky.sun_dir.y, 0.6, 1e-7);
-    assert_near((double)sky.sun_dir.z, 0.8, 1e-7);
+    gr_test_assert_near((double)sky.sun_dir.y, 0.6, 1e-7);
+    gr_test_assert_near((double)sky.sun_dir.z, 0.8, 1e-7);
 }
 
 /* ---- the sun ------------------------------------------------------------- */
@@ -634,7 +622,7 @@ static void test_sun_disc(void **state)
         assert_rel((double)sun.radiance.z, 1.0 / omega, 1e-4);
         /* Centre in, far outside out. */
         assert_true(gr_sun_radiance(&sun, sun.dir).y == sun.radiance.y);
-        assert_true(gr_sun_radiance(&sun, unit(0.0, 1.0, 0.0)).y == 0.0f);
+        assert_true(gr_sun_radiance(&sun, gr_test_unit(0.0, 1.0, 0.0)).y == 0.0f);
         /* The radiance integrated over the disc is the irradiance. */
         assert_rel(integrate_disc(&sun, r, 0), 3.0, radii[i] < 0.5 ? 2e-2 : 5e-3);
         assert_rel(integrate_disc(&sun, r, 2), 1.0, radii[i] < 0.5 ? 2e-2 : 5e-3);
@@ -655,7 +643,7 @@ static void test_sun_delta(void **state)
     assert_true(sun.irradiance.x == 5.0f);
     L = gr_sun_radiance(&sun, sun.dir);
     assert_true(L.x == 0.0f && L.y == 0.0f && L.z == 0.0f);
-    assert_near(sqrt((double)gr_v3_dot(sun.dir, sun.dir)), 1.0, 1e-7);
+    gr_test_assert_near(sqrt((double)gr_v3_dot(sun.dir, sun.dir)), 1.0, 1e-7);
     /* Radii too small to resolve in float and NaN are deltas too. */
     d.angular_radius = 1e-6f;
     gr_sun_init(&sun, &d);

@@ -1,0 +1,88 @@
+/*
+ * gr_test.h - helpers shared by the cmocka test programs (tests/support/,
+ * linked into every test). Every function here reports a failure through
+ * cmocka (the running test fails); none returns an error code for the
+ * caller to check unless it says so.
+ *
+ * Include it after <cmocka.h> (which itself needs <stdarg.h>, <stddef.h>,
+ * <setjmp.h> and <stdint.h> first).
+ */
+#ifndef GR_TEST_H
+#define GR_TEST_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "grotto/core.h"
+#include "grotto/geom.h"
+
+/* ---- a temporary directory per test program --------------------------------- */
+
+/* The directory made by gr_test_tmpdir_setup ("/tmp/grotto-test-XXXXXX"
+ * filled in), without a trailing slash; "" before setup and after teardown. */
+const char *gr_test_tmpdir(void);
+
+/* A cmocka group (or test) setup: makes a fresh directory with mkdtemp.
+ * Returns 0, or -1 if it cannot be made. state is not used. */
+int gr_test_tmpdir_setup(void **state);
+
+/* A cmocka group (or test) teardown: removes the directory made by
+ * gr_test_tmpdir_setup and everything in it (depth first, links not
+ * followed; no shell). Returns 0, or -1 if something could not be removed.
+ * Nothing to do (returns 0) when no directory was made. state is not used. */
+int gr_test_tmpdir_teardown(void **state);
+
+/* ---- whole files ------------------------------------------------------------ */
+
+/* The whole contents of path in a malloc'ed buffer (one NUL byte past the
+ * end, not counted), its size in *n. NULL, with *n = 0, when the file cannot
+ * be opened; a failure to size, allocate or read it fails the test. The
+ * caller frees the buffer. */
+unsigned char *gr_test_read_file(const char *path, size_t *n);
+
+/* Creates or replaces path with the n bytes at d (binary). Fails the test
+ * unless the file opens, every byte is written and it closes cleanly. */
+void gr_test_write_file(const char *path, const void *d, size_t n);
+
+/* ---- a counting allocator that can fail the Nth call ------------------------- */
+
+/* Bookkeeping for gr_test_count_realloc. Zero it (memset) before use; set
+ * fail_at to make one call fail. */
+typedef struct gr_test_counter {
+    long calls;   /* allocations and resizes so far (frees not counted) */
+    long fail_at; /* 1-based call that fails (returns NULL); 0 = never */
+    long live;    /* bytes outstanding */
+    long blocks;  /* blocks outstanding */
+} gr_test_counter;
+
+/* A gr_allocator realloc over the C library for ud, a gr_test_counter.
+ * new_size 0 frees p (NULL allowed) and returns NULL. Otherwise counts the
+ * call, and returns NULL (p untouched) if it is call number fail_at, else
+ * realloc(p, new_size). live and blocks follow every success and free. */
+void *gr_test_count_realloc(void *ud, void *p, size_t old_size, size_t new_size);
+
+/* ---- numbers ---------------------------------------------------------------- */
+
+/* Fails the test, with "got G, want W (tol T)", unless |got - want| <= tol
+ * (so also when either is NaN). */
+void gr_test_assert_near(double got, double want, double tol);
+
+/* (x, y, z) normalised in double, then rounded to float. */
+gr_vec3 gr_test_unit(double x, double y, double z);
+
+/* A ray from o along d (not normalised) for t in [tmin, tmax]. */
+gr_ray gr_test_ray(gr_vec3 o, gr_vec3 d, float tmin, float tmax);
+
+/* ---- reproducible random numbers -------------------------------------------- */
+
+/* Sets the state of the generator below (0 when a program starts). The
+ * sequence after a given seed is the same on every platform. */
+void gr_test_seed(uint64_t seed);
+
+/* The next number in [0, 1): gr_hash_unit(gr_hash64(++state)). */
+float gr_test_rnd(void);
+
+/* The next number in [-1, 1): 2 gr_test_rnd() - 1. */
+float gr_test_rnds(void);
+
+#endif

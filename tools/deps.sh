@@ -3,7 +3,8 @@
 # apt-get (non-interactive; needs root). Does nothing when all is present.
 #   tools/deps.sh build   the PNG writer's header (libstb-dev)
 #   tools/deps.sh test    also cmocka, pkg-config, clang, python3, and the
-#                         aarch64 cross compiler with qemu-user
+#                         aarch64 cross compiler (and its C library) with
+#                         qemu-user
 set -eu
 what=${1:-build}
 pkgs=""
@@ -20,6 +21,9 @@ if [ "$what" = test ]; then
     need clang command -v clang
     need python3 command -v python3
     need gcc-aarch64-linux-gnu command -v aarch64-linux-gnu-gcc
+    # The cross C library headers are only a Recommends of the cross
+    # compiler, and we install without recommends.
+    need libc6-dev-arm64-cross sh -c 'printf "#include <limits.h>\n" | aarch64-linux-gnu-gcc -x c -fsyntax-only -'
     need qemu-user command -v qemu-aarch64
 fi
 [ -z "$pkgs" ] && exit 0

@@ -17,6 +17,8 @@
 #   HW_SQRT=1|0           0 for soft-float targets (see include/grotto/config.h)
 #   DEBUG=1|0             -O0 -g and GR_ASSERT
 #   PNG=1|0               default 1 when <stb/stb_image_write.h> is present
+#   EMBREE=1|0            default 1 when <embree3/rtcore.h> and -lembree3 are
+#                         present (the benchmark's anchor only, bench/)
 #   BUILD=build           where every object and binary goes
 
 ifneq ($(TOOLCHAIN),)
@@ -48,6 +50,15 @@ OPENMP ?= $(OPENMP_PROBE)
 HASH := \#
 PNG_PROBE := $(shell printf '$(HASH)include <stb/stb_image_write.h>\nint main(void){return 0;}\n' | $(CC) -x c - -fsyntax-only 2>/dev/null && echo 1 || echo 0)
 PNG ?= $(PNG_PROBE)
+# Embree 3 is a benchmark anchor only (`grotto bench bvh`, bench/): when its
+# header is found the CLI links bench/embree_anchor.c against -lembree3;
+# otherwise that file is a stub saying it is not installed. The library never
+# depends on it.
+EMBREE_PROBE := $(shell printf '$(HASH)include <embree3/rtcore.h>\nint main(void){return 0;}\n' | $(CC) -x c - -o /dev/null -lembree3 2>/dev/null && echo 1 || echo 0)
+EMBREE ?= $(EMBREE_PROBE)
+ifeq ($(EMBREE),1)
+EMBREE_LIBS := -lembree3
+endif
 
 WARN := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
         -Wdouble-promotion -Wmissing-prototypes -Wstrict-prototypes \
@@ -75,6 +86,8 @@ CORE_SRC := $(filter-out src/io/% src/cli/%,$(wildcard src/*/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
 LIB_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(IO_SRC))
 CLI_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC))
+BENCH_SRC := $(wildcard bench/*.c)
+BENCH_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(BENCH_SRC))
 LIB      := $(BUILD)/libgrotto.a
 CLI      := $(BUILD)/grotto
 
@@ -91,9 +104,9 @@ all: $(LIB) $(CLI)
 # Objects depend on the flags they were built with, so switching CC, PNG or
 # OPENMP rebuilds them.
 FLAGS_STAMP := $(BUILD)/.flags
-FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(OMP_FLAGS) PNG=$(PNG)
+FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(OMP_FLAGS) PNG=$(PNG) EMBREE=$(EMBREE)
 $(shell mkdir -p $(BUILD) && (printf '%s\n' '$(FLAGS_NOW)' | cmp -s - $(FLAGS_STAMP) || printf '%s\n' '$(FLAGS_NOW)' > $(FLAGS_STAMP)))
-$(LIB_OBJ) $(CLI_OBJ) $(SUPPORT_OBJ): $(FLAGS_STAMP)
+$(LIB_OBJ) $(CLI_OBJ) $(BENCH_OBJ) $(SUPPORT_OBJ): $(FLAGS_STAMP)
 
 # The freestanding part alone (no io/), for bare-metal targets.
 core: $(BUILD)/libgrotto-core.a
@@ -134,6 +147,11 @@ $(BUILD)/obj/src/cli/%.o: src/cli/%.c
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -c $< -o $@
 
+$(BUILD)/obj/bench/%.o: bench/%.c
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -DGR_EMBREE=$(EMBREE) -c $< -o $@
+
 $(BUILD)/obj/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
@@ -151,9 +169,9 @@ $(LIB): $(LIB_OBJ)
 	$(Q)$(AR) rcs $@ $^
 
 # No -lm: the library and the CLI must link without libm.
-$(CLI): $(CLI_OBJ) $(LIB)
+$(CLI): $(CLI_OBJ) $(BENCH_OBJ) $(LIB)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(LIB) -o $@
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(BENCH_OBJ) $(LIB) $(EMBREE_LIBS) -o $@
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUPPORT_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
@@ -199,7 +217,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD)
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(BENCH_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))
 
 # Keep the test objects make would otherwise delete as intermediates.
 .SECONDARY:

@@ -48,7 +48,8 @@ int main(int argc, char **argv)
     }
     gr_cave_builtin_build(verts, idx, &mesh);
     if (gr_sky_init(&sky, &scene.sky, &scene.sun, NULL, &err) != GR_OK ||
-        gr_fl_init(&fl, &scene, &mesh, &sky, img.width, img.height, normals, skyvis, &err) !=
+        gr_fl_init(&fl, &scene, &mesh, NULL /* no BVH: the exhaustive loop */, &sky, img.width,
+                   img.height, normals, skyvis, &err) !=
             GR_OK) {
         fprintf(stderr, "hello: %s\n", err.msg);
         goto done;

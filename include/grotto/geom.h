@@ -62,6 +62,71 @@ GR_API gr_status gr_mesh_validate(const gr_mesh *mesh, gr_error *err);
  * faces so that this is the inside of the cave. */
 GR_API void gr_mesh_vertex_normals(const gr_mesh *mesh, gr_vec3 *normals);
 
+/* ---- the BVH ------------------------------------------------------------ */
+
+/* A bounding volume hierarchy over a mesh's triangles (geom/bvh.c):
+ * binned surface-area-heuristic build, compact nodes, triangle data copied
+ * in, so the mesh may be freed after the build. It lives inside memory the
+ * caller provides; nothing here allocates.
+ * Queries give exactly the results of the exhaustive loops above (the same
+ * ray-triangle arithmetic; on a tie in t the lower triangle index wins), so
+ * the exhaustive loops serve as the test oracle.
+ * Threads: a built BVH is read-only; queries may run concurrently. */
+typedef struct gr_bvh gr_bvh;
+
+typedef struct gr_bvh_config {
+    int bins;          /* SAH bins per axis, 4..64; default 16 */
+    int max_leaf_tris; /* 1..16; default 4 */
+} gr_bvh_config;
+
+/* The documented defaults. */
+GR_API gr_bvh_config gr_bvh_config_default(void);
+
+/* Bytes for a BVH over n_tris triangles (*tree_bytes: the built tree and
+ * its triangle data, kept while the BVH is used; *scratch_bytes: temporary
+ * memory for the build only, free afterwards). Depends on n_tris and cfg
+ * only, never on the geometry. cfg NULL: defaults. Returns GR_OK, or
+ * GR_ERANGE when the sizes overflow size_t or n_tris exceeds 2^28. */
+GR_API gr_status gr_bvh_build_size(uint32_t n_tris, const gr_bvh_config *cfg, size_t *tree_bytes,
+                                   size_t *scratch_bytes, gr_error *err);
+
+/* Builds the BVH of mesh into tree[0 .. tree_size), using
+ * scratch[0 .. scratch_size) as temporary memory (both sized by
+ * gr_bvh_build_size; tree must be aligned to 16 bytes, scratch to 8).
+ * Deterministic: the same mesh and cfg give the same bytes on every
+ * machine. An empty mesh gives a BVH that hits nothing. Returns GR_OK, or
+ * GR_EINVAL (err says which) for a NULL or misaligned argument, a config
+ * out of range, memory too short, or a mesh gr_mesh_validate rejects;
+ * *out is NULL on failure. */
+GR_API gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree,
+                              size_t tree_size, void *scratch, size_t scratch_size, gr_bvh **out,
+                              gr_error *err);
+
+/* Closest hit, as gr_mesh_intersect: returns 1 and fills *hit, or 0. */
+GR_API int gr_bvh_intersect(const gr_bvh *bvh, const gr_ray *ray, gr_hit *hit);
+
+/* Any hit in [tmin, tmax], as gr_mesh_occluded: returns 1 or 0. */
+GR_API int gr_bvh_occluded(const gr_bvh *bvh, const gr_ray *ray);
+
+/* Batch any-hit for the precompute's shape of work: n rays, ray i from
+ * orgs[i] along the one direction dir over [tmin, tmax[i]]; out[i] = 1 if
+ * occluded, else 0. Same results as n calls of gr_bvh_occluded. */
+GR_API void gr_bvh_occluded_dir(const gr_bvh *bvh, gr_vec3 dir, const gr_vec3 *orgs,
+                                gr_real tmin, const gr_real *tmax, uint32_t n, uint8_t *out);
+
+/* Batch any-hit for n rays from one origin org, ray i along dirs[i] over
+ * [tmin, tmax]; out[i] as above. */
+GR_API void gr_bvh_occluded_org(const gr_bvh *bvh, gr_vec3 org, const gr_vec3 *dirs,
+                                gr_real tmin, gr_real tmax, uint32_t n, uint8_t *out);
+
+/* Statistics for benchmarks and tests. */
+typedef struct gr_bvh_stats {
+    uint32_t n_nodes, n_leaves, n_tris, max_depth;
+    size_t tree_bytes; /* as gr_bvh_build_size reported */
+    double sah_cost;   /* SAH cost of the tree (traversal 1, triangle 1) */
+} gr_bvh_stats;
+GR_API void gr_bvh_get_stats(const gr_bvh *bvh, gr_bvh_stats *st);
+
 /* ---- the built-in cave -------------------------------------------------- */
 
 /* Sizes of the built-in Blue-Grotto-like cave (see gr_cave_builtin_build).
@@ -73,6 +138,20 @@ GR_API void gr_cave_builtin_counts(uint32_t *n_verts, uint32_t *n_tris);
  * To scale, in metres, water at y = 0 (see docs/scene.md, "The built-in
  * scene"). Deterministic: the same bytes everywhere. Cannot fail. */
 GR_API void gr_cave_builtin_build(gr_vec3 *verts, uint32_t *idx, gr_mesh *mesh);
+
+/* Sizes of the rough-rock cave (see gr_cave_rough_build): about 130 k
+ * triangles. Fixed, like the built-in cave's. */
+GR_API void gr_cave_rough_counts(uint32_t *n_verts, uint32_t *n_tris);
+
+/* Writes the rough-rock cave, a benchmark mesh "like a scanned grotto"
+ * (geom/cave_rough.c, docs/bench.md): the built-in cave's layout (chamber
+ * along -z, the entrance slab with its two openings, the cliff top), finely
+ * tessellated and displaced by four octaves of value noise, into
+ * verts[0 .. n_verts) and idx[0 .. 3 n_tris) (sized by
+ * gr_cave_rough_counts), and sets *mesh to point at them (mesh may be
+ * NULL). Closed except for the two openings. Deterministic: the same bytes
+ * everywhere. Cannot fail. */
+GR_API void gr_cave_rough_build(gr_vec3 *verts, uint32_t *idx, gr_mesh *mesh);
 
 #ifdef __cplusplus
 }

@@ -2,7 +2,7 @@
  * grotto/shade.h - per-pixel radiance.
  *
  * First light (issue 2): a pinhole camera casts a ray per pixel against the
- * cave mesh (the exhaustive loop) and the flat water plane y = 0. Water
+ * cave mesh (through its BVH) and the flat water plane y = 0. Water
  * shows L = R L_R with exact unpolarised Fresnel R, where L_R is the sky
  * and the sun disc along the mirror direction, or, when an occlusion ray
  * toward the mirror direction hits the cave, the rock's radiance there.
@@ -35,6 +35,8 @@ extern "C" {
 typedef struct gr_first_light {
     const gr_scene *scene;
     const gr_mesh *mesh;   /* may have 0 triangles (open sea) */
+    const gr_bvh *bvh;     /* over mesh; NULL: the exhaustive loops (the
+                            * test oracle; same results, much slower) */
     const gr_sky *sky;
     gr_sun sun;
     gr_camera cam;
@@ -45,12 +47,13 @@ typedef struct gr_first_light {
     gr_real *skyvis;
 } gr_first_light;
 
-/* Sets up the context for an image of width x height. normals and skyvis
+/* Sets up the context for an image of width x height. bvh, if not NULL,
+ * must have been built over mesh. normals and skyvis
  * point at n_verts and 6 * n_verts elements the caller owns. Does not yet
  * run the precompute. GR_OK or GR_EINVAL (bad camera). */
 GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
-                            const gr_sky *sky, int width, int height, gr_vec3 *normals,
-                            gr_real *skyvis, gr_error *err);
+                            const gr_bvh *bvh, const gr_sky *sky, int width, int height,
+                            gr_vec3 *normals, gr_real *skyvis, gr_error *err);
 
 /* Precomputes the sky irradiance of vertices [v0, v1). Independent per
  * vertex: may be called concurrently on disjoint ranges. */

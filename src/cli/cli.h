@@ -37,9 +37,12 @@ typedef struct cli_world {
     gr_vec3 *builtin_verts;  /* when it is the built-in cave */
     uint32_t *builtin_idx;
     gr_envmap envmap;        /* when the sky is an environment map */
+    void *bvh_mem;           /* the BVH's tree memory (posix_memalign) */
+    const gr_bvh *bvh;       /* over mesh; NULL when the mesh is empty */
     gr_sky sky;
 } cli_world;
 
+/* Loads the cave and the sky and builds the cave's BVH. */
 gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err);
 void cli_free_world(cli_world *w);
 
@@ -55,11 +58,19 @@ void cli_progress_update(cli_progress *p, double fraction);
 void cli_progress_end(cli_progress *p);
 double cli_now(void);
 
+/* Builds the BVH of mesh into fresh memory (*tree, 16-byte aligned; free
+ * with free()). Scratch memory is freed before it returns. */
+gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error *err);
+/* n bytes aligned to 16 (posix_memalign), NULL on failure; free with free(). */
+void *cli_alloc16(size_t n);
+
 int cli_render(int argc, char **argv);
 int cli_scene(int argc, char **argv);
 int cli_mesh(int argc, char **argv);
+int cli_bench(int argc, char **argv);
 void cli_help_render(void);
 void cli_help_scene(void);
 void cli_help_mesh(void);
+void cli_help_bench(void);
 
 #endif /* GROTTO_CLI_H */

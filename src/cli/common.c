@@ -101,14 +101,60 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
     }
     st = gr_sky_init(&w->sky, &s->sky, &s->sun, (s->sky.kind == GR_SKY_ENVMAP) ? &w->envmap : NULL,
                      err);
+    if (st == GR_OK && w->mesh.n_tris > 0) {
+        gr_bvh *b = NULL;
+        st = cli_build_bvh(&w->mesh, &w->bvh_mem, &b, err);
+        w->bvh = b;
+    }
     if (st != GR_OK) {
         cli_free_world(w);
     }
     return st;
 }
 
+void *cli_alloc16(size_t n)
+{
+    void *p = NULL;
+    /* malloc guarantees only alignof(max_align_t), which is 8 on 32-bit
+     * ARM; the BVH wants 16. */
+    if (posix_memalign(&p, 16, (n > 0) ? n : 1) != 0) {
+        return NULL;
+    }
+    return p;
+}
+
+gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error *err)
+{
+    size_t tb = 0, sb = 0;
+    void *scratch = NULL;
+    gr_status st = gr_bvh_build_size(mesh->n_tris, NULL, &tb, &sb, err);
+    *tree = NULL;
+    *bvh = NULL;
+    if (st != GR_OK) {
+        return st;
+    }
+    *tree = cli_alloc16(tb);
+    scratch = cli_alloc16(sb);
+    if (*tree == NULL || scratch == NULL) {
+        free(*tree);
+        free(scratch);
+        *tree = NULL;
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the BVH (%zu bytes)", tb + sb);
+    }
+    st = gr_bvh_build(mesh, NULL, *tree, tb, scratch, sb, bvh, err);
+    free(scratch);
+    if (st != GR_OK) {
+        free(*tree);
+        *tree = NULL;
+    }
+    return st;
+}
+
 void cli_free_world(cli_world *w)
 {
+    free(w->bvh_mem);
+    w->bvh_mem = NULL;
+    w->bvh = NULL;
     free(w->builtin_verts);
     free(w->builtin_idx);
     w->builtin_verts = NULL;

@@ -6,6 +6,7 @@
  * failure) or 2 (usage or input error).
  */
 #include "cli.h"
+#include "sh_cmd.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -22,6 +23,8 @@ static void help_main(FILE *f)
             "  render [SCENE]        render a scene (default: the built-in Blue Grotto)\n"
             "  scene [SCENE]         print a scene (default: the built-in one) as a scene file\n"
             "  mesh [SCENE] -o FILE  write the scene's cave mesh as Wavefront OBJ\n"
+            "  bench bvh [MESH.obj]  benchmark the ray engine (docs/bench.md)\n"
+            "  sh eval|gaunt|sky     inspect the spherical harmonics (docs/sh.md)\n"
             "  help [COMMAND]        show help for a command\n"
             "\n"
             "options:\n"
@@ -51,7 +54,7 @@ int main(int argc, char **argv)
     const char *cmd = (argc > 1) ? argv[1] : NULL;
 
     if (cmd == NULL) {
-        return cli_usage("missing command: render, scene, mesh or help%s", "");
+        return cli_usage("missing command: render, scene, mesh, bench, sh or help%s", "");
     }
     if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0) {
         help_main(stdout);
@@ -71,6 +74,10 @@ int main(int argc, char **argv)
             cli_help_scene();
         } else if (strcmp(topic, "mesh") == 0) {
             cli_help_mesh();
+        } else if (strcmp(topic, "bench") == 0) {
+            cli_help_bench();
+        } else if (strcmp(topic, "sh") == 0) {
+            cli_help_sh();
         } else {
             return cli_usage("no help for unknown command '%s'", topic);
         }
@@ -84,6 +91,12 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "mesh") == 0) {
         return cli_mesh(argc - 1, argv + 1);
+    }
+    if (strcmp(cmd, "sh") == 0) {
+        return cli_sh(argc - 1, argv + 1);
+    }
+    if (strcmp(cmd, "bench") == 0) {
+        return cli_bench(argc - 1, argv + 1);
     }
     return cli_usage("unknown command '%s'", cmd);
 }

@@ -254,7 +254,8 @@ int cli_render(int argc, char **argv)
         cli_free_world(&w);
         return cli_fail(GR_ENOMEM, "out of memory for the image");
     }
-    st = gr_fl_init(&fl, &scene, &w.mesh, &w.sky, img.width, img.height, normals, skyvis, &err);
+    st = gr_fl_init(&fl, &scene, &w.mesh, w.bvh, &w.sky, img.width, img.height, normals, skyvis,
+                    &err);
     if (st == GR_OK) {
         int n_verts = (int)w.mesh.n_verts, v = 0, y = 0;
         cli_progress_begin(&prog, "sky light", quiet);

@@ -38,111 +38,10 @@
  * no fused multiply-add), and every loop runs in index order, so a query
  * returns the same bits on every platform and thread count.
  */
-#include "grotto/geom.h"
+#include "geom_int.h"
 
-/* The per-ray part of the transform, computed once per ray and shared by
- * every triangle of a loop. The paper also swaps kx and ky when
- * dir[kz] < 0 to keep the winding; that flips the signs of U, V, W, T and
- * det together, exactly (a - b is exactly -(b - a)), which changes nothing
- * for a double-sided test, so it is left out. */
-typedef struct ray_setup {
-    int kz;             /* 0, 1, 2: kx = kz + 1, ky = kz + 2 (mod 3) */
-    gr_real sx, sy, sz; /* the shear */
-    gr_real ox, oy, oz; /* the origin, permuted */
-    gr_real tmin, tmax;
-} ray_setup;
-
-static GR_INLINE int finite_r(gr_real x)
-{
-    /* x - x is 0 for a finite x and NaN for an infinite or NaN one; no libm
-     * and no call. */
-    return (x - x) == GR_R(0.0);
-}
-
-/* Returns 0 when the ray can hit nothing (bad direction or origin). */
-static int setup_ray(const gr_ray *ray, ray_setup *rs)
-{
-    gr_vec3 d = ray->dir, o = ray->org;
-    gr_real ax, ay, az, dx, dy, dz;
-    if (!finite_r(d.x) || !finite_r(d.y) || !finite_r(d.z) || !finite_r(o.x) || !finite_r(o.y)
-        || !finite_r(o.z)) {
-        return 0;
-    }
-    ax = gr_absr(d.x);
-    ay = gr_absr(d.y);
-    az = gr_absr(d.z);
-    if (ax >= ay && ax >= az) {
-        rs->kz = 0;
-        dx = d.y; dy = d.z; dz = d.x;
-        rs->ox = o.y; rs->oy = o.z; rs->oz = o.x;
-    } else if (ay >= az) {
-        rs->kz = 1;
-        dx = d.z; dy = d.x; dz = d.y;
-        rs->ox = o.z; rs->oy = o.x; rs->oz = o.y;
-    } else {
-        rs->kz = 2;
-        dx = d.x; dy = d.y; dz = d.z;
-        rs->ox = o.x; rs->oy = o.y; rs->oz = o.z;
-    }
-    if (dz == GR_R(0.0)) {
-        return 0; /* the largest component is zero: a zero direction */
-    }
-    rs->sx = dx / dz;
-    rs->sy = dy / dz;
-    rs->sz = GR_R(1.0) / dz;
-    rs->tmin = ray->tmin;
-    rs->tmax = ray->tmax;
-    return 1;
-}
-
-/* The per-triangle test on vertices already permuted to (kx, ky, kz).
- * Returns 1 with *t, *u, *v when the triangle is hit with t in
- * [rs->tmin, tmax]; u and v are the barycentrics of vertices 1 and 2. */
-static GR_INLINE int tri_test(const ray_setup *rs, gr_real pax, gr_real pay, gr_real paz,
-                              gr_real pbx, gr_real pby, gr_real pbz, gr_real pcx, gr_real pcy,
-                              gr_real pcz, gr_real tmax, gr_real *t_out, gr_real *u_out,
-                              gr_real *v_out)
-{
-    gr_real az = paz - rs->oz;
-    gr_real bz = pbz - rs->oz;
-    gr_real cz = pcz - rs->oz;
-    gr_real ax = (pax - rs->ox) - (rs->sx * az);
-    gr_real ay = (pay - rs->oy) - (rs->sy * az);
-    gr_real bx = (pbx - rs->ox) - (rs->sx * bz);
-    gr_real by = (pby - rs->oy) - (rs->sy * bz);
-    gr_real cx = (pcx - rs->ox) - (rs->sx * cz);
-    gr_real cy = (pcy - rs->oy) - (rs->sy * cz);
-    gr_real eu = (cx * by) - (cy * bx);
-    gr_real ev = (ax * cy) - (ay * cx);
-    gr_real ew, det, tt, t, inv;
-    /* Early out on the first two edges: opposite strict signs is a miss
-     * whatever the third is; this rejects most triangles of a mesh before
-     * the third edge is computed. */
-    if ((eu < GR_R(0.0) && ev > GR_R(0.0)) || (eu > GR_R(0.0) && ev < GR_R(0.0))) {
-        return 0;
-    }
-    ew = (bx * ay) - (by * ax);
-    /* Zero counts as inside on either side (see the file comment). */
-    if ((eu < GR_R(0.0) || ev < GR_R(0.0) || ew < GR_R(0.0))
-        && (eu > GR_R(0.0) || ev > GR_R(0.0) || ew > GR_R(0.0))) {
-        return 0;
-    }
-    det = eu + ev + ew;
-    if (det == GR_R(0.0)) {
-        return 0;
-    }
-    tt = (eu * (rs->sz * az)) + (ev * (rs->sz * bz)) + (ew * (rs->sz * cz));
-    inv = GR_R(1.0) / det;
-    t = tt * inv;
-    /* Written so that a NaN t (from a NaN vertex or bound) fails. */
-    if (!(t >= rs->tmin && t <= tmax)) {
-        return 0;
-    }
-    *t_out = t;
-    *u_out = ev * inv;
-    *v_out = ew * inv;
-    return 1;
-}
+/* The per-ray setup and the per-triangle test live in geom_int.h, shared
+ * with the BVH (bvh.c) so that both give the same bits. */
 
 /* The vertices of a triangle permuted for kz = 0 (y, z, x), 1 (z, x, y) or
  * 2 (x, y, z). */
@@ -152,18 +51,18 @@ static GR_INLINE int tri_test(const ray_setup *rs, gr_real pax, gr_real pay, gr_
 
 int gr_ray_triangle(const gr_ray *ray, gr_vec3 a, gr_vec3 b, gr_vec3 c, gr_hit *hit)
 {
-    ray_setup rs;
+    gr__ray_setup rs;
     gr_real t = GR_R(0.0), u = GR_R(0.0), v = GR_R(0.0);
     int h;
-    if (ray == NULL || !setup_ray(ray, &rs)) {
+    if (ray == NULL || !gr__setup_ray(ray, &rs)) {
         return 0;
     }
     if (rs.kz == 0) {
-        h = tri_test(&rs, PERM0(a), PERM0(b), PERM0(c), rs.tmax, &t, &u, &v);
+        h = gr__tri_test(&rs, PERM0(a), PERM0(b), PERM0(c), rs.tmax, &t, &u, &v);
     } else if (rs.kz == 1) {
-        h = tri_test(&rs, PERM1(a), PERM1(b), PERM1(c), rs.tmax, &t, &u, &v);
+        h = gr__tri_test(&rs, PERM1(a), PERM1(b), PERM1(c), rs.tmax, &t, &u, &v);
     } else {
-        h = tri_test(&rs, PERM2(a), PERM2(b), PERM2(c), rs.tmax, &t, &u, &v);
+        h = gr__tri_test(&rs, PERM2(a), PERM2(b), PERM2(c), rs.tmax, &t, &u, &v);
     }
     if (h && hit != NULL) {
         hit->t = t;
@@ -178,53 +77,53 @@ int gr_ray_triangle(const gr_ray *ray, gr_vec3 a, gr_vec3 b, gr_vec3 c, gr_hit *
  * skipped rather than read out of bounds (gr_mesh_validate reports it).
  * Closest hit: a later triangle at the same t does not replace an earlier
  * one, so ties go to the lower index. */
-#define DEFINE_LOOPS(K, PERM)                                                                   \
-    static int closest_##K(const ray_setup *rs, const gr_mesh *m, gr_hit *hit)                  \
-    {                                                                                           \
-        const gr_vec3 *vs = m->verts;                                                           \
-        const uint32_t *ix = m->idx;                                                            \
-        uint32_t i, n = m->n_tris, nv = m->n_verts, best_i = 0;                                 \
-        gr_real best_t = rs->tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);                      \
-        int found = 0;                                                                          \
-        for (i = 0; i < n; i++, ix += 3) {                                                      \
-            uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];                                        \
-            gr_real t, u, v;                                                                    \
-            if (i0 >= nv || i1 >= nv || i2 >= nv) {                                             \
-                continue;                                                                       \
-            }                                                                                   \
-            if (tri_test(rs, PERM(vs[i0]), PERM(vs[i1]), PERM(vs[i2]), best_t, &t, &u, &v)     \
-                && (!found || t < best_t)) {                                                    \
-                found = 1;                                                                      \
-                best_t = t;                                                                     \
-                best_u = u;                                                                     \
-                best_v = v;                                                                     \
-                best_i = i;                                                                     \
-            }                                                                                   \
-        }                                                                                       \
-        if (found && hit != NULL) {                                                             \
-            hit->t = best_t;                                                                    \
-            hit->u = best_u;                                                                    \
-            hit->v = best_v;                                                                    \
-            hit->prim = best_i;                                                                 \
-        }                                                                                       \
-        return found;                                                                           \
-    }                                                                                           \
-    static int anyhit_##K(const ray_setup *rs, const gr_mesh *m)                                \
-    {                                                                                           \
-        const gr_vec3 *vs = m->verts;                                                           \
-        const uint32_t *ix = m->idx;                                                            \
-        uint32_t i, n = m->n_tris, nv = m->n_verts;                                             \
-        for (i = 0; i < n; i++, ix += 3) {                                                      \
-            uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];                                        \
-            gr_real t, u, v;                                                                    \
-            if (i0 >= nv || i1 >= nv || i2 >= nv) {                                             \
-                continue;                                                                       \
-            }                                                                                   \
-            if (tri_test(rs, PERM(vs[i0]), PERM(vs[i1]), PERM(vs[i2]), rs->tmax, &t, &u, &v)) { \
-                return 1;                                                                       \
-            }                                                                                   \
-        }                                                                                       \
-        return 0;                                                                               \
+#define DEFINE_LOOPS(K, PERM)                                                                           \
+    static int closest_##K(const gr__ray_setup *rs, const gr_mesh *m, gr_hit *hit)                      \
+    {                                                                                                   \
+        const gr_vec3 *vs = m->verts;                                                                   \
+        const uint32_t *ix = m->idx;                                                                    \
+        uint32_t i, n = m->n_tris, nv = m->n_verts, best_i = 0;                                         \
+        gr_real best_t = rs->tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);                              \
+        int found = 0;                                                                                  \
+        for (i = 0; i < n; i++, ix += 3) {                                                              \
+            uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];                                                \
+            gr_real t, u, v;                                                                            \
+            if (i0 >= nv || i1 >= nv || i2 >= nv) {                                                     \
+                continue;                                                                               \
+            }                                                                                           \
+            if (gr__tri_test(rs, PERM(vs[i0]), PERM(vs[i1]), PERM(vs[i2]), best_t, &t, &u, &v)          \
+                && (!found || t < best_t)) {                                                            \
+                found = 1;                                                                              \
+                best_t = t;                                                                             \
+                best_u = u;                                                                             \
+                best_v = v;                                                                             \
+                best_i = i;                                                                             \
+            }                                                                                           \
+        }                                                                                               \
+        if (found && hit != NULL) {                                                                     \
+            hit->t = best_t;                                                                            \
+            hit->u = best_u;                                                                            \
+            hit->v = best_v;                                                                            \
+            hit->prim = best_i;                                                                         \
+        }                                                                                               \
+        return found;                                                                                   \
+    }                                                                                                   \
+    static int anyhit_##K(const gr__ray_setup *rs, const gr_mesh *m)                                    \
+    {                                                                                                   \
+        const gr_vec3 *vs = m->verts;                                                                   \
+        const uint32_t *ix = m->idx;                                                                    \
+        uint32_t i, n = m->n_tris, nv = m->n_verts;                                                     \
+        for (i = 0; i < n; i++, ix += 3) {                                                              \
+            uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];                                                \
+            gr_real t, u, v;                                                                            \
+            if (i0 >= nv || i1 >= nv || i2 >= nv) {                                                     \
+                continue;                                                                               \
+            }                                                                                           \
+            if (gr__tri_test(rs, PERM(vs[i0]), PERM(vs[i1]), PERM(vs[i2]), rs->tmax, &t, &u, &v)) {     \
+                return 1;                                                                               \
+            }                                                                                           \
+        }                                                                                               \
+        return 0;                                                                                       \
     }
 
 DEFINE_LOOPS(0, PERM0)
@@ -238,8 +137,8 @@ static int mesh_usable(const gr_mesh *mesh)
 
 int gr_mesh_intersect(const gr_mesh *mesh, const gr_ray *ray, gr_hit *hit)
 {
-    ray_setup rs;
-    if (!mesh_usable(mesh) || ray == NULL || !setup_ray(ray, &rs)) {
+    gr__ray_setup rs;
+    if (!mesh_usable(mesh) || ray == NULL || !gr__setup_ray(ray, &rs)) {
         return 0;
     }
     if (rs.kz == 0) {
@@ -253,8 +152,8 @@ int gr_mesh_intersect(const gr_mesh *mesh, const gr_ray *ray, gr_hit *hit)
 
 int gr_mesh_occluded(const gr_mesh *mesh, const gr_ray *ray)
 {
-    ray_setup rs;
-    if (!mesh_usable(mesh) || ray == NULL || !setup_ray(ray, &rs)) {
+    gr__ray_setup rs;
+    if (!mesh_usable(mesh) || ray == NULL || !gr__setup_ray(ray, &rs)) {
         return 0;
     }
     if (rs.kz == 0) {
@@ -282,7 +181,7 @@ gr_status gr_mesh_validate(const gr_mesh *mesh, gr_error *err)
     }
     for (i = 0; i < mesh->n_verts; i++) {
         gr_vec3 p = mesh->verts[i];
-        if (!finite_r(p.x) || !finite_r(p.y) || !finite_r(p.z)) {
+        if (!gr__finite(p.x) || !gr__finite(p.y) || !gr__finite(p.z)) {
             return gr_error_set(err, GR_EINVAL, "vertex %u: coordinate is not finite", (unsigned)i);
         }
     }
@@ -336,7 +235,7 @@ void gr_mesh_vertex_normals(const gr_mesh *mesh, gr_vec3 *normals)
          * so does one whose sum is not finite. Dividing by the largest
          * component first keeps the squared length from underflowing
          * (tiny triangles) or overflowing. */
-        if (m > GR_R(0.0) && finite_r(m)) {
+        if (m > GR_R(0.0) && gr__finite(m)) {
             n = gr_v3_scale(n, GR_R(1.0) / m);
             normals[i] = gr_v3_scale(n, GR_R(1.0) / gr_sqrtf(gr_v3_dot(n, n)));
         } else {

@@ -35,14 +35,15 @@
 #define GR_FL_FAR GR_R(1e30) /* "infinite" tmax */
 
 gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
-                     const gr_sky *sky, int width, int height, gr_vec3 *normals, gr_real *skyvis,
-                     gr_error *err)
+                     const gr_bvh *bvh, const gr_sky *sky, int width, int height,
+                     gr_vec3 *normals, gr_real *skyvis, gr_error *err)
 {
     gr_status st = GR_OK;
     uint32_t i = 0;
 
     fl->scene = scene;
     fl->mesh = mesh;
+    fl->bvh = bvh;
     fl->sky = sky;
     fl->normals = normals;
     fl->skyvis = skyvis;
@@ -68,14 +69,27 @@ static void basis(gr_vec3 n, gr_vec3 *t, gr_vec3 *b)
     *b = gr_v3_cross(n, *t);
 }
 
-static int occluded(const gr_mesh *mesh, gr_vec3 org, gr_vec3 dir)
+/* The two ray queries, through the BVH or (bvh NULL) the exhaustive
+ * loops, which give the same bits. */
+static int closest(const gr_first_light *fl, const gr_ray *r, gr_hit *h)
+{
+    if (fl->mesh->n_tris == 0) {
+        return 0;
+    }
+    return (fl->bvh != NULL) ? gr_bvh_intersect(fl->bvh, r, h) : gr_mesh_intersect(fl->mesh, r, h);
+}
+
+static int occluded(const gr_first_light *fl, gr_vec3 org, gr_vec3 dir)
 {
     gr_ray r;
+    if (fl->mesh->n_tris == 0) {
+        return 0;
+    }
     r.org = org;
     r.dir = dir;
     r.tmin = GR_R(0.0);
     r.tmax = GR_FL_FAR;
-    return gr_mesh_occluded(mesh, &r);
+    return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
 }
 
 /* Sky irradiance on the side n of a point p. */
@@ -100,7 +114,7 @@ static gr_vec3 sky_irradiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, ui
         gr_real x = r * gr_cosf(phi), y = r * gr_sinf(phi);
         gr_real z = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - u1));
         gr_vec3 d = gr_v3_add(gr_v3_add(gr_v3_scale(t, x), gr_v3_scale(b, y)), gr_v3_scale(n, z));
-        if (!occluded(fl->mesh, org, d)) {
+        if (!occluded(fl, org, d)) {
             sum = gr_v3_add(sum, gr_sky_radiance(fl->sky, d));
         }
     }
@@ -178,7 +192,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
         }
     }
     cos_sun = gr_v3_dot(n, fl->sun.dir);
-    if (cos_sun > GR_R(0.0) && !occluded(m, gr_v3_madd(p, n, GR_FL_EPS), fl->sun.dir)) {
+    if (cos_sun > GR_R(0.0) && !occluded(fl, gr_v3_madd(p, n, GR_FL_EPS), fl->sun.dir)) {
         e = gr_v3_madd(e, fl->sun.irradiance, cos_sun);
     }
     return gr_v3_scale(gr_v3_mul(e, s->cave.albedo), GR_R(1.0) / GR_PIF);
@@ -189,7 +203,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
 static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray)
 {
     gr_hit h;
-    if (fl->mesh->n_tris > 0 && gr_mesh_intersect(fl->mesh, ray, &h)) {
+    if (closest(fl, ray, &h)) {
         return rock_radiance(fl, ray, &h);
     }
     return gr_v3_add(gr_sky_radiance(fl->sky, ray->dir), gr_sun_radiance(&fl->sun, ray->dir));
@@ -209,7 +223,7 @@ gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
     if (ray->dir.y < GR_R(0.0)) {
         t_water = -ray->org.y / ray->dir.y;
     }
-    rock = (fl->mesh->n_tris > 0) && gr_mesh_intersect(fl->mesh, ray, &h);
+    rock = closest(fl, ray, &h);
     if (rock && h.t <= t_water) {
         return rock_radiance(fl, ray, &h);
     }

@@ -153,5 +153,61 @@ for s in demos/*.ini; do
     expect 0 '' -- $G render "$s" $SMALL -o "$T/demo.ppm"
 done
 
+# bench: a smoke run, not a speed test (the numbers are never checked): it
+# runs, prints one JSON object with the expected keys, and the BVH agrees
+# with the exhaustive loop (else it exits 1).
+expect 0 '' -- $G help bench
+grep -q 'usage: grotto bench bvh' "$T/out" && ok || bad "help bench shows usage"
+expect 2 '^grotto: unknown benchmark' -- $G bench frob
+expect 2 '^grotto: --runs' -- $G bench bvh --runs 0
+expect 0 '' -- $G bench bvh --quick --runs 1 --json
+for k in '"bench": "bvh"' '"meshes": [' '"name": "builtin"' '"name": "rough"' '"triangles"' \
+         '"build_ms"' '"bytes_per_tri"' '"a_reflection_anyhit"' '"a_reflection_closest"' \
+         '"b_refracted_anyhit"' '"c_batch_dir_anyhit"' '"mrays_1"' '"mrays_all"' '"scaling"' \
+         '"ratio_exhaustive"' '"exhaustive_mismatch": 0' '"ratio_embree_1"'; do
+    grep -qF "$k" "$T/out" && ok || bad "bench bvh --json lacks $k"
+done
+[ "$(head -c 1 "$T/out")" = "{" ] && [ "$(tail -c 2 "$T/out")" = "}" ] && ok || bad "bench bvh --json is not one object"
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench bvh --json is not valid JSON"
+fi
+
+# grotto sh (docs/sh.md): eval prints L*L values, the first 1/(2 sqrt(pi))
+expect 0 '' -- $G sh eval 3 0 1 0
+if [ "$(wc -l <"$T/out")" -eq 9 ] && [ "$(head -n 1 "$T/out")" = "0.28209479177387814" ]; then ok; else bad "sh eval 3 0 1 0 printed: $(head -c 200 "$T/out")"; fi
+expect 2 'zero' -- $G sh eval 3 0 0 0
+# Independently computed (python3): l <= 2 closed forms of docs/sh.md in
+# world coordinates at (x, y, z) = (0.6, 0, 0.8).
+$G sh eval 3 0.6 0 0.8 >"$T/ev" 2>&1
+python3 - "$T/ev" <<'PY' && ok || bad "sh eval 3 0.6 0 0.8 disagrees with the closed forms"
+import math, sys
+x, y, z = 0.6, 0.0, 0.8
+c0 = 0.5 / math.sqrt(math.pi)
+c1 = math.sqrt(3 / (4 * math.pi))
+c2 = 0.5 * math.sqrt(15 / math.pi)
+c20 = 0.25 * math.sqrt(5 / math.pi)
+# SH frame (x, y, z)_sh = (x, -z, y)_world: y_lm of docs/sh.md.
+sx, sy, sz = x, -z, y
+want = [c0, -c1 * sy, c1 * sz, -c1 * sx,
+        c2 * sx * sy, -c2 * sy * sz, c20 * (3 * sz * sz - 1), -c2 * sx * sz,
+        0.5 * c2 * (sx * sx - sy * sy)]
+got = [float(v) for v in open(sys.argv[1]).read().split()]
+sys.exit(0 if len(got) == 9 and all(abs(a - b) < 1e-15 for a, b in zip(got, want)) else 1)
+PY
+expect 2 'finite' -- $G sh eval 3 nan 0 1
+expect 2 'bands' -- $G sh eval 17 0 1 0
+expect 2 'needs L X Y Z' -- $G sh eval 3 0 1
+expect 2 'subcommand' -- $G sh
+expect 2 'unknown sh subcommand' -- $G sh nope
+expect 0 '' -- $G sh sky --bands 2
+if [ "$(wc -l <"$T/out")" -eq 4 ] && [ "$(awk '{print NF}' "$T/out" | sort -u)" = "6" ]; then ok; else bad "sh sky --bands 2 should print 4 lines 'k l m r g b'"; fi
+expect 2 'bands' -- $G sh sky --bands 0
+expect 0 '' -- $G help sh
+# gaunt: every nonzero C_ijk in all index orders (83 for L = 3), C_000 = 1/sqrt(4 pi)
+expect 0 '' -- $G sh gaunt 3
+[ "$(wc -l <"$T/out")" -eq 83 ] && ok || bad "sh gaunt 3 should print 83 lines"
+[ "$(head -n 1 "$T/out")" = "0 0 0 0.28209479177387814" ] && ok || bad "sh gaunt 3 first line: $(head -n 1 "$T/out")"
+expect 2 'L must be an integer' -- $G sh gaunt 0
+
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

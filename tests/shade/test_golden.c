@@ -13,6 +13,7 @@
  * Also checked: rendering the rows in another order (as threads would)
  * gives the same bits, and the linear PFM output is deterministic.
  */
+#define _POSIX_C_SOURCE 200809L /* posix_memalign */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -41,6 +42,8 @@ typedef struct world {
     gr_mesh mesh;
     gr_mesh_data obj;
     gr_sky sky;
+    void *tree, *scratch; /* the BVH's memory */
+    gr_bvh *bvh;          /* NULL for a scene without a cave */
 } world;
 
 static void load(world *w, const char *scene_path)
@@ -63,6 +66,14 @@ static void load(world *w, const char *scene_path)
         assert_non_null(w->idx);
         gr_cave_builtin_build(w->verts, w->idx, &w->mesh);
     }
+    if (w->mesh.n_tris > 0) {
+        size_t tb = 0, sb = 0;
+        assert_int_equal(gr_bvh_build_size(w->mesh.n_tris, NULL, &tb, &sb, &err), GR_OK);
+        assert_int_equal(posix_memalign(&w->tree, 16, tb), 0);
+        assert_int_equal(posix_memalign(&w->scratch, 16, sb), 0);
+        assert_int_equal(gr_bvh_build(&w->mesh, NULL, w->tree, tb, w->scratch, sb, &w->bvh, &err),
+                         GR_OK);
+    }
     w->normals = malloc(sizeof *w->normals * (w->mesh.n_verts + 1));
     w->skyvis = malloc(sizeof *w->skyvis * 6 * (w->mesh.n_verts + 1));
     assert_int_equal(gr_sky_init(&w->sky, &w->scene.sky, &w->scene.sun, NULL, &err), GR_OK);
@@ -74,10 +85,14 @@ static void unload(world *w)
     free(w->idx);
     free(w->normals);
     free(w->skyvis);
+    free(w->tree);
+    free(w->scratch);
 }
 
-/* Renders rows in the order given by reverse (0 forward, 1 backward). */
-static void render(world *w, gr_image *img, int reverse)
+/* Renders rows in the order given by reverse (0 forward, 1 backward),
+ * through the BVH (the product's path) or, with oracle, the exhaustive
+ * loops. */
+static void render(world *w, gr_image *img, int reverse, int oracle)
 {
     gr_first_light fl;
     gr_error err;
@@ -86,7 +101,8 @@ static void render(world *w, gr_image *img, int reverse)
     img->height = H;
     img->rgb = malloc(sizeof(float) * 3 * W * H);
     assert_non_null(img->rgb);
-    assert_int_equal(gr_fl_init(&fl, &w->scene, &w->mesh, &w->sky, W, H, w->normals, w->skyvis, &err),
+    assert_int_equal(gr_fl_init(&fl, &w->scene, &w->mesh, oracle ? NULL : w->bvh, &w->sky, W, H,
+                                w->normals, w->skyvis, &err),
                      GR_OK);
     if (reverse) {
         uint32_t v = w->mesh.n_verts;
@@ -162,9 +178,10 @@ static void golden_case(const char *name, const char *scene_path)
     world w;
     gr_image a, b;
     load(&w, scene_path);
-    render(&w, &a, 0);
-    render(&w, &b, 1);
-    /* Row and vertex order must not matter: threads split them freely. */
+    render(&w, &a, 0, 0);
+    render(&w, &b, 1, 1);
+    /* Row and vertex order must not matter (threads split them freely),
+     * and the BVH must give the exhaustive loops' bits. */
     assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * W * H);
     check_golden(name, &a, (float)w.scene.image.exposure);
     free(a.rgb);
@@ -203,7 +220,7 @@ static void golden_detects_one_pixel(void **state)
         skip();
     }
     load(&w, NULL);
-    render(&w, &a, 0);
+    render(&w, &a, 0, 0);
     {
         /* A dark pixel made bright, or a bright one dark: the 8-bit value
          * changes either way. */

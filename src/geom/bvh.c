@@ -1,0 +1,998 @@
+/*
+ * bvh.c - binned-SAH BVH build and stack-based traversal, with results
+ * identical to the exhaustive loops of mesh.c.
+ *
+ * Build: top down with an explicit stack. Each node's triangles are binned
+ * by centroid into cfg->bins bins per axis, and the node is cut at the bin
+ * boundary where the surface-area heuristic is lowest (Wald 2007, "On fast
+ * construction of SAH-based bounding volume hierarchies"; MacDonald and
+ * Booth 1990 for the SAH). Cost constants: traversal C_T = 1, triangle
+ * C_I = 1, so a cut pays when A_L n_L + A_R n_R + A < A n (half areas).
+ * O(n log n): every level of the tree touches each triangle a constant
+ * number of times (a bounds pass, a binning pass, a partition pass).
+ *
+ * Tunables and invariants:
+ *  - A node with at most cfg->max_leaf_tris (M) triangles is a leaf.
+ *  - Every cut leaves at least K = M / 2 + 1 triangles on each side, so
+ *    every leaf of a tree of n >= K triangles holds at least K, the tree
+ *    has at most 2 floor(n / K) - 1 nodes, and gr_bvh_build_size can
+ *    reserve that without seeing the geometry. A node of n < 2K (too few
+ *    to cut that way) is a leaf of at most M + 1 triangles.
+ *  - A larger node becomes a leaf only when the SAH says so and it holds
+ *    at most 2M triangles (SAH_LEAF_CAP).
+ *  - When no bin boundary gives K on both sides (clustered or equal
+ *    centroids), or below depth SAH_DEPTH, the node is cut at the object
+ *    median along the widest centroid axis (a stable sort by centroid,
+ *    then by triangle index). Each median halves the node, so the depth
+ *    is at most SAH_DEPTH + 28 < MAX_DEPTH = 64 for n <= 2^28: the
+ *    traversal stack of MAX_DEPTH entries cannot overflow, and the build
+ *    never recurses.
+ *
+ * Layout (all in the caller's tree memory, 16-byte aligned):
+ *   [gr_bvh header, 64 bytes][nodes, 32 bytes each, depth first: the left
+ *   child of node i is node i + 1][triangles, 40 bytes each, in leaf
+ *   order: the nine vertex coordinates as in the mesh and the original
+ *   triangle index]. With the default M = 4 (K = 3) that is at most
+ *   64 + 21.4 n + 40 n bytes, about 61.4 bytes per triangle.
+ *
+ * Traversal: closest hit visits the nearer child first and keeps the far
+ * one on a fixed stack; any hit stops at the first hit. Triangles are
+ * tested with gr__tri_test (geom_int.h), the same arithmetic as the
+ * exhaustive loops, so the BVH gives exactly their t, u, v and triangle
+ * provided the box test never culls a box holding a triangle the
+ * triangle test would hit. The box test is made conservative for that
+ * (see box_test): gr__tri_test accepts a hit only when its point lies in
+ * the triangle's box grown by 2^-18 of the vertices' distance from the
+ * origin (which also rejects the far-off false hits that rounding gives
+ * nearly degenerate triangles), and every node box is grown by 2^-16 of
+ * the origin's distance to the scene (plus |o|, so o +- margin is not
+ * lost to rounding): a 4x safety factor over that, and far above the few
+ * ulps of rounding in the slab test, while still only about 15 um per
+ * metre of scene, which costs no measurable culling.
+ * Ties in t go to the lower original triangle index whatever the visiting
+ * order: a candidate at the best t replaces it when its index is lower,
+ * and a box is culled only when it starts strictly beyond the best t.
+ *
+ * Determinism: the build uses float +, -, *, / and comparisons only, in a
+ * fixed order; equal SAH costs go to the lower axis, then the lower bin
+ * (strict '<' in the sweep); partitions are stable; nothing depends on
+ * threads. Every byte of the tree memory up to tree_bytes is written
+ * (padding and unused node slots are zeroed), so the same mesh and cfg
+ * give the same bytes on every machine.
+ */
+#include "geom_int.h"
+
+#define BVH_MAGIC 0x48565267u /* "gRVH" */
+#define HEADER_BYTES 64u
+#define MAX_DEPTH 64     /* traversal stack entries; the build stays below */
+#define SAH_DEPTH 32     /* below this depth every cut is an object median */
+#define MAX_TRIS (1u << 28)
+#define NO_NODE 0xffffffffu
+
+/* 32 bytes: two nodes per 64-byte cache line. */
+typedef struct node {
+    gr_real b[6];   /* box: lo x, y, z, then hi x, y, z (m) */
+    uint32_t first; /* leaf: first triangle; inner: right child (left = this + 1) */
+    uint32_t count; /* leaf: triangles (> 0); inner: 0 */
+} node;
+GR_STATIC_ASSERT(sizeof(node) == 32, bvh_node_is_32_bytes);
+
+/* A triangle as stored in the tree: the exact vertex floats (the test must
+ * see the same bits as the exhaustive loop) and its index in the mesh. */
+typedef struct tri {
+    gr_real v[9];  /* a.x a.y a.z b.x b.y b.z c.x c.y c.z */
+    uint32_t prim; /* triangle index in the mesh */
+} tri;
+GR_STATIC_ASSERT(sizeof(tri) == 40, bvh_tri_is_40_bytes);
+
+/* The header at the start of the tree memory. Offsets, not pointers, so
+ * the bytes do not depend on where the memory is. */
+struct gr_bvh {
+    uint32_t magic;
+    uint32_t n_tris;
+    uint32_t n_nodes;   /* used; 0 for an empty mesh */
+    uint32_t n_leaves;
+    uint32_t max_depth; /* of the deepest leaf; the root is depth 0 */
+    uint32_t bins, max_leaf_tris;
+    uint32_t tri_offset; /* bytes from the header to the triangles, / 16 */
+    uint64_t tree_bytes;
+    gr_real root_lo[3], root_hi[3]; /* the scene box, copied for the setup */
+};
+GR_STATIC_ASSERT(sizeof(struct gr_bvh) == HEADER_BYTES, bvh_header_is_64_bytes);
+
+static const node *bvh_nodes(const gr_bvh *b)
+{
+    return (const node *)(const void *)((const unsigned char *)b + HEADER_BYTES);
+}
+
+static const tri *bvh_tris(const gr_bvh *b)
+{
+    return (const tri *)(const void *)((const unsigned char *)b + (16u * (size_t)b->tri_offset));
+}
+
+/* ---- configuration and sizes ------------------------------------------- */
+
+gr_bvh_config gr_bvh_config_default(void)
+{
+    gr_bvh_config c;
+    c.bins = 16;
+    c.max_leaf_tris = 4;
+    return c;
+}
+
+static gr_status check_config(const gr_bvh_config *cfg, gr_error *err)
+{
+    if (cfg->bins < 4 || cfg->bins > 64) {
+        return gr_error_set(err, GR_EINVAL, "bvh config: bins %d outside 4..64", cfg->bins);
+    }
+    if (cfg->max_leaf_tris < 1 || cfg->max_leaf_tris > 16) {
+        return gr_error_set(err, GR_EINVAL, "bvh config: max_leaf_tris %d outside 1..16",
+                            cfg->max_leaf_tris);
+    }
+    return GR_OK;
+}
+
+/* The fewest triangles a cut leaves on either side (see the file comment). */
+static uint32_t min_side(const gr_bvh_config *cfg) { return (uint32_t)cfg->max_leaf_tris / 2u + 1u; }
+
+/* The most nodes a tree over n triangles can have. */
+static uint32_t max_nodes(uint32_t n, const gr_bvh_config *cfg)
+{
+    uint32_t l;
+    if (n == 0) {
+        return 0;
+    }
+    l = n / min_side(cfg);
+    return (l < 1u) ? 1u : ((2u * l) - 1u);
+}
+
+/* Build scratch: per triangle its box and centroid, and two index arrays;
+ * then the bins. */
+typedef struct prim_info {
+    gr_real lo[3], hi[3], c[3];
+} prim_info;
+
+typedef struct bin {
+    gr_real lo[3], hi[3];
+    uint32_t n;
+} bin;
+
+/* Per axis and bin: the box and count of everything right of the bin. */
+typedef struct suffix {
+    gr_real area;
+    uint32_t n;
+} suffix;
+
+static size_t bins_bytes(int bins)
+{
+    return (3u * (size_t)bins * sizeof(bin)) + ((size_t)bins * sizeof(suffix));
+}
+
+gr_status gr_bvh_build_size(uint32_t n_tris, const gr_bvh_config *cfg, size_t *tree_bytes,
+                            size_t *scratch_bytes, gr_error *err)
+{
+    gr_bvh_config c = (cfg != NULL) ? *cfg : gr_bvh_config_default();
+    gr_status s;
+    size_t nodes, per_tri_tree, per_tri_scratch;
+    if (tree_bytes != NULL) {
+        *tree_bytes = 0;
+    }
+    if (scratch_bytes != NULL) {
+        *scratch_bytes = 0;
+    }
+    s = check_config(&c, err);
+    if (s != GR_OK) {
+        return s;
+    }
+    if (n_tris > MAX_TRIS) {
+        return gr_error_set(err, GR_ERANGE, "bvh: %u triangles, more than 2^28", (unsigned)n_tris);
+    }
+    nodes = max_nodes(n_tris, &c);
+    per_tri_tree = sizeof(tri);
+    per_tri_scratch = sizeof(prim_info) + (2u * sizeof(uint32_t));
+    /* Overflow checks (only a 32-bit size_t can fail them). */
+    if (nodes > (SIZE_MAX - HEADER_BYTES - 16u) / sizeof(node) / 2u
+        || n_tris > (SIZE_MAX / 2u) / per_tri_scratch) {
+        return gr_error_set(err, GR_ERANGE, "bvh: sizes for %u triangles overflow size_t",
+                            (unsigned)n_tris);
+    }
+    {
+        size_t t = HEADER_BYTES + (nodes * sizeof(node));
+        t = (t + 15u) & ~(size_t)15u;
+        if ((size_t)n_tris > (SIZE_MAX - t) / per_tri_tree) {
+            return gr_error_set(err, GR_ERANGE, "bvh: sizes for %u triangles overflow size_t",
+                                (unsigned)n_tris);
+        }
+        t += (size_t)n_tris * per_tri_tree;
+        if (tree_bytes != NULL) {
+            *tree_bytes = t;
+        }
+        if (scratch_bytes != NULL) {
+            *scratch_bytes = ((size_t)n_tris * per_tri_scratch) + bins_bytes(c.bins) + 8u;
+        }
+    }
+    gr_error_clear(err);
+    return GR_OK;
+}
+
+/* ---- build ----------------------------------------------------------------- */
+
+static GR_INLINE gr_real half_area(const gr_real *lo, const gr_real *hi)
+{
+    gr_real dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+    return (dx * dy) + (dy * dz) + (dz * dx);
+}
+
+/* The bin of centroid coordinate c on an axis with lowest centroid cmin and
+ * bins / extent scale. The same expression decides binning and partition,
+ * so they agree exactly; a NaN or huge value lands in the last bin. */
+static GR_INLINE int bin_of(gr_real c, gr_real cmin, gr_real scale, int n_bins)
+{
+    gr_real f = (c - cmin) * scale;
+    return (f < (gr_real)n_bins) ? (int)f : (n_bins - 1);
+}
+
+typedef struct task {
+    uint32_t begin, end; /* range of the index array */
+    uint32_t parent;     /* NO_NODE for the root */
+    uint32_t depth;
+    int is_right;
+} task;
+
+typedef struct builder {
+    const prim_info *pi;
+    uint32_t *idx, *tmp;
+    bin *bins;       /* 3 * n_bins */
+    suffix *suf;     /* n_bins */
+    node *nodes;
+    int n_bins;
+    uint32_t k, m, leaf_cap;
+    uint32_t n_nodes, n_leaves, max_depth;
+} builder;
+
+/* Is triangle a before b along axis (centroid, then index)? */
+static GR_INLINE int before(const prim_info *pi, int axis, uint32_t a, uint32_t b)
+{
+    gr_real ca = pi[a].c[axis], cb = pi[b].c[axis];
+    return ca < cb || (ca == cb && a < b);
+}
+
+/* Sorts idx[0 .. n) by (centroid along axis, index): bottom-up merge
+ * sort through tmp (stable, O(n log n), no recursion). */
+static void sort_range(const prim_info *pi, int axis, uint32_t *idx, uint32_t *tmp, uint32_t n)
+{
+    uint32_t w, i;
+    uint32_t *src = idx, *dst = tmp;
+    for (w = 1; w < n; w *= 2u) {
+        for (i = 0; i < n; i += 2u * w) {
+            uint32_t lo = i, mid = (i + w < n) ? i + w : n;
+            uint32_t hi = (mid + w < n) ? mid + w : n;
+            uint32_t a = lo, b = mid, o = lo;
+            while (a < mid && b < hi) {
+                dst[o++] = before(pi, axis, src[b], src[a]) ? src[b++] : src[a++];
+            }
+            while (a < mid) {
+                dst[o++] = src[a++];
+            }
+            while (b < hi) {
+                dst[o++] = src[b++];
+            }
+        }
+        {
+            uint32_t *s = src;
+            src = dst;
+            dst = s;
+        }
+    }
+    if (src != idx) {
+        for (i = 0; i < n; i++) {
+            idx[i] = src[i];
+        }
+    }
+}
+
+/* Chooses the cut of idx[begin .. end). Returns the number of triangles
+ * that go left (they are moved to the front, stably), or 0 for a leaf. */
+static uint32_t split_node(builder *bd, const task *tk, const gr_real *lo, const gr_real *hi,
+                           const gr_real *clo, const gr_real *chi)
+{
+    const prim_info *pi = bd->pi;
+    uint32_t *idx = bd->idx + tk->begin;
+    uint32_t n = tk->end - tk->begin, i;
+    int axis, b, nb = bd->n_bins, best_axis = -1, best_bin = 0, wide = 0;
+    gr_real best_cost = GR_R(0.0), scale[3], wide_ext = GR_R(-1.0);
+
+    if (n <= bd->m || n < 2u * bd->k) {
+        return 0;
+    }
+    for (axis = 0; axis < 3; axis++) {
+        gr_real ext = chi[axis] - clo[axis];
+        scale[axis] = (ext > GR_R(0.0)) ? ((gr_real)nb / ext) : GR_R(0.0);
+        if (ext > wide_ext) {
+            wide_ext = ext;
+            wide = axis;
+        }
+    }
+    if (tk->depth < SAH_DEPTH && wide_ext > GR_R(0.0)) {
+        bin *bins = bd->bins;
+        suffix *suf = bd->suf;
+        for (b = 0; b < 3 * nb; b++) {
+            int c;
+            for (c = 0; c < 3; c++) {
+                bins[b].lo[c] = FLT_MAX;
+                bins[b].hi[c] = -FLT_MAX;
+            }
+            bins[b].n = 0;
+        }
+        for (i = 0; i < n; i++) {
+            const prim_info *p = &pi[idx[i]];
+            for (axis = 0; axis < 3; axis++) {
+                bin *bb;
+                int c;
+                if (scale[axis] == GR_R(0.0)) {
+                    continue;
+                }
+                bb = &bins[(axis * nb) + bin_of(p->c[axis], clo[axis], scale[axis], nb)];
+                bb->n++;
+                for (c = 0; c < 3; c++) {
+                    bb->lo[c] = gr_minr(bb->lo[c], p->lo[c]);
+                    bb->hi[c] = gr_maxr(bb->hi[c], p->hi[c]);
+                }
+            }
+        }
+        for (axis = 0; axis < 3; axis++) {
+            const bin *ab = bins + (axis * nb);
+            gr_real slo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, shi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+            gr_real llo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, lhi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+            uint32_t sn = 0, ln = 0;
+            int c;
+            if (scale[axis] == GR_R(0.0)) {
+                continue;
+            }
+            /* suf[b]: everything in bins b .. nb - 1. */
+            for (b = nb - 1; b > 0; b--) {
+                for (c = 0; c < 3; c++) {
+                    slo[c] = gr_minr(slo[c], ab[b].lo[c]);
+                    shi[c] = gr_maxr(shi[c], ab[b].hi[c]);
+                }
+                sn += ab[b].n;
+                suf[b].n = sn;
+                suf[b].area = (sn > 0) ? half_area(slo, shi) : GR_R(0.0);
+            }
+            /* Cut after bin b. Strict '<' keeps the lowest axis, then the
+             * lowest bin, on equal costs. */
+            for (b = 0; b < nb - 1; b++) {
+                gr_real cost;
+                for (c = 0; c < 3; c++) {
+                    llo[c] = gr_minr(llo[c], ab[b].lo[c]);
+                    lhi[c] = gr_maxr(lhi[c], ab[b].hi[c]);
+                }
+                ln += ab[b].n;
+                if (ln < bd->k || suf[b + 1].n < bd->k) {
+                    continue;
+                }
+                cost = (half_area(llo, lhi) * (gr_real)ln)
+                       + (suf[b + 1].area * (gr_real)suf[b + 1].n);
+                if (best_axis < 0 || cost < best_cost) {
+                    best_axis = axis;
+                    best_bin = b;
+                    best_cost = cost;
+                }
+            }
+        }
+    }
+    if (best_axis >= 0) {
+        gr_real a = half_area(lo, hi);
+        uint32_t nl = 0, nr = 0;
+        /* Leaf cost A n against cut cost A C_T + A_L n_L + A_R n_R. */
+        if (n <= bd->leaf_cap && a * (gr_real)n <= a + best_cost) {
+            return 0;
+        }
+        for (i = 0; i < n; i++) {
+            uint32_t t = idx[i];
+            if (bin_of(pi[t].c[best_axis], clo[best_axis], scale[best_axis], nb) <= best_bin) {
+                idx[nl++] = t;
+            } else {
+                bd->tmp[nr++] = t;
+            }
+        }
+        for (i = 0; i < nr; i++) {
+            idx[nl + i] = bd->tmp[i];
+        }
+        return nl;
+    }
+    /* The object median along the widest centroid axis (all centroids
+     * equal: the current order, which is deterministic too). */
+    if (wide_ext > GR_R(0.0)) {
+        sort_range(pi, wide, idx, bd->tmp, n);
+    }
+    return n / 2u;
+}
+
+/* Builds the nodes of idx[0 .. n) with an explicit stack; returns the node
+ * count. */
+static void build_nodes(builder *bd, uint32_t n)
+{
+    task stack[MAX_DEPTH + 2];
+    int sp = 0;
+    stack[0].begin = 0;
+    stack[0].end = n;
+    stack[0].parent = NO_NODE;
+    stack[0].depth = 0;
+    stack[0].is_right = 0;
+    sp = 1;
+    while (sp > 0) {
+        task tk = stack[--sp];
+        gr_real lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+        gr_real clo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, chi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+        uint32_t i, id = bd->n_nodes++, nl;
+        node *nd = &bd->nodes[id];
+        int c;
+        for (i = tk.begin; i < tk.end; i++) {
+            const prim_info *p = &bd->pi[bd->idx[i]];
+            for (c = 0; c < 3; c++) {
+                lo[c] = gr_minr(lo[c], p->lo[c]);
+                hi[c] = gr_maxr(hi[c], p->hi[c]);
+                clo[c] = gr_minr(clo[c], p->c[c]);
+                chi[c] = gr_maxr(chi[c], p->c[c]);
+            }
+        }
+        for (c = 0; c < 3; c++) {
+            nd->b[c] = lo[c];
+            nd->b[3 + c] = hi[c];
+        }
+        if (tk.is_right) {
+            bd->nodes[tk.parent].first = id;
+        }
+        nl = split_node(bd, &tk, lo, hi, clo, chi);
+        if (nl == 0) {
+            nd->first = tk.begin;
+            nd->count = tk.end - tk.begin;
+            bd->n_leaves++;
+            if (tk.depth > bd->max_depth) {
+                bd->max_depth = tk.depth;
+            }
+            continue;
+        }
+        if (sp + 2 > MAX_DEPTH + 2) {
+            /* NEVER: the depth bound keeps sp <= MAX_DEPTH (see the file
+             * comment); a leaf keeps the tree valid if it were broken. */
+            nd->first = tk.begin;
+            nd->count = tk.end - tk.begin;
+            bd->n_leaves++;
+            continue;
+        }
+        nd->first = 0; /* patched when the right child is made */
+        nd->count = 0;
+        /* Right first, so the left child is made next (id + 1). */
+        stack[sp].begin = tk.begin + nl;
+        stack[sp].end = tk.end;
+        stack[sp].parent = id;
+        stack[sp].depth = tk.depth + 1u;
+        stack[sp].is_right = 1;
+        sp++;
+        stack[sp].begin = tk.begin;
+        stack[sp].end = tk.begin + nl;
+        stack[sp].parent = id;
+        stack[sp].depth = tk.depth + 1u;
+        stack[sp].is_right = 0;
+        sp++;
+    }
+}
+
+gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree,
+                       size_t tree_size, void *scratch, size_t scratch_size, gr_bvh **out,
+                       gr_error *err)
+{
+    gr_bvh_config c = (cfg != NULL) ? *cfg : gr_bvh_config_default();
+    size_t need_tree = 0, need_scratch = 0, i, nodes_cap;
+    gr_status s;
+    gr_bvh *h;
+    builder bd;
+    uint32_t n, t;
+    unsigned char *base = (unsigned char *)tree, *sb = (unsigned char *)scratch;
+
+    if (out != NULL) {
+        *out = NULL;
+    }
+    if (out == NULL || mesh == NULL || tree == NULL || scratch == NULL) {
+        return gr_error_set(err, GR_EINVAL, "bvh build: NULL %s",
+                            (out == NULL) ? "out" : (mesh == NULL) ? "mesh"
+                                                  : (tree == NULL) ? "tree memory"
+                                                                   : "scratch memory");
+    }
+    if (((uintptr_t)tree % 16u) != 0 || ((uintptr_t)scratch % 8u) != 0) {
+        return gr_error_set(err, GR_EINVAL, "bvh build: %s memory is misaligned",
+                            ((uintptr_t)tree % 16u) != 0 ? "tree (needs 16 bytes)"
+                                                          : "scratch (needs 8 bytes)");
+    }
+    s = check_config(&c, err);
+    if (s != GR_OK) {
+        return s;
+    }
+    s = gr_mesh_validate(mesh, err);
+    if (s != GR_OK) {
+        return s;
+    }
+    n = mesh->n_tris;
+    s = gr_bvh_build_size(n, &c, &need_tree, &need_scratch, err);
+    if (s != GR_OK) {
+        return gr_error_set(err, GR_EINVAL, "bvh build: %u triangles are too many", (unsigned)n);
+    }
+    if (tree_size < need_tree || scratch_size < need_scratch) {
+        return gr_error_set(err, GR_EINVAL, "bvh build: %s memory too short (%zu bytes, need %zu)",
+                            (tree_size < need_tree) ? "tree" : "scratch",
+                            (tree_size < need_tree) ? tree_size : scratch_size,
+                            (tree_size < need_tree) ? need_tree : need_scratch);
+    }
+    for (i = 0; i < need_tree; i++) {
+        base[i] = 0; /* every byte defined: determinism of the bytes */
+    }
+    nodes_cap = max_nodes(n, &c);
+    h = (gr_bvh *)tree;
+    h->magic = BVH_MAGIC;
+    h->n_tris = n;
+    h->bins = (uint32_t)c.bins;
+    h->max_leaf_tris = (uint32_t)c.max_leaf_tris;
+    h->tri_offset = (uint32_t)(((HEADER_BYTES + (nodes_cap * sizeof(node))) + 15u) / 16u);
+    h->tree_bytes = (uint64_t)need_tree;
+
+    if (n > 0) {
+        prim_info *pi = (prim_info *)(void *)sb;
+        tri *tris;
+        bd.pi = pi;
+        bd.idx = (uint32_t *)(void *)(sb + ((size_t)n * sizeof(prim_info)));
+        bd.tmp = bd.idx + n;
+        bd.bins = (bin *)(void *)(sb + ((size_t)n * (sizeof(prim_info) + 8u)));
+        bd.suf = (suffix *)(void *)(bd.bins + (3 * c.bins));
+        bd.nodes = (node *)(void *)(base + HEADER_BYTES);
+        bd.n_bins = c.bins;
+        bd.k = min_side(&c);
+        bd.m = (uint32_t)c.max_leaf_tris;
+        bd.leaf_cap = 2u * (uint32_t)c.max_leaf_tris;
+        bd.n_nodes = 0;
+        bd.n_leaves = 0;
+        bd.max_depth = 0;
+        for (t = 0; t < n; t++) {
+            const uint32_t *ix = mesh->idx + (3 * (size_t)t);
+            gr_vec3 a = mesh->verts[ix[0]], b = mesh->verts[ix[1]], cc = mesh->verts[ix[2]];
+            prim_info *p = &pi[t];
+            p->lo[0] = gr_minr(a.x, gr_minr(b.x, cc.x));
+            p->lo[1] = gr_minr(a.y, gr_minr(b.y, cc.y));
+            p->lo[2] = gr_minr(a.z, gr_minr(b.z, cc.z));
+            p->hi[0] = gr_maxr(a.x, gr_maxr(b.x, cc.x));
+            p->hi[1] = gr_maxr(a.y, gr_maxr(b.y, cc.y));
+            p->hi[2] = gr_maxr(a.z, gr_maxr(b.z, cc.z));
+            p->c[0] = (p->lo[0] * GR_R(0.5)) + (p->hi[0] * GR_R(0.5));
+            p->c[1] = (p->lo[1] * GR_R(0.5)) + (p->hi[1] * GR_R(0.5));
+            p->c[2] = (p->lo[2] * GR_R(0.5)) + (p->hi[2] * GR_R(0.5));
+            bd.idx[t] = t;
+        }
+        build_nodes(&bd, n);
+        h->n_nodes = bd.n_nodes;
+        h->n_leaves = bd.n_leaves;
+        h->max_depth = bd.max_depth;
+        for (t = 0; t < 3; t++) {
+            h->root_lo[t] = bd.nodes[0].b[t];
+            h->root_hi[t] = bd.nodes[0].b[3 + t];
+        }
+        /* The triangles in leaf order. */
+        tris = (tri *)(void *)(base + (16u * (size_t)h->tri_offset));
+        for (t = 0; t < n; t++) {
+            uint32_t p = bd.idx[t];
+            const uint32_t *ix = mesh->idx + (3 * (size_t)p);
+            int k;
+            for (k = 0; k < 3; k++) {
+                gr_vec3 v = mesh->verts[ix[k]];
+                tris[t].v[(3 * k) + 0] = v.x;
+                tris[t].v[(3 * k) + 1] = v.y;
+                tris[t].v[(3 * k) + 2] = v.z;
+            }
+            tris[t].prim = p;
+        }
+    }
+    *out = h;
+    gr_error_clear(err);
+    return GR_OK;
+}
+
+/* ---- traversal ------------------------------------------------------------ */
+
+/* Everything a traversal needs per ray: the triangle-test setup, the
+ * permutation, and the box-test setup. */
+typedef struct bvh_ray {
+    gr__ray_setup rs;
+    int kx, ky, kz;      /* world axes of the sheared x, y, z */
+    gr_real inv[3];      /* 1 / dir (+-inf for a zero component) */
+    int near_off[3];     /* index into node.b of the plane entered first */
+    int far_off[3];      /* ... and of the plane left last */
+    gr_real o_near[3];   /* origin shifted so the near plane moves out by the margin */
+    gr_real o_far[3];    /* the same for the far plane */
+    int brute;           /* 1: no box culling (see setup_box_dir) */
+} bvh_ray;
+
+/* The direction part of the box setup. Returns 0 when the ray hits nothing. */
+static int setup_box_dir(bvh_ray *br, gr_vec3 d)
+{
+    gr_real dv[3];
+    int a;
+    if (!gr__setup_dir(d, &br->rs)) {
+        return 0;
+    }
+    br->kz = br->rs.kz;
+    br->kx = (br->kz + 1) % 3;
+    br->ky = (br->kz + 2) % 3;
+    dv[0] = d.x;
+    dv[1] = d.y;
+    dv[2] = d.z;
+    for (a = 0; a < 3; a++) {
+        br->inv[a] = GR_R(1.0) / dv[a];
+        /* 1 / -0 is -inf: the sign test below then picks the hi plane,
+         * which is right for either choice on a zero component. */
+        br->near_off[a] = (br->inv[a] >= GR_R(0.0)) ? a : (a + 3);
+        br->far_off[a] = (br->inv[a] >= GR_R(0.0)) ? (a + 3) : a;
+    }
+    /* A nonzero component so tiny (< 2^-128) that its inverse overflows
+     * would make the slab test wrong (the ray does cross that slab, at a
+     * huge t); such a ray is tested against every triangle instead. */
+    br->brute = 0;
+    for (a = 0; a < 3; a++) {
+        if (dv[a] != GR_R(0.0) && !gr__finite(br->inv[a])) {
+            br->brute = 1;
+        }
+    }
+    return 1;
+}
+
+/* The origin part: the margin (see the file comment): 2^-16 of the
+ * farthest scene corner's distance from the origin plus |o|. */
+static int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
+{
+    gr_real ov[3], r = GR_R(0.0), om = GR_R(0.0), m;
+    int a;
+    if (!gr__setup_org(o, &br->rs)) {
+        return 0;
+    }
+    ov[0] = o.x;
+    ov[1] = o.y;
+    ov[2] = o.z;
+    for (a = 0; a < 3; a++) {
+        r = gr_maxr(r, gr_maxr(gr_absr(bvh->root_lo[a] - ov[a]), gr_absr(bvh->root_hi[a] - ov[a])));
+        om = gr_maxr(om, gr_absr(ov[a]));
+    }
+    m = ((r + om) * GR_R(1.52587890625e-5)) + (FLT_MIN * GR_R(1024.0));
+    for (a = 0; a < 3; a++) {
+        if (br->near_off[a] == a) {
+            br->o_near[a] = ov[a] + m; /* (lo - m) - o = lo - (o + m) */
+            br->o_far[a] = ov[a] - m;
+        } else {
+            br->o_near[a] = ov[a] - m; /* (hi + m) - o = hi - (o - m) */
+            br->o_far[a] = ov[a] + m;
+        }
+    }
+    return 1;
+}
+
+/* The conservative box test: the slab test (Kay and Kajiya 1986) on the
+ * box grown by the margin, so that it accepts every box holding a triangle
+ * the triangle test hits with t in [tmin, tmax] (gr__tri_test puts the
+ * hit point within 2^-18 of the box; the margin is 4 times that, beyond
+ * the rounding of this test). Returns 1 and the entry t in *t_near (for
+ * ordering and for culling once tmax shrinks). NaN slab values (0 * inf:
+ * a zero direction component with the origin exactly on a grown plane)
+ * are ignored, which only accepts more; tmin and tmax are not NaN here. */
+static GR_INLINE int box_test(const bvh_ray *br, const node *nd, gr_real tmin, gr_real tmax,
+                              gr_real *t_near)
+{
+    const gr_real *b = nd->b;
+    gr_real n0 = (b[br->near_off[0]] - br->o_near[0]) * br->inv[0];
+    gr_real f0 = (b[br->far_off[0]] - br->o_far[0]) * br->inv[0];
+    gr_real n1 = (b[br->near_off[1]] - br->o_near[1]) * br->inv[1];
+    gr_real f1 = (b[br->far_off[1]] - br->o_far[1]) * br->inv[1];
+    gr_real n2 = (b[br->near_off[2]] - br->o_near[2]) * br->inv[2];
+    gr_real f2 = (b[br->far_off[2]] - br->o_far[2]) * br->inv[2];
+    /* (x > t) ? x : t keeps t when x is NaN (one maxss on x86). */
+    gr_real tn = (n0 > tmin) ? n0 : tmin;
+    gr_real tf = (f0 < tmax) ? f0 : tmax;
+    tn = (n1 > tn) ? n1 : tn;
+    tf = (f1 < tf) ? f1 : tf;
+    tn = (n2 > tn) ? n2 : tn;
+    tf = (f2 < tf) ? f2 : tf;
+    *t_near = tn;
+    return tn <= tf;
+}
+
+#define STACK_SIZE MAX_DEPTH
+
+/* The triangle test on a stored triangle, permuted for the ray. */
+static GR_INLINE int test_tri(const bvh_ray *br, const tri *tr, gr_real tmax, gr_real *t,
+                              gr_real *u, gr_real *v)
+{
+    const gr_real *p = tr->v;
+    int kx = br->kx, ky = br->ky, kz = br->kz;
+    return gr__tri_test(&br->rs, p[kx], p[ky], p[kz], p[3 + kx], p[3 + ky], p[3 + kz], p[6 + kx],
+                        p[6 + ky], p[6 + kz], tmax, t, u, v);
+}
+
+/* Closest hit over every triangle of the tree (the brute-force path). */
+static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
+{
+    const tri *tris = bvh_tris(bvh);
+    uint32_t i, best_p = 0;
+    gr_real best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
+    int found = 0;
+    for (i = 0; i < bvh->n_tris; i++) {
+        gr_real t, u, v;
+        if (test_tri(br, &tris[i], best_t, &t, &u, &v)
+            && (!found || t < best_t || tris[i].prim < best_p)) {
+            found = 1;
+            best_t = t;
+            best_u = u;
+            best_v = v;
+            best_p = tris[i].prim;
+        }
+    }
+    if (found && hit != NULL) {
+        hit->t = best_t;
+        hit->u = best_u;
+        hit->v = best_v;
+        hit->prim = best_p;
+    }
+    return found;
+}
+
+static int closest(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
+{
+    const node *nodes = bvh_nodes(bvh);
+    const tri *tris = bvh_tris(bvh);
+    uint32_t stack_n[STACK_SIZE], cur = 0, best_p = 0;
+    gr_real stack_t[STACK_SIZE];
+    gr_real tmin = br->rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
+    gr_real tl;
+    int sp = 0, found = 0;
+
+    if (bvh->n_nodes == 0 || !(tmin <= best_t)) {
+        return 0;
+    }
+    if (br->brute) {
+        return closest_all(bvh, br, hit);
+    }
+    if (!box_test(br, &nodes[0], tmin, best_t, &tl)) {
+        return 0;
+    }
+    for (;;) {
+        const node *nd = &nodes[cur];
+        if (nd->count == 0) {
+            gr_real tl0, tl1;
+            uint32_t l = cur + 1u, r = nd->first;
+            int h0 = box_test(br, &nodes[l], tmin, best_t, &tl0);
+            int h1 = box_test(br, &nodes[r], tmin, best_t, &tl1);
+            if (h0 && h1) {
+                if (tl1 < tl0) {
+                    stack_n[sp] = l;
+                    stack_t[sp] = tl0;
+                    cur = r;
+                } else {
+                    stack_n[sp] = r;
+                    stack_t[sp] = tl1;
+                    cur = l;
+                }
+                sp++;
+                continue;
+            }
+            if (h0 || h1) {
+                cur = h0 ? l : r;
+                continue;
+            }
+        } else {
+            const tri *tr = tris + nd->first;
+            uint32_t i;
+            for (i = 0; i < nd->count; i++) {
+                gr_real t, u, v;
+                if (test_tri(br, &tr[i], best_t, &t, &u, &v)
+                    && (!found || t < best_t || tr[i].prim < best_p)) {
+                    /* test_tri accepted t <= best_t, so here t < best_t
+                     * or a tie that the lower index wins. */
+                    found = 1;
+                    best_t = t;
+                    best_u = u;
+                    best_v = v;
+                    best_p = tr[i].prim;
+                }
+            }
+        }
+        /* Pop the next box that can still hold a hit at t <= best_t. A box
+         * is culled only when it starts strictly beyond best_t, so a tie
+         * with a lower index is still found. */
+        for (;;) {
+            if (sp == 0) {
+                goto done;
+            }
+            sp--;
+            if (!(stack_t[sp] > best_t)) {
+                cur = stack_n[sp];
+                break;
+            }
+        }
+    }
+done:
+    if (found && hit != NULL) {
+        hit->t = best_t;
+        hit->u = best_u;
+        hit->v = best_v;
+        hit->prim = best_p;
+    }
+    return found;
+}
+
+static int anyhit(const gr_bvh *bvh, const bvh_ray *br)
+{
+    const node *nodes = bvh_nodes(bvh);
+    const tri *tris = bvh_tris(bvh);
+    uint32_t stack_n[STACK_SIZE], cur = 0;
+    gr_real tmin = br->rs.tmin, tmax = br->rs.tmax, tl;
+    int sp = 0;
+
+    if (bvh->n_nodes == 0 || !(tmin <= tmax)) {
+        return 0;
+    }
+    if (br->brute) {
+        uint32_t i;
+        for (i = 0; i < bvh->n_tris; i++) {
+            gr_real t, u, v;
+            if (test_tri(br, &tris[i], tmax, &t, &u, &v)) {
+                return 1;
+            }
+        }
+        return 0;
+    }
+    if (!box_test(br, &nodes[0], tmin, tmax, &tl)) {
+        return 0;
+    }
+    for (;;) {
+        const node *nd = &nodes[cur];
+        if (nd->count == 0) {
+            gr_real tl0, tl1;
+            uint32_t l = cur + 1u, r = nd->first;
+            int h0 = box_test(br, &nodes[l], tmin, tmax, &tl0);
+            int h1 = box_test(br, &nodes[r], tmin, tmax, &tl1);
+            if (h0 && h1) {
+                /* Nearer first here too: near geometry occludes sooner. */
+                if (tl1 < tl0) {
+                    stack_n[sp++] = l;
+                    cur = r;
+                } else {
+                    stack_n[sp++] = r;
+                    cur = l;
+                }
+                continue;
+            }
+            if (h0 || h1) {
+                cur = h0 ? l : r;
+                continue;
+            }
+        } else {
+            const tri *tr = tris + nd->first;
+            uint32_t i;
+            for (i = 0; i < nd->count; i++) {
+                gr_real t, u, v;
+                if (test_tri(br, &tr[i], tmax, &t, &u, &v)) {
+                    return 1;
+                }
+            }
+        }
+        if (sp == 0) {
+            return 0;
+        }
+        cur = stack_n[--sp];
+    }
+}
+
+static int bvh_usable(const gr_bvh *bvh) { return bvh != NULL && bvh->magic == BVH_MAGIC; }
+
+int gr_bvh_intersect(const gr_bvh *bvh, const gr_ray *ray, gr_hit *hit)
+{
+    bvh_ray br;
+    if (!bvh_usable(bvh) || ray == NULL || !setup_box_dir(&br, ray->dir)
+        || !setup_box_org(&br, bvh, ray->org)) {
+        return 0;
+    }
+    br.rs.tmin = ray->tmin;
+    br.rs.tmax = ray->tmax;
+    return closest(bvh, &br, hit);
+}
+
+int gr_bvh_occluded(const gr_bvh *bvh, const gr_ray *ray)
+{
+    bvh_ray br;
+    if (!bvh_usable(bvh) || ray == NULL || !setup_box_dir(&br, ray->dir)
+        || !setup_box_org(&br, bvh, ray->org)) {
+        return 0;
+    }
+    br.rs.tmin = ray->tmin;
+    br.rs.tmax = ray->tmax;
+    return anyhit(bvh, &br);
+}
+
+void gr_bvh_occluded_dir(const gr_bvh *bvh, gr_vec3 dir, const gr_vec3 *orgs, gr_real tmin,
+                         const gr_real *tmax, uint32_t n, uint8_t *out)
+{
+    bvh_ray br;
+    uint32_t i;
+    int dir_ok;
+    if (out == NULL) {
+        return;
+    }
+    if (!bvh_usable(bvh) || orgs == NULL || tmax == NULL) {
+        for (i = 0; i < n; i++) {
+            out[i] = 0;
+        }
+        return;
+    }
+    /* The shear, the inverse direction and the plane choice once. */
+    dir_ok = setup_box_dir(&br, dir);
+    br.rs.tmin = tmin;
+    for (i = 0; i < n; i++) {
+        br.rs.tmax = tmax[i];
+        out[i] = (uint8_t)((dir_ok && setup_box_org(&br, bvh, orgs[i])) ? anyhit(bvh, &br) : 0);
+    }
+}
+
+void gr_bvh_occluded_org(const gr_bvh *bvh, gr_vec3 org, const gr_vec3 *dirs, gr_real tmin,
+                         gr_real tmax, uint32_t n, uint8_t *out)
+{
+    bvh_ray br;
+    uint32_t i;
+    if (out == NULL) {
+        return;
+    }
+    if (!bvh_usable(bvh) || dirs == NULL) {
+        for (i = 0; i < n; i++) {
+            out[i] = 0;
+        }
+        return;
+    }
+    br.rs.tmin = tmin;
+    br.rs.tmax = tmax;
+    for (i = 0; i < n; i++) {
+        out[i] = (uint8_t)((setup_box_dir(&br, dirs[i]) && setup_box_org(&br, bvh, org))
+                               ? anyhit(bvh, &br)
+                               : 0);
+    }
+}
+
+void gr_bvh_get_stats(const gr_bvh *bvh, gr_bvh_stats *st)
+{
+    const node *nodes;
+    uint32_t i;
+    double root_area, sum = 0.0;
+    if (st == NULL) {
+        return;
+    }
+    st->n_nodes = 0;
+    st->n_leaves = 0;
+    st->n_tris = 0;
+    st->max_depth = 0;
+    st->tree_bytes = 0;
+    st->sah_cost = 0.0;
+    if (!bvh_usable(bvh)) {
+        return;
+    }
+    st->n_nodes = bvh->n_nodes;
+    st->n_leaves = bvh->n_leaves;
+    st->n_tris = bvh->n_tris;
+    st->max_depth = bvh->max_depth;
+    st->tree_bytes = (size_t)bvh->tree_bytes;
+    if (bvh->n_nodes == 0) {
+        return;
+    }
+    nodes = bvh_nodes(bvh);
+    root_area = (double)half_area(nodes[0].b, nodes[0].b + 3);
+    for (i = 0; i < bvh->n_nodes; i++) {
+        double a = (double)half_area(nodes[i].b, nodes[i].b + 3);
+        sum += (nodes[i].count == 0) ? a : (a * (double)nodes[i].count);
+    }
+    /* SAH cost relative to the root's area (C_T = C_I = 1); a flat scene
+     * (zero root area) reports the plain count of triangles per ray. */
+    st->sah_cost = (root_area > 0.0) ? (sum / root_area) : (double)bvh->n_tris;
+}

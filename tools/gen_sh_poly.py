@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Generates src/sh/sh_poly.h: trig-free polynomial evaluation of the real
+spherical harmonics y_lm for bands l = 0 .. 5 (L <= 6), in double and float.
+Run from the repository root:
+
+    python3 tools/gen_sh_poly.py > src/sh/sh_poly.h
+
+Needs mpmath (Debian: python3-mpmath). Deterministic: same output every run.
+
+Convention (docs/sh.md): Sloan, "Stupid Spherical Harmonics (SH) Tricks"
+(2008), appendix A1 - real SH with the Condon-Shortley phase kept inside the
+associated Legendre function:
+
+    P_l^m(z) = (-1)^m (1 - z^2)^(m/2) d^m/dz^m P_l(z)        (m >= 0)
+    K_l^m    = sqrt((2l + 1) / (4 pi) * (l - m)! / (l + m)!)
+    y_l0     = K_l^0 P_l(z)
+    y_lm     = sqrt(2) K_l^m cos(m phi) P_l^m(z)              (m > 0)
+    y_l-m    = sqrt(2) K_l^m sin(m phi) P_l^m(z)              (m > 0)
+
+In Cartesian form (x, y, z) = (sin t cos phi, sin t sin phi, cos t), with
+C_m + i S_m = (x + i y)^m = sin^m t (cos m phi + i sin m phi):
+
+    y_lm  = A_lm(z) C_m,   y_l-m = A_lm(z) S_m,
+    A_lm(z) = N_lm (-1)^m d^m/dz^m P_l(z),  N_lm = sqrt(2) K_l^m (m > 0), K_l^0 (m = 0)
+
+A_lm is a polynomial of degree l - m with only the parity of l - m, printed
+here (in exact rational arithmetic times one square root, evaluated in 40
+digits) as a Horner polynomial in z^2, times z when l - m is odd. The
+decimal constants carry 21 significant digits, so the compiler rounds them
+correctly to double and to float.
+
+The variables are the SH frame (z up); src/sh/basis.c maps world
+coordinates into it (SH x = world x, SH y = -world z, SH z = world y).
+"""
+from fractions import Fraction
+import mpmath as mp
+
+mp.mp.dps = 40
+MAX_L = 6
+
+
+def legendre(l):
+    """Coefficients (index = power) of P_l by Bonnet's recurrence, exact."""
+    p0, p1 = [Fraction(1)], [Fraction(0), Fraction(1)]
+    if l == 0:
+        return p0
+    for n in range(1, l):
+        # (n+1) P_{n+1} = (2n+1) z P_n - n P_{n-1}
+        nxt = [Fraction(0)] * (n + 2)
+        for i, c in enumerate(p1):
+            nxt[i + 1] += Fraction(2 * n + 1, n + 1) * c
+        for i, c in enumerate(p0):
+            nxt[i] -= Fraction(n, n + 1) * c
+        p0, p1 = p1, nxt
+    return p1
+
+
+def deriv(p, m):
+    for _ in range(m):
+        p = [i * p[i] for i in range(1, len(p))]
+    return p
+
+
+def fact(n):
+    r = 1
+    for i in range(2, n + 1):
+        r *= i
+    return r
+
+
+def norm_sq(l, m):
+    """N_lm^2 / (1/pi) as an exact rational."""
+    k2 = Fraction(2 * l + 1, 4) * Fraction(fact(l - m), fact(l + m))
+    return 2 * k2 if m > 0 else k2
+
+
+def lit(v, suffix):
+    s = mp.nstr(v, 21, min_fixed=-4, max_fixed=4, strip_zeros=False)
+    if 'e' not in s and '.' not in s:
+        s += '.0'
+    return s + suffix
+
+
+def emit(ctype, suffix, name):
+    out = []
+    out.append('/* y_lm for l < L (1 <= L <= 6) at the unit SH-frame direction')
+    out.append(' * (x, y, z), written to out[l(l+1)+m]. */')
+    out.append('static void %s(int L, %s x, %s y, %s z, %s *out)' % (name, ctype, ctype, ctype, ctype))
+    out.append('{')
+    out.append('    %s z2 = z * z;' % ctype)
+    out.append('    %s c[%d], s[%d];' % (ctype, MAX_L, MAX_L))
+    out.append('    int m = 0;')
+    out.append('    c[0] = 1.0%s;' % suffix)
+    out.append('    s[0] = 0.0%s;' % suffix)
+    out.append('    /* C_m + i S_m = (x + i y)^m */')
+    out.append('    for (m = 1; m < L; m++) {')
+    out.append('        c[m] = (x * c[m - 1]) - (y * s[m - 1]);')
+    out.append('        s[m] = (x * s[m - 1]) + (y * c[m - 1]);')
+    out.append('    }')
+    out.append('    (void)z2;')
+    for l in range(MAX_L):
+        if l > 0:
+            out.append('    if (L <= %d) {' % l)
+            out.append('        return;')
+            out.append('    }')
+        out.append('    /* band %d */' % l)
+        pl = legendre(l)
+        for m in range(l + 1):
+            q = deriv(pl, m)
+            sign = -1 if (m % 2) else 1
+            n = mp.sqrt(mp.mpf(norm_sq(l, m).numerator) / norm_sq(l, m).denominator / mp.pi)
+            deg = l - m
+            # terms z^deg, z^(deg-2), ... ; Horner in z2 from the top
+            pows = list(range(deg, -1, -2))
+            coefs = [sign * n * mp.mpf(q[p].numerator) / q[p].denominator for p in pows]
+            expr = lit(coefs[0], suffix)
+            for cf in coefs[1:]:
+                expr = '((%s * z2) + %s)' % (expr, lit(cf, suffix))
+            if deg % 2 == 1:
+                expr = '(%s * z)' % expr
+            if m == 0:
+                out.append('    out[%d] = %s;' % (l * (l + 1), expr))
+            else:
+                out.append('    {')
+                out.append('        %s a = %s;' % (ctype, expr))
+                out.append('        out[%d] = a * s[%d];' % (l * (l + 1) - m, m))
+                out.append('        out[%d] = a * c[%d];' % (l * (l + 1) + m, m))
+                out.append('    }')
+    out.append('}')
+    return '\n'.join(out)
+
+
+def main():
+    print('/* Generated by tools/gen_sh_poly.py - do not edit by hand. */')
+    print('#ifndef GROTTO_SH_POLY_H')
+    print('#define GROTTO_SH_POLY_H')
+    print('')
+    print('#define SH_POLY_MAX_BANDS %d' % MAX_L)
+    print('')
+    print(emit('double', '', 'poly_eval_d'))
+    print('')
+    print(emit('float', 'f', 'poly_eval_f'))
+    print('')
+    print('#endif /* GROTTO_SH_POLY_H */')
+
+
+if __name__ == '__main__':
+    main()

@@ -277,12 +277,12 @@ int cli_render(int argc, char **argv)
 #pragma omp atomic capture
 #endif
             done = ++rows_done;
+            /* Any thread may report (one that finishes no row must not
+             * silence the line); the update itself is rate-limited. */
 #if GR_OPENMP
-            if (omp_get_thread_num() == 0)
+#pragma omp critical(grotto_progress)
 #endif
-            {
-                cli_progress_update(&prog, (double)done / (double)img.height);
-            }
+            cli_progress_update(&prog, (double)done / (double)img.height);
         }
         cli_progress_end(&prog);
         st = gr_image_write(out, &img, (float)scene.image.exposure, &err);

@@ -65,7 +65,8 @@ GR_API void gr_mesh_vertex_normals(const gr_mesh *mesh, gr_vec3 *normals);
 /* ---- the BVH ------------------------------------------------------------ */
 
 /* A bounding volume hierarchy over a mesh's triangles (geom/bvh.c):
- * binned surface-area-heuristic build, compact nodes, triangle data copied
+ * binned surface-area-heuristic build, collapsed to compact 4-wide nodes
+ * (about 59 bytes per triangle with the defaults), triangle data copied
  * in, so the mesh may be freed after the build. It lives inside memory the
  * caller provides; nothing here allocates.
  * Queries give exactly the results of the exhaustive loops above (the same
@@ -76,7 +77,12 @@ typedef struct gr_bvh gr_bvh;
 
 typedef struct gr_bvh_config {
     int bins;          /* SAH bins per axis, 4..64; default 16 */
-    int max_leaf_tris; /* 1..16; default 4 */
+    /* 1..16; default 4. Not a strict maximum: a node of at most this many
+     * triangles is always a leaf, but the SAH may keep a node of up to
+     * twice as many as a leaf when that is cheaper than cutting it, so
+     * leaves hold at most 2 * max_leaf_tris triangles (and, in a tree of
+     * at least max_leaf_tris / 2 + 1 triangles, at least that many). */
+    int max_leaf_tris;
 } gr_bvh_config;
 
 /* The documented defaults. */

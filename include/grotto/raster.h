@@ -1,9 +1,17 @@
 /*
- * grotto/raster.h - the pinhole camera (shared by ray casting and, in a
- * later issue, the scanline rasterizer).
+ * grotto/raster.h - the pinhole camera (shared by ray casting and
+ * rasterization) and the scanline triangle rasterizer that fills a G-buffer
+ * a band of rows at a time (docs/raster.md).
  *
  * Pixel (i, j), i the column from the left and j the row from the top, has
- * its centre at (i + 0.5, j + 0.5); a camera ray passes through that centre.
+ * its centre at (i + 0.5, j + 0.5); a camera ray passes through that centre,
+ * and the rasterizer samples coverage, depth and attributes exactly there.
+ *
+ * Memory: nothing here allocates. Transformed vertices and the G-buffer live
+ * in arrays the caller sized (gr_gbuffer_size).
+ * Threads: gr_raster_band is a pure function of (frame, meshes, band); bands
+ * may be rendered concurrently into separate G-buffers, and any split of the
+ * image into bands gives the same bytes.
  */
 #ifndef GROTTO_RASTER_H
 #define GROTTO_RASTER_H
@@ -33,6 +41,166 @@ GR_API gr_status gr_camera_init(gr_camera *cam, const gr_camera_desc *desc, int 
  * (i, j) is (i + 0.5, j + 0.5)): origin at the camera, unit direction,
  * [0, +inf). */
 GR_API gr_ray gr_camera_ray(const gr_camera *cam, gr_real px, gr_real py);
+
+/* ---- the scanline rasterizer (raster/raster.c, docs/raster.md) ---------- */
+
+/* What a G-buffer pixel shows (gr_gbuffer.what; gr_raster_mesh.what). */
+#define GR_GB_NONE 0  /* nothing: sky or beyond every mesh */
+#define GR_GB_WATER 1 /* the water surface grid */
+#define GR_GB_ROCK 2  /* the cave */
+
+/* gr_gbuffer.flags bits. */
+#define GR_GB_BACK 1u /* the camera sees the triangle's back: its winding is
+                       * clockwise from the camera, so the winding (and any
+                       * normal built from it, as gr_mesh_vertex_normals does)
+                       * points away from the camera. Flip it to face the
+                       * camera. */
+
+/* gr_gbuffer.id of a pixel that shows nothing. */
+#define GR_GB_NO_ID 0xffffffffu
+
+/* Limits (docs/raster.md, "Fixed point"): images up to 16384 pixels a side
+ * (as gr_image_desc); 8 bits of subpixel precision; a guard band reaching
+ * 2^17 pixels from the image centre (triangles beyond it are clipped in view
+ * space); world vertices with a coordinate farther than 1e9 m from the
+ * camera, or not finite, drop their triangles; up to 65535 meshes a band. */
+#define GR_RASTER_MAX_SIZE 16384
+#define GR_RASTER_SUBPIXEL_BITS 8
+#define GR_RASTER_GUARD 131072
+#define GR_RASTER_MAX_COORD GR_R(1.0e9)
+#define GR_RASTER_MAX_MESHES 65535
+
+/* Rasterizer options (NULL = gr_raster_config_default()). */
+typedef struct gr_raster_config {
+    gr_real near; /* m, the near plane's distance along fwd; > 0 and finite;
+                   * default 0.01. Geometry nearer than this is clipped. */
+} gr_raster_config;
+
+/* The documented defaults: near = 0.01 m. */
+GR_API gr_raster_config gr_raster_config_default(void);
+
+/* One frame's projection: the camera and the constants derived from it.
+ * Built by gr_raster_frame_init, then read-only (share it between threads).
+ * The mapping of a view-space point (x, y, z) (x along cam.right, y along
+ * cam.up, z along cam.fwd, origin at cam.pos, metres) to pixels is
+ *   px = cx + kx x / z,  py = cy - ky y / z,
+ * cx = width / 2, cy = height / 2, kx = width / (2 aspect tan_half_h),
+ * ky = height / (2 tan_half_h): the inverse of gr_camera_ray, so the world
+ * point a camera ray through (px, py) meets projects back to (px, py). */
+typedef struct gr_raster_frame {
+    gr_camera cam;      /* a copy */
+    gr_real near;       /* m */
+    gr_real cx, cy;     /* px, the image centre */
+    gr_real kx, ky;     /* px, focal lengths (see above) */
+    gr_real xlo, xhi;   /* px, the guard band in x (projections clamp here) */
+    gr_real ylo, yhi;   /* px, the guard band in y */
+} gr_raster_frame;
+
+/* Sets up *fr for camera *cam (as gr_camera_init left it; up to
+ * GR_RASTER_MAX_SIZE pixels a side) and cfg (NULL: defaults). GR_OK, or
+ * GR_EINVAL for a NULL argument or a near plane that is not positive and
+ * finite, or GR_ERANGE for an image larger than GR_RASTER_MAX_SIZE. */
+GR_API gr_status gr_raster_frame_init(gr_raster_frame *fr, const gr_camera *cam,
+                                      const gr_raster_config *cfg, gr_error *err);
+
+/* A vertex transformed for one frame: the view-space position, and when it
+ * is inside the near plane and the guard band (clip == 0) its screen
+ * position in fixed point. Written by gr_raster_transform. */
+typedef struct gr_raster_vertex {
+    gr_real x, y, z; /* m, view space (see gr_raster_frame) */
+    int32_t fx, fy;  /* 1/256 px: round(256 px), round(256 py); 0 unless
+                      * clip == 0 */
+    uint32_t clip;   /* 0 inside; else outcode bits (near, guard band left,
+                      * right, top, bottom) or 0x80 for a vertex that is not
+                      * finite or beyond GR_RASTER_MAX_COORD */
+} gr_raster_vertex;
+
+/* Transforms verts[0 .. n) into out[0 .. n) for frame fr: each vertex once
+ * per frame, shared by every band. Ranges may be transformed separately (and
+ * concurrently): out[k] depends on verts[k] and fr only. Cannot fail; NULL
+ * arguments do nothing. */
+GR_API void gr_raster_transform(const gr_raster_frame *fr, const gr_vec3 *verts, uint32_t n,
+                                gr_raster_vertex *out);
+
+/* One mesh submitted to a band. Triangle k of mesh gets the id
+ * id_offset + k, which must fit below GR_GB_NO_ID. Triangles with an index
+ * >= n_verts, with a vertex transformed with clip & 0x80, or of zero area in
+ * fixed point are skipped (never a crash); double-sided: winding only sets
+ * GR_GB_BACK. */
+typedef struct gr_raster_mesh {
+    const gr_mesh *mesh;         /* indices (and world vertices, for the
+                                  * G-buffer position) */
+    const gr_vec3 *normals;      /* n_verts unit vertex normals, or NULL: the
+                                  * flat normal of the winding */
+    const gr_raster_vertex *xf;  /* n_verts: gr_raster_transform of
+                                  * mesh->verts with the same frame */
+    uint32_t id_offset;          /* id of triangle 0 */
+    uint8_t what;                /* GR_GB_WATER, GR_GB_ROCK, ...; 1..255 */
+} gr_raster_mesh;
+
+/* A G-buffer band: per pixel of rows [y0, y1) x columns [0, width) what the
+ * camera sees there. Pixel (i, j) is element (j - y0) * width + i of each
+ * array. Where nothing is seen: what = GR_GB_NONE, id = GR_GB_NO_ID,
+ * depth = +inf, pos, nrm, u, v, flags all 0. The arrays point into memory
+ * the caller gave gr_gbuffer_init; a G-buffer is written by one
+ * gr_raster_band call at a time. */
+typedef struct gr_gbuffer {
+    int width;       /* pixels, as the frame */
+    int rows;        /* capacity: the most rows a band may have */
+    int y0, y1;      /* the band last rendered (0, 0 after init) */
+    gr_vec3 *pos;    /* m, world position, perspective-correct */
+    gr_vec3 *nrm;    /* unit world normal: the vertex normals interpolated
+                      * perspective-correctly (or the flat normal), as given:
+                      * not flipped toward the camera (see GR_GB_BACK) */
+    gr_real *depth;  /* m, view-space z (distance along cam.fwd), >= near */
+    gr_real *u, *v;  /* perspective-correct barycentrics of the triangle's
+                      * vertices 1 and 2 (as gr_hit), may lie a hair outside
+                      * [0, 1] on edges */
+    uint32_t *id;    /* the triangle's id (gr_raster_mesh.id_offset + index) */
+    uint8_t *what;   /* the mesh's what; GR_GB_NONE for nothing */
+    uint8_t *flags;  /* GR_GB_BACK */
+    uint16_t *mesh;  /* index of the mesh in the band's array (0 for none) */
+    uint64_t *key__private;   /* depth-test scratch */
+    gr_real *sx__private;     /* per column: the camera's x slope */
+    gr_real *sy__private;     /* per row of the band: its y slope */
+} gr_gbuffer;
+
+/* Bytes gr_gbuffer_init needs for a band of rows rows of width pixels (52 bytes
+ * a pixel and 4 a row and a column), or 0 when width or rows is outside
+ * [1, GR_RASTER_MAX_SIZE] or the size overflows size_t. */
+GR_API size_t gr_gbuffer_size(int width, int rows);
+
+/* Points *gb's arrays into mem[0 .. size), which must be aligned to 8 bytes
+ * and at least gr_gbuffer_size(width, rows) long, and sets y0 = y1 = 0.
+ * The caller keeps mem alive as long as *gb. GR_OK, or GR_EINVAL for a NULL
+ * or misaligned argument, sizes out of range or mem too short. */
+GR_API gr_status gr_gbuffer_init(gr_gbuffer *gb, int width, int rows, void *mem, size_t size,
+                                 gr_error *err);
+
+/* Rasterizes meshes[0 .. n_meshes) into rows [y0, y1) of the image: clears
+ * the band, scan-converts every triangle (near-plane and guard-band
+ * clipping, 8-bit subpixel fixed-point edge functions, top-left fill rule,
+ * z-buffer) and resolves each pixel's nearest triangle into *gb (which then
+ * holds rows [y0, y1)). Depth ties: the lower what, then the lower id, then
+ * the lower mesh index wins; so with distinct ids the result does not depend
+ * on the order of meshes or triangles. Deterministic: the same bytes for any
+ * split of the image into bands, any thread running them, any compiler.
+ * GR_OK, or GR_EINVAL (err says which; *gb untouched) for a NULL argument,
+ * a mesh without indices or transformed vertices, what 0, ids reaching
+ * GR_GB_NO_ID, more than GR_RASTER_MAX_MESHES meshes, a G-buffer of another
+ * width, or a band outside [0, height) or taller than gb->rows (an empty
+ * band, y0 == y1, is fine). */
+GR_API gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                int n_meshes, int y0, int y1, gr_gbuffer *gb, gr_error *err);
+
+/* Depth complexity, for tests and statistics: adds to counts[(j - y0) *
+ * width + i] the number of triangles (after clipping) whose coverage, under
+ * the same fill rule, includes pixel (i, j), for rows [y0, y1); no depth
+ * test. A mesh tiling the view covers each pixel exactly once. The same
+ * checks and statuses as gr_raster_band. */
+GR_API gr_status gr_raster_overdraw(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                    int n_meshes, int y0, int y1, uint32_t *counts,
+                                    gr_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,87 +1,138 @@
 /*
- * bvh.c - binned-SAH BVH build and stack-based traversal, with results
- * identical to the exhaustive loops of mesh.c.
+ * bvh.c - binned-SAH BVH build, collapsed to a 4-wide tree, and its
+ * stack-based traversal, with results identical to the exhaustive loops
+ * of mesh.c.
  *
- * Build: top down with an explicit stack. Each node's triangles are binned
- * by centroid into cfg->bins bins per axis, and the node is cut at the bin
- * boundary where the surface-area heuristic is lowest (Wald 2007, "On fast
- * construction of SAH-based bounding volume hierarchies"; MacDonald and
- * Booth 1990 for the SAH). Cost constants: traversal C_T = 1, triangle
- * C_I = 1, so a cut pays when A_L n_L + A_R n_R + A < A n (half areas).
- * O(n log n): every level of the tree touches each triangle a constant
- * number of times (a bounds pass, a binning pass, a partition pass).
+ * Build: a binary tree first (in scratch memory), top down with an
+ * explicit stack. Each node's triangles are binned by centroid into
+ * cfg->bins bins per axis, and the node is cut at the bin boundary where
+ * the surface-area heuristic is lowest (Wald 2007, "On fast construction
+ * of SAH-based bounding volume hierarchies"; MacDonald and Booth 1990 for
+ * the SAH). Cost constants: traversal C_T = 1, triangle C_I = 1, so a cut
+ * pays when A_L n_L + A_R n_R + A < A n (half areas). O(n log n): every
+ * level of the tree touches each triangle a constant number of times (a
+ * bounds pass, a binning pass, a partition pass). Then the binary tree is
+ * collapsed into 4-wide nodes (see collapse), in O(n): top down, each
+ * node opening the biggest inner boxes below it until it has 4 children
+ * (greedy_items; about 8% faster queries than the bottom-up collapse);
+ * should that need more nodes than gr_bvh_build_size reserved (possible
+ * in principle, e.g. a complete tree of minimal leaves; test_bvh builds
+ * one), bottom up instead, which always fits.
  *
  * Tunables and invariants:
  *  - A node with at most cfg->max_leaf_tris (M) triangles is a leaf.
  *  - Every cut leaves at least K = M / 2 + 1 triangles on each side, so
- *    every leaf of a tree of n >= K triangles holds at least K, the tree
- *    has at most 2 floor(n / K) - 1 nodes, and gr_bvh_build_size can
- *    reserve that without seeing the geometry. A node of n < 2K (too few
- *    to cut that way) is a leaf of at most M + 1 triangles.
+ *    every leaf of a tree of n >= K triangles holds at least K, the
+ *    binary tree has at most L = floor(n / K) leaves, and gr_bvh_build_size
+ *    can reserve the nodes without seeing the geometry. A node of n < 2K
+ *    (too few to cut that way) is a leaf of at most M + 1 triangles.
  *  - A larger node becomes a leaf only when the SAH says so and it holds
- *    at most 2M triangles (SAH_LEAF_CAP).
+ *    at most 2M triangles (SAH_LEAF_CAP). So a leaf holds at most 2M
+ *    triangles (geom.h says so of max_leaf_tris).
  *  - When no bin boundary gives K on both sides (clustered or equal
  *    centroids), or below depth SAH_DEPTH, the node is cut at the object
  *    median along the widest centroid axis (a stable sort by centroid,
  *    then by triangle index). Each median halves the node, so the depth
- *    is at most SAH_DEPTH + 28 < MAX_DEPTH = 64 for n <= 2^28: the
- *    traversal stack of MAX_DEPTH entries cannot overflow, and the build
- *    never recurses.
+ *    is at most SAH_DEPTH + 28 < MAX_DEPTH = 64 for n <= 2^28, and the
+ *    build never recurses. The 4-wide tree is no deeper.
+ *  - The bottom-up collapse gives every 4-wide node but the root at
+ *    least 3 children, so there are at most L / 2 of them: what
+ *    gr_bvh_build_size reserves.
  *
  * Layout (all in the caller's tree memory, 16-byte aligned):
- *   [gr_bvh header, 64 bytes][nodes, 32 bytes each, depth first: the left
- *   child of node i is node i + 1][triangles, 40 bytes each, in leaf
- *   order: the nine vertex coordinates as in the mesh and the original
- *   triangle index]. With the default M = 4 (K = 3) that is at most
- *   64 + 21.4 n + 40 n bytes, about 61.4 bytes per triangle.
+ *   [gr_bvh header, 64 bytes][4-wide nodes, 112 bytes each, depth first
+ *   from the root, node 0: per child its box (the 4 children's boxes as
+ *   structure of arrays, so the box test is one 4-lane loop that gcc and
+ *   clang vectorise) and its reference (inner node index, or a leaf's
+ *   first triangle)][triangles, 40 bytes each, in leaf order: the nine
+ *   vertex coordinates as in the mesh and the original triangle index,
+ *   whose top bit marks a leaf's last triangle, so a leaf needs no count].
+ *   With the default M = 4 (K = 3) that is at most
+ *   64 + 112 n / 6 + 15 + 40 n bytes, about 58.7 bytes per triangle (the
+ *   binary layout it replaced, 32-byte nodes, took 61.4).
  *
- * Traversal: closest hit visits the nearer child first and keeps the far
- * one on a fixed stack; any hit stops at the first hit. Triangles are
- * tested with gr__tri_test (geom_int.h), the same arithmetic as the
- * exhaustive loops, so the BVH gives exactly their t, u, v and triangle
- * provided the box test never culls a box holding a triangle the
- * triangle test would hit. The box test is made conservative for that
- * (see box_test): gr__tri_test accepts a hit only when its point lies in
- * the triangle's box grown by 2^-18 of the vertices' distance from the
- * origin (which also rejects the far-off false hits that rounding gives
- * nearly degenerate triangles), and every node box is grown by 2^-16 of
- * the origin's distance to the scene (plus |o|, so o +- margin is not
- * lost to rounding): a 4x safety factor over that, and far above the few
- * ulps of rounding in the slab test, while still only about 15 um per
- * metre of scene, which costs no measurable culling.
+ * Traversal: one loop per dominant axis of the ray (bvh_trav.h, included
+ * three times), so the triangle test's vertex loads have fixed offsets. At
+ * an inner node the four child boxes are tested at once (box4); the hit
+ * children are sorted by entry distance, the nearest is visited next and
+ * the others go on a fixed stack (farthest first). Closest hit pops only
+ * boxes that start no later than the best hit so far; any hit stops at
+ * the first hit. Why 4-wide: the traversal's cost is its chain of
+ * dependent, unpredictable steps (load a node, test, branch on which
+ * child), not its arithmetic; a 4-wide tree has half the depth of the
+ * binary one, and its four box tests are independent work for the vector
+ * unit. (Measured on the built-in and the rough cave, single rays: about
+ * 1.2x the binary tree with child boxes in the parent, which was itself
+ * barely faster than the first 32-byte-node layout.)
+ * Triangles are tested with gr__tri_test (geom_int.h), the same
+ * arithmetic as the exhaustive loops, so the BVH gives exactly their t,
+ * u, v and triangle provided the box test never culls a box holding a
+ * triangle the triangle test would hit. The box test is made conservative
+ * for that (see box4): gr__tri_test accepts a hit only when its point
+ * lies in the triangle's box grown by 2^-18 of the vertices' distance
+ * from the origin (which also rejects the far-off false hits that
+ * rounding gives nearly degenerate triangles), and every node box is
+ * grown by 2^-16 of the origin's distance to the scene (plus |o|, so
+ * o +- margin is not lost to rounding): a 4x safety factor over that, and
+ * far above the few ulps of rounding in the slab test, while still only
+ * about 15 um per metre of scene, which costs no measurable culling.
  * Ties in t go to the lower original triangle index whatever the visiting
  * order: a candidate at the best t replaces it when its index is lower,
  * and a box is culled only when it starts strictly beyond the best t.
+ * The batch calls share the per-direction (or per-origin) setup.
  *
  * Determinism: the build uses float +, -, *, / and comparisons only, in a
  * fixed order; equal SAH costs go to the lower axis, then the lower bin
  * (strict '<' in the sweep); partitions are stable; nothing depends on
  * threads. Every byte of the tree memory up to tree_bytes is written
- * (padding and unused node slots are zeroed), so the same mesh and cfg
+ * (padding and unused node memory are zeroed; unused child slots hold the
+ * empty box and CHILD_NONE), so the same mesh and cfg
  * give the same bytes on every machine.
  */
 #include "geom_int.h"
 
 #define BVH_MAGIC 0x48565267u /* "gRVH" */
 #define HEADER_BYTES 64u
-#define MAX_DEPTH 64     /* traversal stack entries; the build stays below */
+#define MAX_DEPTH 64     /* the build's trees stay below this depth */
 #define SAH_DEPTH 32     /* below this depth every cut is an object median */
 #define MAX_TRIS (1u << 28)
 #define NO_NODE 0xffffffffu
 
-/* 32 bytes: two nodes per 64-byte cache line. */
-typedef struct node {
+/* The binary node of the build (in scratch memory only): its box and,
+ * for an inner node, the right child (the left one is this + 1). */
+typedef struct bnode {
     gr_real b[6];   /* box: lo x, y, z, then hi x, y, z (m) */
     uint32_t first; /* leaf: first triangle; inner: right child (left = this + 1) */
     uint32_t count; /* leaf: triangles (> 0); inner: 0 */
+} bnode;
+GR_STATIC_ASSERT(sizeof(bnode) == 32, bvh_bnode_is_32_bytes);
+
+/* The node of the tree: four children (a 4-wide BVH, collapsed from the
+ * binary one), their boxes side by side in structure-of-arrays order so
+ * that the box test of a traversal step is one loop over 4 lanes, which
+ * compilers vectorise: coordinate of axis a, side s (0 lo, 1 hi), child c
+ * at b[8 a + 4 s + c]. child[c]: an inner child's node index, or
+ * CHILD_LEAF | its first triangle (the leaf's last triangle carries
+ * TRI_LAST), or CHILD_NONE for an unused slot. An unused slot's box is
+ * empty (lo FLT_MAX, hi -FLT_MAX), which no ray enters; should rounding at
+ * the limits of the float range (an origin at +-FLT_MAX, a NaN slab value
+ * ignored) ever let one in, CHILD_NONE is the first leaf, and testing
+ * more triangles than needed never changes a result. */
+typedef struct node {
+    gr_real b[24];
+    uint32_t child[4];
 } node;
-GR_STATIC_ASSERT(sizeof(node) == 32, bvh_node_is_32_bytes);
+GR_STATIC_ASSERT(sizeof(node) == 112, bvh_node_is_112_bytes);
+
+#define CHILD_LEAF 0x80000000u
+#define CHILD_NONE (CHILD_LEAF | 0u)
+#define TRI_LAST 0x80000000u /* in tri.prim: the last triangle of its leaf */
 
 /* A triangle as stored in the tree: the exact vertex floats (the test must
  * see the same bits as the exhaustive loop) and its index in the mesh. */
 typedef struct tri {
     gr_real v[9];  /* a.x a.y a.z b.x b.y b.z c.x c.y c.z */
-    uint32_t prim; /* triangle index in the mesh */
+    uint32_t prim; /* triangle index in the mesh, | TRI_LAST on a leaf's last */
 } tri;
 GR_STATIC_ASSERT(sizeof(tri) == 40, bvh_tri_is_40_bytes);
 
@@ -135,7 +186,7 @@ static gr_status check_config(const gr_bvh_config *cfg, gr_error *err)
 /* The fewest triangles a cut leaves on either side (see the file comment). */
 static uint32_t min_side(const gr_bvh_config *cfg) { return (uint32_t)cfg->max_leaf_tris / 2u + 1u; }
 
-/* The most nodes a tree over n triangles can have. */
+/* The most nodes a binary tree over n triangles can have. */
 static uint32_t max_nodes(uint32_t n, const gr_bvh_config *cfg)
 {
     uint32_t l;
@@ -146,8 +197,25 @@ static uint32_t max_nodes(uint32_t n, const gr_bvh_config *cfg)
     return (l < 1u) ? 1u : ((2u * l) - 1u);
 }
 
+/* The most 4-wide nodes: every node but the root has at least 3 children
+ * (see collapse), so N - 1 + L >= 3 (N - 1) + 2, N <= L / 2. */
+static uint32_t max_inner(uint32_t n, const gr_bvh_config *cfg)
+{
+    return (max_nodes(n, cfg) + 1u) / 4u;
+}
+
+/* Per binary node, for the collapse: the items (binary nodes, each a leaf
+ * or the root of a 4-wide node) its subtree hangs from, and its 4-wide
+ * node index once it is one. */
+typedef struct citems {
+    uint32_t item[4];
+    uint32_t n;     /* 1 .. 4 */
+    uint32_t wide;  /* NO_NODE, or its index in the tree */
+} citems;
+
 /* Build scratch: per triangle its box and centroid, and two index arrays;
- * then the bins. */
+ * then the bins; then the binary tree (bnode) and, per binary node, its
+ * index in the tree (the inner ones). */
 typedef struct prim_info {
     gr_real lo[3], hi[3], c[3];
 } prim_info;
@@ -173,7 +241,7 @@ gr_status gr_bvh_build_size(uint32_t n_tris, const gr_bvh_config *cfg, size_t *t
 {
     gr_bvh_config c = (cfg != NULL) ? *cfg : gr_bvh_config_default();
     gr_status s;
-    size_t nodes, per_tri_tree, per_tri_scratch;
+    size_t nodes, inner, per_tri_tree, per_tri_scratch, per_node_scratch;
     if (tree_bytes != NULL) {
         *tree_bytes = 0;
     }
@@ -188,16 +256,18 @@ gr_status gr_bvh_build_size(uint32_t n_tris, const gr_bvh_config *cfg, size_t *t
         return gr_error_set(err, GR_ERANGE, "bvh: %u triangles, more than 2^28", (unsigned)n_tris);
     }
     nodes = max_nodes(n_tris, &c);
+    inner = max_inner(n_tris, &c);
     per_tri_tree = sizeof(tri);
     per_tri_scratch = sizeof(prim_info) + (2u * sizeof(uint32_t));
-    /* Overflow checks (only a 32-bit size_t can fail them). */
-    if (nodes > (SIZE_MAX - HEADER_BYTES - 16u) / sizeof(node) / 2u
-        || n_tris > (SIZE_MAX / 2u) / per_tri_scratch) {
+    per_node_scratch = sizeof(bnode) + sizeof(citems);
+    /* Overflow checks (only a 32-bit size_t can fail them; nodes < 2 n). */
+    if (inner > (SIZE_MAX - HEADER_BYTES - 16u) / sizeof(node) / 2u
+        || n_tris > (SIZE_MAX / 2u) / (per_tri_scratch + (2u * per_node_scratch))) {
         return gr_error_set(err, GR_ERANGE, "bvh: sizes for %u triangles overflow size_t",
                             (unsigned)n_tris);
     }
     {
-        size_t t = HEADER_BYTES + (nodes * sizeof(node));
+        size_t t = HEADER_BYTES + (inner * sizeof(node));
         t = (t + 15u) & ~(size_t)15u;
         if ((size_t)n_tris > (SIZE_MAX - t) / per_tri_tree) {
             return gr_error_set(err, GR_ERANGE, "bvh: sizes for %u triangles overflow size_t",
@@ -208,7 +278,8 @@ gr_status gr_bvh_build_size(uint32_t n_tris, const gr_bvh_config *cfg, size_t *t
             *tree_bytes = t;
         }
         if (scratch_bytes != NULL) {
-            *scratch_bytes = ((size_t)n_tris * per_tri_scratch) + bins_bytes(c.bins) + 8u;
+            *scratch_bytes = ((size_t)n_tris * per_tri_scratch) + bins_bytes(c.bins)
+                             + (nodes * per_node_scratch) + 8u;
         }
     }
     gr_error_clear(err);
@@ -244,7 +315,7 @@ typedef struct builder {
     uint32_t *idx, *tmp;
     bin *bins;       /* 3 * n_bins */
     suffix *suf;     /* n_bins */
-    node *nodes;
+    bnode *nodes;
     int n_bins;
     uint32_t k, m, leaf_cap;
     uint32_t n_nodes, n_leaves, max_depth;
@@ -426,7 +497,7 @@ static void build_nodes(builder *bd, uint32_t n)
         gr_real lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
         gr_real clo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, chi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
         uint32_t i, id = bd->n_nodes++, nl;
-        node *nd = &bd->nodes[id];
+        bnode *nd = &bd->nodes[id];
         int c;
         for (i = tk.begin; i < tk.end; i++) {
             const prim_info *p = &bd->pi[bd->idx[i]];
@@ -480,12 +551,156 @@ static void build_nodes(builder *bd, uint32_t n)
     }
 }
 
+/* The children of a 4-wide node at binary inner node r, top down (the
+ * SAH view: open the biggest boxes first): start from r's two children
+ * and, while there are fewer than 4, replace the inner one of largest
+ * area by its two children (equal areas: the first in slot order). */
+static void greedy_items(const builder *bd, uint32_t r, citems *g)
+{
+    g->item[0] = r + 1u;
+    g->item[1] = bd->nodes[r].first;
+    g->n = 2;
+    g->wide = NO_NODE;
+    while (g->n < 4u) {
+        uint32_t k, best = 4u;
+        gr_real best_a = GR_R(0.0);
+        for (k = 0; k < g->n; k++) {
+            const bnode *bn = &bd->nodes[g->item[k]];
+            gr_real a;
+            if (bn->count != 0) {
+                continue;
+            }
+            a = half_area(bn->b, bn->b + 3);
+            if (best == 4u || a > best_a) {
+                best = k;
+                best_a = a;
+            }
+        }
+        if (best == 4u) {
+            break; /* all leaves */
+        }
+        {
+            uint32_t x = g->item[best];
+            g->item[best] = x + 1u;
+            g->item[g->n++] = bd->nodes[x].first;
+        }
+    }
+}
+
+/* Collapses the binary tree bd->nodes[0 .. bd->n_nodes) (at least one
+ * inner node) into 4-wide nodes out[], using ci (one per binary node).
+ * greedy: each node's children from greedy_items; returns 0 if that
+ * needs more than cap nodes (out is then partly written). Otherwise
+ * bottom up (children before parents: reverse depth-first order), each
+ * binary node gets the list of items below it: a leaf is its own item;
+ * an inner node joins its children's lists while they fit in 4, and
+ * otherwise wraps the larger list (and the other too, if still more than
+ * 4) into a 4-wide node, which becomes one item. A wrapped list has at
+ * least 3 items (it is the larger of two that sum past 4), which bounds
+ * the node count (max_inner). The root's list is the root node. Then the
+ * wide nodes are numbered depth first from the root, so a traversal runs
+ * forward through memory. Returns the number of wide nodes (never 0). */
+static uint32_t collapse(const builder *bd, node *out, citems *ci, uint32_t cap, int greedy)
+{
+    uint32_t i, n_wide = 0, stack[MAX_DEPTH * 3 + 4];
+    int sp = 0;
+    for (i = bd->n_nodes; i-- > 0 && !greedy;) {
+        const bnode *bn = &bd->nodes[i];
+        citems *c = &ci[i];
+        c->wide = NO_NODE;
+        if (bn->count != 0) {
+            c->item[0] = i;
+            c->n = 1;
+        } else {
+            citems *a = &ci[i + 1u], *b = &ci[bn->first];
+            uint32_t ia = i + 1u, ib = bn->first, k;
+            uint32_t na = a->n, nb = b->n;
+            int wrap_a = 0, wrap_b = 0;
+            if (na + nb > 4u) {
+                if (na >= nb) {
+                    wrap_a = 1;
+                    wrap_b = (1u + nb > 4u);
+                } else {
+                    wrap_b = 1;
+                    wrap_a = (na + 1u > 4u);
+                }
+            }
+            c->n = 0;
+            if (wrap_a) {
+                a->wide = 0; /* numbered below */
+                c->item[c->n++] = ia;
+            } else {
+                for (k = 0; k < na; k++) {
+                    c->item[c->n++] = a->item[k];
+                }
+            }
+            if (wrap_b) {
+                b->wide = 0;
+                c->item[c->n++] = ib;
+            } else {
+                for (k = 0; k < nb; k++) {
+                    c->item[c->n++] = b->item[k];
+                }
+            }
+        }
+    }
+    /* Number and write the wide nodes, depth first from the root. */
+    ci[0].wide = n_wide++;
+    stack[sp++] = 0;
+    while (sp > 0) {
+        uint32_t bi = stack[--sp], k;
+        citems g;
+        const citems *c = &ci[bi];
+        node *nd = &out[c->wide];
+        int slot;
+        if (greedy) {
+            greedy_items(bd, bi, &g);
+            c = &g;
+        }
+        for (slot = 0; slot < 4; slot++) {
+            int ax;
+            for (ax = 0; ax < 3; ax++) {
+                nd->b[(8 * ax) + slot] = FLT_MAX;
+                nd->b[(8 * ax) + 4 + slot] = -FLT_MAX;
+            }
+            nd->child[slot] = CHILD_NONE;
+        }
+        for (k = 0; k < c->n; k++) {
+            uint32_t it = c->item[k];
+            const bnode *bn = &bd->nodes[it];
+            int ax;
+            for (ax = 0; ax < 3; ax++) {
+                nd->b[(8 * ax) + k] = bn->b[ax];
+                nd->b[(8 * ax) + 4 + k] = bn->b[3 + ax];
+            }
+            if (bn->count != 0) {
+                nd->child[k] = CHILD_LEAF | bn->first;
+            } else {
+                if (n_wide >= cap) {
+                    return 0; /* greedy only: more nodes than reserved */
+                }
+                ci[it].wide = n_wide++;
+                nd->child[k] = ci[it].wide;
+            }
+        }
+        /* Push the inner children last to first, so the first is written
+         * next (depth first, children in slot order). */
+        for (k = c->n; k-- > 0;) {
+            uint32_t it = c->item[k];
+            if (bd->nodes[it].count == 0) {
+                stack[sp++] = it;
+            }
+        }
+    }
+    return n_wide;
+}
+
 gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree,
                        size_t tree_size, void *scratch, size_t scratch_size, gr_bvh **out,
                        gr_error *err)
 {
     gr_bvh_config c = (cfg != NULL) ? *cfg : gr_bvh_config_default();
-    size_t need_tree = 0, need_scratch = 0, i, nodes_cap;
+    size_t need_tree = 0, need_scratch = 0, i, inner_cap;
     gr_status s;
     gr_bvh *h;
     builder bd;
@@ -528,13 +743,13 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
     for (i = 0; i < need_tree; i++) {
         base[i] = 0; /* every byte defined: determinism of the bytes */
     }
-    nodes_cap = max_nodes(n, &c);
+    inner_cap = max_inner(n, &c);
     h = (gr_bvh *)tree;
     h->magic = BVH_MAGIC;
     h->n_tris = n;
     h->bins = (uint32_t)c.bins;
     h->max_leaf_tris = (uint32_t)c.max_leaf_tris;
-    h->tri_offset = (uint32_t)(((HEADER_BYTES + (nodes_cap * sizeof(node))) + 15u) / 16u);
+    h->tri_offset = (uint32_t)(((HEADER_BYTES + (inner_cap * sizeof(node))) + 15u) / 16u);
     h->tree_bytes = (uint64_t)need_tree;
 
     if (n > 0) {
@@ -545,7 +760,7 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
         bd.tmp = bd.idx + n;
         bd.bins = (bin *)(void *)(sb + ((size_t)n * (sizeof(prim_info) + 8u)));
         bd.suf = (suffix *)(void *)(bd.bins + (3 * c.bins));
-        bd.nodes = (node *)(void *)(base + HEADER_BYTES);
+        bd.nodes = (bnode *)(void *)((unsigned char *)bd.suf + ((size_t)c.bins * sizeof(suffix)));
         bd.n_bins = c.bins;
         bd.k = min_side(&c);
         bd.m = (uint32_t)c.max_leaf_tris;
@@ -576,6 +791,18 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
             h->root_lo[t] = bd.nodes[0].b[t];
             h->root_hi[t] = bd.nodes[0].b[3 + t];
         }
+        if (bd.n_leaves > 1u) {
+            node *wn = (node *)(void *)(base + HEADER_BYTES);
+            citems *ci = (citems *)(void *)(bd.nodes + max_nodes(n, &c));
+            if (collapse(&bd, wn, ci, (uint32_t)inner_cap, 1) == 0) {
+                /* The greedy collapse needs more nodes than reserved (not
+                 * seen on real meshes): the bottom-up one, which fits. */
+                for (i = HEADER_BYTES; i < HEADER_BYTES + (inner_cap * sizeof(node)); i++) {
+                    base[i] = 0;
+                }
+                (void)collapse(&bd, wn, ci, (uint32_t)inner_cap, 0);
+            }
+        }
         /* The triangles in leaf order. */
         tris = (tri *)(void *)(base + (16u * (size_t)h->tri_offset));
         for (t = 0; t < n; t++) {
@@ -589,6 +816,12 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
                 tris[t].v[(3 * k) + 2] = v.z;
             }
             tris[t].prim = p;
+        }
+        /* Mark each leaf's last triangle. */
+        for (t = 0; t < bd.n_nodes; t++) {
+            if (bd.nodes[t].count != 0) {
+                tris[bd.nodes[t].first + bd.nodes[t].count - 1u].prim |= TRI_LAST;
+            }
         }
     }
     *out = h;
@@ -604,7 +837,7 @@ typedef struct bvh_ray {
     gr__ray_setup rs;
     int kx, ky, kz;      /* world axes of the sheared x, y, z */
     gr_real inv[3];      /* 1 / dir (+-inf for a zero component) */
-    int near_off[3];     /* index into node.b of the plane entered first */
+    int near_off[3];     /* index into node.b of the planes entered first */
     int far_off[3];      /* ... and of the plane left last */
     gr_real o_near[3];   /* origin shifted so the near plane moves out by the margin */
     gr_real o_far[3];    /* the same for the far plane */
@@ -629,8 +862,8 @@ static int setup_box_dir(bvh_ray *br, gr_vec3 d)
         br->inv[a] = GR_R(1.0) / dv[a];
         /* 1 / -0 is -inf: the sign test below then picks the hi plane,
          * which is right for either choice on a zero component. */
-        br->near_off[a] = (br->inv[a] >= GR_R(0.0)) ? a : (a + 3);
-        br->far_off[a] = (br->inv[a] >= GR_R(0.0)) ? (a + 3) : a;
+        br->near_off[a] = (br->inv[a] >= GR_R(0.0)) ? (8 * a) : ((8 * a) + 4);
+        br->far_off[a] = (br->inv[a] >= GR_R(0.0)) ? ((8 * a) + 4) : (8 * a);
     }
     /* A nonzero component so tiny (< 2^-128) that its inverse overflows
      * would make the slab test wrong (the ray does cross that slab, at a
@@ -662,7 +895,7 @@ static int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
     }
     m = ((r + om) * GR_R(1.52587890625e-5)) + (FLT_MIN * GR_R(1024.0));
     for (a = 0; a < 3; a++) {
-        if (br->near_off[a] == a) {
+        if (br->near_off[a] == 8 * a) {
             br->o_near[a] = ov[a] + m; /* (lo - m) - o = lo - (o + m) */
             br->o_far[a] = ov[a] - m;
         } else {
@@ -677,34 +910,55 @@ static int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
  * box grown by the margin, so that it accepts every box holding a triangle
  * the triangle test hits with t in [tmin, tmax] (gr__tri_test puts the
  * hit point within 2^-18 of the box; the margin is 4 times that, beyond
- * the rounding of this test). Returns 1 and the entry t in *t_near (for
- * ordering and for culling once tmax shrinks). NaN slab values (0 * inf:
- * a zero direction component with the origin exactly on a grown plane)
- * are ignored, which only accepts more; tmin and tmax are not NaN here. */
-static GR_INLINE int box_test(const bvh_ray *br, const node *nd, gr_real tmin, gr_real tmax,
-                              gr_real *t_near)
+ * the rounding of this test). NaN slab values (0 * inf: a zero direction
+ * component with the origin exactly on a grown plane) are ignored, which
+ * only accepts more; tmin and tmax are not NaN here.
+ * box4 tests the four children of a node at once (the boxes are side by
+ * side in the node, so each lane reads adjacent floats); bit c of the
+ * result says child c is hit, and tn[c] is its entry t (for ordering and
+ * for culling once tmax shrinks). An unused slot's empty box is never hit
+ * (its near plane is beyond its far plane on every axis). */
+static GR__HOT_INLINE int box4(const bvh_ray *br, const node *nd, gr_real tmin, gr_real tmax,
+                          gr_real *tn)
 {
     const gr_real *b = nd->b;
-    gr_real n0 = (b[br->near_off[0]] - br->o_near[0]) * br->inv[0];
-    gr_real f0 = (b[br->far_off[0]] - br->o_far[0]) * br->inv[0];
-    gr_real n1 = (b[br->near_off[1]] - br->o_near[1]) * br->inv[1];
-    gr_real f1 = (b[br->far_off[1]] - br->o_far[1]) * br->inv[1];
-    gr_real n2 = (b[br->near_off[2]] - br->o_near[2]) * br->inv[2];
-    gr_real f2 = (b[br->far_off[2]] - br->o_far[2]) * br->inv[2];
-    /* (x > t) ? x : t keeps t when x is NaN (one maxss on x86). */
-    gr_real tn = (n0 > tmin) ? n0 : tmin;
-    gr_real tf = (f0 < tmax) ? f0 : tmax;
-    tn = (n1 > tn) ? n1 : tn;
-    tf = (f1 < tf) ? f1 : tf;
-    tn = (n2 > tn) ? n2 : tn;
-    tf = (f2 < tf) ? f2 : tf;
-    *t_near = tn;
-    return tn <= tf;
+    const gr_real *n0 = b + br->near_off[0], *f0 = b + br->far_off[0];
+    const gr_real *n1 = b + br->near_off[1], *f1 = b + br->far_off[1];
+    const gr_real *n2 = b + br->near_off[2], *f2 = b + br->far_off[2];
+    gr_real on0 = br->o_near[0], on1 = br->o_near[1], on2 = br->o_near[2];
+    gr_real of0 = br->o_far[0], of1 = br->o_far[1], of2 = br->o_far[2];
+    gr_real i0 = br->inv[0], i1 = br->inv[1], i2 = br->inv[2];
+    int c, h[4];
+    for (c = 0; c < 4; c++) {
+        gr_real a0 = (n0[c] - on0) * i0;
+        gr_real b0 = (f0[c] - of0) * i0;
+        gr_real a1 = (n1[c] - on1) * i1;
+        gr_real b1 = (f1[c] - of1) * i1;
+        gr_real a2 = (n2[c] - on2) * i2;
+        gr_real b2 = (f2[c] - of2) * i2;
+        /* (x > t) ? x : t keeps t when x is NaN (one maxss on x86). As a
+         * tree of depth 2 rather than a chain of 3, for the latency. u (w)
+         * drops a2 (b2) when a1 (b1) is NaN, which only accepts more. */
+        gr_real t0 = (a0 > tmin) ? a0 : tmin;
+        gr_real t1 = (b0 < tmax) ? b0 : tmax;
+        gr_real u = (a2 > a1) ? a2 : a1;
+        gr_real w = (b2 < b1) ? b2 : b1;
+        t0 = (u > t0) ? u : t0;
+        t1 = (w < t1) ? w : t1;
+        tn[c] = t0;
+        h[c] = t0 <= t1;
+    }
+    /* The mask from the lanes' flags (not |= in the loop, which keeps
+     * compilers from vectorising it). */
+    return h[0] | (h[1] << 1) | (h[2] << 2) | (h[3] << 3);
 }
 
-#define STACK_SIZE MAX_DEPTH
+/* Each 4-wide node visited pushes at most 3 children; the wide tree is no
+ * deeper than the binary one (< MAX_DEPTH). */
+#define STACK_SIZE (3 * MAX_DEPTH)
 
-/* The triangle test on a stored triangle, permuted for the ray. */
+/* The triangle test on a stored triangle, permuted for the ray (the
+ * brute-force path only; the traversal uses the kz-specialised copies). */
 static GR_INLINE int test_tri(const bvh_ray *br, const tri *tr, gr_real tmax, gr_real *t,
                               gr_real *u, gr_real *v)
 {
@@ -724,12 +978,12 @@ static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
     for (i = 0; i < bvh->n_tris; i++) {
         gr_real t, u, v;
         if (test_tri(br, &tris[i], best_t, &t, &u, &v)
-            && (!found || t < best_t || tris[i].prim < best_p)) {
+            && (!found || t < best_t || (tris[i].prim & ~TRI_LAST) < best_p)) {
             found = 1;
             best_t = t;
             best_u = u;
             best_v = v;
-            best_p = tris[i].prim;
+            best_p = tris[i].prim & ~TRI_LAST;
         }
     }
     if (found && hit != NULL) {
@@ -741,151 +995,62 @@ static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
     return found;
 }
 
+/* The traversal loops, one copy per dominant axis (bvh_trav.h says why). */
+#define TRAV_KZ 0
+#include "bvh_trav.h"
+#undef TRAV_KZ
+#define TRAV_KZ 1
+#include "bvh_trav.h"
+#undef TRAV_KZ
+#define TRAV_KZ 2
+#include "bvh_trav.h"
+#undef TRAV_KZ
+
+/* The root reference: node 0, or the one leaf. */
+static uint32_t root_ref(const gr_bvh *bvh) { return (bvh->n_leaves == 1u) ? CHILD_LEAF : 0u; }
+
 static int closest(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
 {
-    const node *nodes = bvh_nodes(bvh);
-    const tri *tris = bvh_tris(bvh);
-    uint32_t stack_n[STACK_SIZE], cur = 0, best_p = 0;
-    gr_real stack_t[STACK_SIZE];
-    gr_real tmin = br->rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
-    gr_real tl;
-    int sp = 0, found = 0;
-
-    if (bvh->n_nodes == 0 || !(tmin <= best_t)) {
+    uint32_t root;
+    if (bvh->n_nodes == 0 || !(br->rs.tmin <= br->rs.tmax)) {
         return 0;
     }
     if (br->brute) {
         return closest_all(bvh, br, hit);
     }
-    if (!box_test(br, &nodes[0], tmin, best_t, &tl)) {
-        return 0;
+    /* No test of the scene box first: the root node tests its children's
+     * boxes, which is as cheap and culls at least as much. */
+    root = root_ref(bvh);
+    if (br->kz == 0) {
+        return closest_k0(bvh, br, root, hit);
     }
-    for (;;) {
-        const node *nd = &nodes[cur];
-        if (nd->count == 0) {
-            gr_real tl0, tl1;
-            uint32_t l = cur + 1u, r = nd->first;
-            int h0 = box_test(br, &nodes[l], tmin, best_t, &tl0);
-            int h1 = box_test(br, &nodes[r], tmin, best_t, &tl1);
-            if (h0 && h1) {
-                if (tl1 < tl0) {
-                    stack_n[sp] = l;
-                    stack_t[sp] = tl0;
-                    cur = r;
-                } else {
-                    stack_n[sp] = r;
-                    stack_t[sp] = tl1;
-                    cur = l;
-                }
-                sp++;
-                continue;
-            }
-            if (h0 || h1) {
-                cur = h0 ? l : r;
-                continue;
-            }
-        } else {
-            const tri *tr = tris + nd->first;
-            uint32_t i;
-            for (i = 0; i < nd->count; i++) {
-                gr_real t, u, v;
-                if (test_tri(br, &tr[i], best_t, &t, &u, &v)
-                    && (!found || t < best_t || tr[i].prim < best_p)) {
-                    /* test_tri accepted t <= best_t, so here t < best_t
-                     * or a tie that the lower index wins. */
-                    found = 1;
-                    best_t = t;
-                    best_u = u;
-                    best_v = v;
-                    best_p = tr[i].prim;
-                }
-            }
-        }
-        /* Pop the next box that can still hold a hit at t <= best_t. A box
-         * is culled only when it starts strictly beyond best_t, so a tie
-         * with a lower index is still found. */
-        for (;;) {
-            if (sp == 0) {
-                goto done;
-            }
-            sp--;
-            if (!(stack_t[sp] > best_t)) {
-                cur = stack_n[sp];
-                break;
-            }
-        }
-    }
-done:
-    if (found && hit != NULL) {
-        hit->t = best_t;
-        hit->u = best_u;
-        hit->v = best_v;
-        hit->prim = best_p;
-    }
-    return found;
+    return (br->kz == 1) ? closest_k1(bvh, br, root, hit) : closest_k2(bvh, br, root, hit);
 }
 
 static int anyhit(const gr_bvh *bvh, const bvh_ray *br)
 {
-    const node *nodes = bvh_nodes(bvh);
-    const tri *tris = bvh_tris(bvh);
-    uint32_t stack_n[STACK_SIZE], cur = 0;
-    gr_real tmin = br->rs.tmin, tmax = br->rs.tmax, tl;
-    int sp = 0;
-
-    if (bvh->n_nodes == 0 || !(tmin <= tmax)) {
+    uint32_t root;
+    if (bvh->n_nodes == 0 || !(br->rs.tmin <= br->rs.tmax)) {
         return 0;
     }
     if (br->brute) {
+        const tri *tris = bvh_tris(bvh);
         uint32_t i;
         for (i = 0; i < bvh->n_tris; i++) {
             gr_real t, u, v;
-            if (test_tri(br, &tris[i], tmax, &t, &u, &v)) {
+            if (test_tri(br, &tris[i], br->rs.tmax, &t, &u, &v)) {
                 return 1;
             }
         }
         return 0;
     }
-    if (!box_test(br, &nodes[0], tmin, tmax, &tl)) {
-        return 0;
+    /* No test of the scene box first: the root node tests its children's
+     * boxes, which is as cheap and culls at least as much. */
+    root = root_ref(bvh);
+    if (br->kz == 0) {
+        return anyhit_k0(bvh, br, root);
     }
-    for (;;) {
-        const node *nd = &nodes[cur];
-        if (nd->count == 0) {
-            gr_real tl0, tl1;
-            uint32_t l = cur + 1u, r = nd->first;
-            int h0 = box_test(br, &nodes[l], tmin, tmax, &tl0);
-            int h1 = box_test(br, &nodes[r], tmin, tmax, &tl1);
-            if (h0 && h1) {
-                /* Nearer first here too: near geometry occludes sooner. */
-                if (tl1 < tl0) {
-                    stack_n[sp++] = l;
-                    cur = r;
-                } else {
-                    stack_n[sp++] = r;
-                    cur = l;
-                }
-                continue;
-            }
-            if (h0 || h1) {
-                cur = h0 ? l : r;
-                continue;
-            }
-        } else {
-            const tri *tr = tris + nd->first;
-            uint32_t i;
-            for (i = 0; i < nd->count; i++) {
-                gr_real t, u, v;
-                if (test_tri(br, &tr[i], tmax, &t, &u, &v)) {
-                    return 1;
-                }
-            }
-        }
-        if (sp == 0) {
-            return 0;
-        }
-        cur = stack_n[--sp];
-    }
+    return (br->kz == 1) ? anyhit_k1(bvh, br, root) : anyhit_k2(bvh, br, root);
 }
 
 static int bvh_usable(const gr_bvh *bvh) { return bvh != NULL && bvh->magic == BVH_MAGIC; }
@@ -987,10 +1152,44 @@ void gr_bvh_get_stats(const gr_bvh *bvh, gr_bvh_stats *st)
         return;
     }
     nodes = bvh_nodes(bvh);
-    root_area = (double)half_area(nodes[0].b, nodes[0].b + 3);
-    for (i = 0; i < bvh->n_nodes; i++) {
-        double a = (double)half_area(nodes[i].b, nodes[i].b + 3);
-        sum += (nodes[i].count == 0) ? a : (a * (double)nodes[i].count);
+    root_area = (double)half_area(bvh->root_lo, bvh->root_hi);
+    if (bvh->n_leaves == 1u) {
+        sum = root_area * (double)bvh->n_tris;
+    } else {
+        /* The root's area, then every child box from its parent's node
+         * (a wide node costs its area once, as the binary nodes it
+         * replaces did not: the figure is the wide tree's). */
+        const tri *tris = bvh_tris(bvh);
+        uint32_t n_wide = 0, c;
+        sum = root_area;
+        /* Wide nodes are numbered densely; count them by their children. */
+        for (i = 0; i <= n_wide; i++) {
+            for (c = 0; c < 4; c++) {
+                uint32_t ch = nodes[i].child[c];
+                gr_real lo[3], hi[3];
+                double a, cnt = 1.0;
+                int k;
+                if (nodes[i].b[c] > nodes[i].b[4 + c]) {
+                    continue; /* an unused slot: the empty box */
+                }
+                for (k = 0; k < 3; k++) {
+                    lo[k] = nodes[i].b[(8 * k) + c];
+                    hi[k] = nodes[i].b[(8 * k) + 4 + c];
+                }
+                a = (double)half_area(lo, hi);
+                if ((ch & CHILD_LEAF) != 0) {
+                    const tri *tr = tris + (ch & ~CHILD_LEAF);
+                    cnt = 1.0;
+                    while ((tr->prim & TRI_LAST) == 0) {
+                        tr++;
+                        cnt += 1.0;
+                    }
+                } else if (ch > n_wide) {
+                    n_wide = ch;
+                }
+                sum += a * cnt;
+            }
+        }
     }
     /* SAH cost relative to the root's area (C_T = C_I = 1); a flat scene
      * (zero root area) reports the plain count of triangles per ray. */

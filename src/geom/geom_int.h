@@ -16,6 +16,19 @@
 
 #include "grotto/geom.h"
 
+/* GR__HOT_INLINE: inlined always (gcc and clang), for the per-triangle
+ * test in the BVH's traversal loops (and the exhaustive loops, which
+ * must run the same arithmetic anyway): gcc otherwise keeps it out of
+ * line once it has several callers, and a profile of the BVH's any-hit
+ * found a fifth of its samples in the call. Inlining changes no result:
+ * -ffp-contract=off keeps every operation as written. Elsewhere a plain
+ * inline hint. */
+#if defined(__GNUC__) || defined(__clang__)
+#define GR__HOT_INLINE __inline__ __attribute__((always_inline))
+#else
+#define GR__HOT_INLINE GR_INLINE
+#endif
+
 /* The per-ray part of the transform, computed once per ray and shared by
  * every triangle of a loop. The paper also swaps kx and ky when
  * dir[kz] < 0 to keep the winding; that flips the signs of U, V, W, T and
@@ -109,10 +122,10 @@ static GR_INLINE int gr__setup_ray(const gr_ray *ray, gr__ray_setup *rs)
  * grown by 2^-18 of the largest origin-relative vertex coordinate (plus
  * the few ulps of rounding in that check), because the last check below
  * rejects anything else. */
-static GR_INLINE int gr__tri_test(const gr__ray_setup *rs, gr_real pax, gr_real pay, gr_real paz,
-                                  gr_real pbx, gr_real pby, gr_real pbz, gr_real pcx, gr_real pcy,
-                                  gr_real pcz, gr_real tmax, gr_real *t_out, gr_real *u_out,
-                                  gr_real *v_out)
+static GR__HOT_INLINE int gr__tri_test(const gr__ray_setup *rs, gr_real pax, gr_real pay,
+                                       gr_real paz, gr_real pbx, gr_real pby, gr_real pbz,
+                                       gr_real pcx, gr_real pcy, gr_real pcz, gr_real tmax,
+                                       gr_real *t_out, gr_real *u_out, gr_real *v_out)
 {
     gr_real az = paz - rs->oz;
     gr_real bz = pbz - rs->oz;

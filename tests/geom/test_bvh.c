@@ -11,7 +11,8 @@
  * tmin 0, axis-aligned (zero direction components), with short tmax,
  * with NaN, infinite and zero directions. Also: the batch queries equal
  * the single ones; watertightness through the tree (rays aimed exactly at
- * the vertices and edges of an icosphere); the build is deterministic
+ * the vertices and edges of an icosphere); a tree that takes the
+ * collapse's fallback path; the build is deterministic
  * (same bytes twice, and a pinned checksum of the cave's tree, the same
  * with gcc, clang and on aarch64); sizes, config validation, errors,
  * statistics. Random numbers come from gr_hash64 via gr_test_rnd.
@@ -31,8 +32,10 @@
 #include "gr_test.h"
 
 /* Pinned: the FNV-1a 64 hash of the built-in cave's tree bytes with the
- * default config. Changes only with the build algorithm or the cave. */
-#define CAVE_TREE_CHECKSUM 0xd50e35c3068d9966ULL
+ * default config. Changes only with the build algorithm, the tree layout
+ * or the cave (re-pinned for the 4-wide layout; the same with gcc and
+ * clang on x86-64 and with gcc on aarch64 under qemu). */
+#define CAVE_TREE_CHECKSUM 0x1238b77b3116fbf9ULL
 
 /* ---- helpers --------------------------------------------------------------- */
 
@@ -430,6 +433,53 @@ static void test_degenerate_centroids(void **state)
     tbvh_free(&tb);
     free(v);
     free(idx);
+}
+
+/* Eight clusters of three small triangles at the corners of a cube: the
+ * binary tree is complete, 8 leaves of exactly K = 3 triangles, the most
+ * leaves the size bound allows. Collapsing it top down (the biggest boxes
+ * first) would need 5 four-wide nodes where 24 triangles reserve 4, so
+ * this exercises the build's bottom-up fallback; the queries must still
+ * agree with the oracle. */
+static void test_collapse_fallback(void **state)
+{
+    gr_vec3 v[72];
+    uint32_t idx[72], i;
+    gr_mesh m;
+    tbvh tb;
+    gr_bvh_stats st;
+    (void)state;
+    for (i = 0; i < 24; i++) {
+        uint32_t c = i / 3u, k = i % 3u;
+        gr_vec3 o = gr_v3((c & 1u) ? 10.0f : -10.0f, (c & 2u) ? 10.0f : -10.0f,
+                          (c & 4u) ? 10.0f : -10.0f);
+        o = gr_v3_add(o, gr_v3(0.3f * (float)k, 0.1f * (float)k, 0.0f));
+        v[3 * i] = o;
+        v[3 * i + 1] = gr_v3_add(o, gr_v3(0.2f, 0.0f, 0.05f));
+        v[3 * i + 2] = gr_v3_add(o, gr_v3(0.0f, 0.2f, 0.1f));
+        idx[3 * i] = 3 * i;
+        idx[3 * i + 1] = 3 * i + 1;
+        idx[3 * i + 2] = 3 * i + 2;
+    }
+    m.verts = v;
+    m.idx = idx;
+    m.n_verts = 72;
+    m.n_tris = 24;
+    tbvh_build(&tb, &m, NULL);
+    gr_bvh_get_stats(tb.bvh, &st);
+    assert_int_equal(st.n_leaves, 8u);
+    assert_int_equal(st.n_nodes, 15u);
+    gr_test_seed(18u);
+    check_rays(&m, tb.bvh, 20000);
+    /* Straight at every triangle's centroid, from outside the cube. */
+    for (i = 0; i < 24; i++) {
+        gr_vec3 c = gr_v3_scale(gr_v3_add(v[3 * i], gr_v3_add(v[3 * i + 1], v[3 * i + 2])),
+                                1.0f / 3.0f);
+        gr_ray r = gr_test_ray(gr_v3_scale(c, 3.0f), gr_v3_scale(c, -1.0f), 0.0f, INFINITY);
+        check_ray(&m, tb.bvh, &r);
+        assert_int_equal(gr_bvh_occluded(tb.bvh, &r), 1);
+    }
+    tbvh_free(&tb);
 }
 
 static void test_cave(void **state)
@@ -910,6 +960,7 @@ int main(void)
         cmocka_unit_test(test_soups),
         cmocka_unit_test(test_configs),
         cmocka_unit_test(test_degenerate_centroids),
+        cmocka_unit_test(test_collapse_fallback),
         cmocka_unit_test(test_cave),
         cmocka_unit_test(test_batch),
         cmocka_unit_test(test_watertight_sphere),

@@ -1,0 +1,179 @@
+/*
+ * bvh_trav.h - the traversal loops of bvh.c, written once and compiled
+ * three times (bvh.c includes this file with TRAV_KZ 0, 1 and 2), once per
+ * dominant axis kz of the ray direction. With kz a constant, the vertex
+ * loads of the triangle test have fixed offsets (p[kx], p[ky], p[kz] of the
+ * stored vertex floats), so the compiler schedules them freely instead of
+ * indexing through the ray's permutation; the arithmetic is exactly
+ * gr__tri_test's either way. Not a public header; no include guard on
+ * purpose.
+ *
+ * Needs, from bvh.c: node, tri, bvh_ray, bvh_nodes, bvh_tris, box4,
+ * CHILD_LEAF, TRI_LAST, STACK_SIZE.
+ */
+#if !defined(TRAV_KZ) || (TRAV_KZ != 0 && TRAV_KZ != 1 && TRAV_KZ != 2)
+#error "bvh_trav.h: define TRAV_KZ as 0, 1 or 2 before including it"
+#endif
+
+#define TRAV_KX ((TRAV_KZ + 1) % 3)
+#define TRAV_KY ((TRAV_KZ + 2) % 3)
+#define TRAV_CAT2(a, b) a##b
+#define TRAV_CAT(a, b) TRAV_CAT2(a, b)
+#define TRAV_NAME(f) TRAV_CAT(f, TRAV_KZ)
+
+/* The triangle test on a stored triangle, permuted for this kz. */
+static GR__HOT_INLINE int TRAV_NAME(tri_k)(const gr__ray_setup *rs, const tri *tr, gr_real tmax,
+                                           gr_real *t, gr_real *u, gr_real *v)
+{
+    const gr_real *p = tr->v;
+    return gr__tri_test(rs, p[TRAV_KX], p[TRAV_KY], p[TRAV_KZ], p[3 + TRAV_KX], p[3 + TRAV_KY],
+                        p[3 + TRAV_KZ], p[6 + TRAV_KX], p[6 + TRAV_KY], p[6 + TRAV_KZ], tmax, t, u,
+                        v);
+}
+
+/* The hit children of a node, nearest first: ids and entry distances
+ * into id[0 .. k), d[0 .. k) (insertion sort, stable: equal distances
+ * keep the slot order, so the order is deterministic). Returns k. */
+static GR__HOT_INLINE int TRAV_NAME(order_k)(const node *nd, int m, const gr_real *tn,
+                                              uint32_t *id, gr_real *d)
+{
+    int c, k = 0, j;
+    for (c = 0; c < 4; c++) {
+        if ((m >> c) & 1) {
+            gr_real x = tn[c];
+            uint32_t ix = nd->child[c];
+            j = k++;
+            while (j > 0 && d[j - 1] > x) {
+                d[j] = d[j - 1];
+                id[j] = id[j - 1];
+                j--;
+            }
+            d[j] = x;
+            id[j] = ix;
+        }
+    }
+    return k;
+}
+
+/* Any hit, from the root reference (node 0, or CHILD_LEAF for a tree that
+ * is one leaf). */
+static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
+{
+    const node *nodes = bvh_nodes(bvh);
+    const tri *tris = bvh_tris(bvh);
+    uint32_t st_ref[STACK_SIZE];
+    gr_real tmin = br->rs.tmin, tmax = br->rs.tmax;
+    int sp = 0;
+    for (;;) {
+        if ((ref & CHILD_LEAF) == 0) {
+            const node *nd = &nodes[ref];
+            gr_real tn[4];
+            int m = box4(br, nd, tmin, tmax, tn);
+            if (m != 0) {
+                /* Nearest first here too: near geometry occludes sooner;
+                 * the others are pushed farthest first. */
+                uint32_t id[4];
+                gr_real d[4];
+                int k = TRAV_NAME(order_k)(nd, m, tn, id, d);
+                while (k > 1) {
+                    st_ref[sp++] = id[--k];
+                }
+                ref = id[0];
+                continue;
+            }
+        } else {
+            const tri *tr = tris + (ref & ~CHILD_LEAF);
+            for (;; tr++) {
+                gr_real t, u, v;
+                if (TRAV_NAME(tri_k)(&br->rs, tr, tmax, &t, &u, &v)) {
+                    return 1;
+                }
+                if (tr->prim & TRI_LAST) {
+                    break;
+                }
+            }
+        }
+        if (sp == 0) {
+            return 0;
+        }
+        ref = st_ref[--sp];
+    }
+}
+
+/* Closest hit, from the root reference as above. Returns 1 and fills *hit
+ * (when not NULL), or 0. */
+static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref, gr_hit *hit)
+{
+    const node *nodes = bvh_nodes(bvh);
+    const tri *tris = bvh_tris(bvh);
+    uint32_t st_ref[STACK_SIZE], best_p = 0;
+    gr_real st_t[STACK_SIZE];
+    gr_real tmin = br->rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
+    int sp = 0, found = 0;
+    for (;;) {
+        if ((ref & CHILD_LEAF) == 0) {
+            const node *nd = &nodes[ref];
+            gr_real tn[4];
+            int m = box4(br, nd, tmin, best_t, tn);
+            if (m != 0) {
+                uint32_t id[4];
+                gr_real d[4];
+                int k = TRAV_NAME(order_k)(nd, m, tn, id, d);
+                while (k > 1) {
+                    k--;
+                    st_ref[sp] = id[k];
+                    st_t[sp] = d[k];
+                    sp++;
+                }
+                ref = id[0];
+                continue;
+            }
+        } else {
+            const tri *tr = tris + (ref & ~CHILD_LEAF);
+            for (;; tr++) {
+                gr_real t, u, v;
+                uint32_t p = tr->prim & ~TRI_LAST;
+                if (TRAV_NAME(tri_k)(&br->rs, tr, best_t, &t, &u, &v)
+                    && (!found || t < best_t || p < best_p)) {
+                    /* The test accepted t <= best_t, so here t < best_t
+                     * or a tie that the lower index wins. */
+                    found = 1;
+                    best_t = t;
+                    best_u = u;
+                    best_v = v;
+                    best_p = p;
+                }
+                if (tr->prim & TRI_LAST) {
+                    break;
+                }
+            }
+        }
+        /* Pop the next box that can still hold a hit at t <= best_t. A box
+         * is culled only when it starts strictly beyond best_t, so a tie
+         * with a lower index is still found. */
+        for (;;) {
+            if (sp == 0) {
+                goto done;
+            }
+            sp--;
+            if (!(st_t[sp] > best_t)) {
+                ref = st_ref[sp];
+                break;
+            }
+        }
+    }
+done:
+    if (found && hit != NULL) {
+        hit->t = best_t;
+        hit->u = best_u;
+        hit->v = best_v;
+        hit->prim = best_p;
+    }
+    return found;
+}
+
+#undef TRAV_KX
+#undef TRAV_KY
+#undef TRAV_CAT2
+#undef TRAV_CAT
+#undef TRAV_NAME

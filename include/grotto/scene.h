@@ -73,11 +73,49 @@ typedef struct gr_water_desc {
 } gr_water_desc;
 
 typedef enum gr_wave_model {
-    GR_WAVES_FLAT = 0 /* a still mirror at y = 0 (more models: issue 5) */
+    GR_WAVES_FLAT = 0, /* a still mirror at y = 0 */
+    GR_WAVES_GERSTNER, /* a sum of trochoidal waves (water/gerstner.c) */
+    GR_WAVES_SPECTRUM  /* Tessendorf's FFT ocean (water/spectrum.c) */
 } gr_wave_model;
+
+typedef enum gr_wave_spectrum {
+    GR_SPECTRUM_PHILLIPS = 0, /* Phillips 1958 as in Tessendorf 2001 */
+    GR_SPECTRUM_JONSWAP       /* Hasselmann et al. 1973, fetch limited */
+} gr_wave_spectrum;
+
+#define GR_GERSTNER_MAX 8 /* components of waves.gerstner */
+
+/* One trochoidal component (docs/scene.md, [waves] gerstner). */
+typedef struct gr_gerstner_wave {
+    gr_real direction;  /* degrees, [-360, 360]: where it travels, azimuth
+                           as the sun's (0 = toward -z, 90 = toward +x) */
+    gr_real wavelength; /* m, (0, 10000] */
+    gr_real amplitude;  /* m, [0, 100] */
+    gr_real steepness;  /* Q, [0, 1]: 0 = a sine, 1 = a cusped trochoid */
+    gr_real phase;      /* degrees, [-360, 360] */
+} gr_gerstner_wave;
 
 typedef struct gr_waves_desc {
     gr_wave_model model;
+    int grid;          /* vertices per side of the surface grid, 2..4096 */
+    /* gerstner: n_gerstner components in gerstner[0 ..); the slots past
+     * n_gerstner are zero. */
+    int n_gerstner;    /* 0..GR_GERSTNER_MAX */
+    gr_gerstner_wave gerstner[GR_GERSTNER_MAX];
+    /* spectrum */
+    gr_wave_spectrum spectrum;
+    gr_real wind_speed;     /* m/s, (0, 50]: at 10 m above the sea */
+    gr_real wind_direction; /* degrees, [-360, 360]: where the wind blows
+                               toward, azimuth as the sun's */
+    gr_real fetch;          /* m, [1, 1e7]: JONSWAP only */
+    gr_real patch;          /* m, (0, 100000]: side of the periodic patch */
+    int resolution;         /* FFT points per side: a power of two, 4..1024 */
+    gr_real choppy;         /* lambda, [0, 4]: horizontal displacement scale */
+    /* the calm cave (every model): amplitudes are multiplied by calm
+     * inside calm_box, by 1 beyond calm_blend metres outside it */
+    gr_real calm;        /* [0, 1] */
+    gr_real calm_box[4]; /* m: xmin zmin xmax zmax (min <= max) */
+    gr_real calm_blend;  /* m, [0, 1000]: width of the smooth transition */
 } gr_waves_desc;
 
 typedef struct gr_cave_desc {

@@ -59,8 +59,10 @@ typedef enum vkind {
     V_INT2, /* two ints */
     V_INT3, /* three ints */
     V_U32,  /* one uint32_t */
+    V_REAL4, /* four floats */
     V_ENUM, /* a name; stored by the special handler */
-    V_PATH  /* a string; stored by the special handler */
+    V_PATH, /* a string; stored by the special handler */
+    V_WAVES /* waves.gerstner: ';'-separated 5-tuples, or none */
 } vkind;
 
 /* Keys whose storage is more than "write the numbers at off". */
@@ -72,6 +74,9 @@ typedef enum special {
     SP_SKY_MODEL,
     SP_ENVMAP,
     SP_WAVES_MODEL,
+    SP_SPECTRUM,
+    SP_POW2,     /* an int that must be a power of two */
+    SP_MINMAX,   /* a V_REAL4 box: xmin zmin xmax zmax, min <= max */
     SP_MESH,
     SP_METHOD
 } special;
@@ -127,7 +132,19 @@ static const key_def keys[] = {
     KREAL("water", "depth", V_REAL, SP_NONE, water.depth, 0.0f, 10000.0f, 1, 0),
     KREAL("water", "floor_albedo", V_RGB, SP_NONE, water.floor_albedo, 0.0f, 1.0f, 0, 0),
 
-    KENUM("waves", "model", SP_WAVES_MODEL, "flat"),
+    KENUM("waves", "model", SP_WAVES_MODEL, "flat, gerstner, spectrum"),
+    KINT("waves", "grid", V_INT, waves.grid, 2, 4096),
+    {"waves", "gerstner", V_WAVES, SP_NONE, 0, 0.0f, 0.0f, 0, 0, 0, 0, NULL},
+    KENUM("waves", "spectrum", SP_SPECTRUM, "phillips, jonswap"),
+    KREAL("waves", "wind_speed", V_REAL, SP_NONE, waves.wind_speed, 0.0f, 50.0f, 1, 0),
+    KREAL("waves", "wind_direction", V_REAL, SP_NONE, waves.wind_direction, -360.0f, 360.0f, 0, 0),
+    KREAL("waves", "fetch", V_REAL, SP_NONE, waves.fetch, 1.0f, 1e7f, 0, 0),
+    KREAL("waves", "patch", V_REAL, SP_NONE, waves.patch, 0.0f, 100000.0f, 1, 0),
+    {"waves", "resolution", V_INT, SP_POW2, OFF(waves.resolution), 0.0f, 0.0f, 0, 0, 4, 1024, NULL},
+    KREAL("waves", "choppy", V_REAL, SP_NONE, waves.choppy, 0.0f, 4.0f, 0, 0),
+    KREAL("waves", "calm", V_REAL, SP_NONE, waves.calm, 0.0f, 1.0f, 0, 0),
+    KREAL("waves", "calm_box", V_REAL4, SP_MINMAX, waves.calm_box, -1e6f, 1e6f, 0, 0),
+    KREAL("waves", "calm_blend", V_REAL, SP_NONE, waves.calm_blend, 0.0f, 1000.0f, 0, 0),
 
     KPATH("cave", "mesh", SP_MESH),
     KREAL("cave", "albedo", V_RGB, SP_NONE, cave.albedo, 0.0f, 1.0f, 0, 0),
@@ -441,6 +458,19 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
     case SP_WAVES_MODEL:
         if (strcmp(v, "flat") == 0) {
             s->waves.model = GR_WAVES_FLAT;
+        } else if (strcmp(v, "gerstner") == 0) {
+            s->waves.model = GR_WAVES_GERSTNER;
+        } else if (strcmp(v, "spectrum") == 0) {
+            s->waves.model = GR_WAVES_SPECTRUM;
+        } else {
+            ok = 0;
+        }
+        break;
+    case SP_SPECTRUM:
+        if (strcmp(v, "phillips") == 0) {
+            s->waves.spectrum = GR_SPECTRUM_PHILLIPS;
+        } else if (strcmp(v, "jonswap") == 0) {
+            s->waves.spectrum = GR_SPECTRUM_JONSWAP;
         } else {
             ok = 0;
         }
@@ -462,14 +492,81 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
     return GR_OK;
 }
 
+/* waves.gerstner: "none", or up to GR_GERSTNER_MAX tuples "direction
+ * wavelength amplitude steepness phase" separated by ';'. All or nothing:
+ * the components replace the previous ones only when every tuple is good. */
+static gr_status set_gerstner(gr_scene *s, char *v, vmsg *m)
+{
+    static const char *const field[5] = {"direction", "wavelength", "amplitude", "steepness",
+                                         "phase"};
+    static const float lo[5] = {-360.0f, 0.0f, 0.0f, 0.0f, -360.0f};
+    static const float hi[5] = {360.0f, 10000.0f, 100.0f, 1.0f, 360.0f};
+    static const int lo_open[5] = {0, 1, 0, 0, 0};
+    gr_gerstner_wave w[GR_GERSTNER_MAX];
+    int count = 0, i = 0;
+    char *p = v;
+    memset(w, 0, sizeof w);
+    if (strcmp(v, "none") != 0) {
+        for (;;) {
+            char *semi = strchr(p, ';'), *toks[5];
+            size_t tn = 0;
+            int n = 0;
+            float r[5];
+            if (semi != NULL) {
+                *semi = '\0';
+            }
+            tn = strlen(p);
+            p = trim(p, &tn);
+            if (tn == 0) {
+                return vfail(m, GR_EFORMAT, 1, "empty component (before or after a ';')");
+            }
+            if (count == GR_GERSTNER_MAX) {
+                return vfail(m, GR_ERANGE, 1, "more than %d components", GR_GERSTNER_MAX);
+            }
+            if (split_tokens(p, toks, 5, &n, m) != GR_OK) {
+                return m->code;
+            }
+            if (n != 5) {
+                return vfail(m, GR_EFORMAT, 1,
+                             "component %d: expected 5 numbers (direction wavelength amplitude "
+                             "steepness phase), got %d",
+                             count + 1, n);
+            }
+            for (i = 0; i < 5; i++) {
+                if (parse_real(toks[i], &r[i], m) != GR_OK) {
+                    return m->code;
+                }
+                if ((lo_open[i] ? !(r[i] > lo[i]) : !(r[i] >= lo[i])) || !(r[i] <= hi[i])) {
+                    return vfail(m, GR_ERANGE, 1, "component %d: %s out of range %c%g, %g]",
+                                 count + 1, field[i], lo_open[i] ? '(' : '[', (double)lo[i],
+                                 (double)hi[i]);
+                }
+            }
+            w[count].direction = r[0];
+            w[count].wavelength = r[1];
+            w[count].amplitude = r[2];
+            w[count].steepness = r[3];
+            w[count].phase = r[4];
+            count++;
+            if (semi == NULL) {
+                break;
+            }
+            p = semi + 1;
+        }
+    }
+    s->waves.n_gerstner = count;
+    memcpy(s->waves.gerstner, w, sizeof w);
+    return GR_OK;
+}
+
 /* Converts, checks and stores one value (trimmed, non-empty) into *s.
  * line: the file line, or -1 for gr_scene_set (kept for the path keys). */
 static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, int line, vmsg *m)
 {
     char buf[LINE_LIMIT + 1];
-    char *toks[3];
+    char *toks[4];
     int n = 0, want = 0, i = 0;
-    float r[3];
+    float r[4];
     long long iv[3];
 
     if (strlen(value) > LINE_LIMIT) {
@@ -479,6 +576,9 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
 
     if (k->kind == V_ENUM) {
         return set_enum(s, k, buf, m);
+    }
+    if (k->kind == V_WAVES) {
+        return set_gerstner(s, buf, m);
     }
     if (k->kind == V_PATH) {
         const char *path = NULL;
@@ -510,7 +610,7 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         return GR_OK;
     }
 
-    if (split_tokens(buf, toks, 3, &n, m) != GR_OK) {
+    if (split_tokens(buf, toks, 4, &n, m) != GR_OK) {
         return m->code;
     }
     switch (k->kind) {
@@ -521,6 +621,9 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         break;
     case V_INT2:
         want = 2;
+        break;
+    case V_REAL4:
+        want = 4;
         break;
     case V_RGB:
         want = (n == 1) ? 1 : 3;
@@ -551,6 +654,9 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
                 return out_of_range(k, m);
             }
         }
+        if (k->sp == SP_POW2 && (iv[0] & (iv[0] - 1)) != 0) {
+            return vfail(m, GR_ERANGE, 1, "not a power of two");
+        }
         if (k->kind == V_U32) {
             *(uint32_t *)(void *)((char *)s + k->off) = (uint32_t)iv[0];
         } else {
@@ -571,6 +677,16 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         if (!real_in_range(k, r[i])) {
             return out_of_range(k, m);
         }
+    }
+    if (k->kind == V_REAL4) {
+        gr_real *dst = (gr_real *)(void *)((char *)s + k->off);
+        if (k->sp == SP_MINMAX && (!(r[0] <= r[2]) || !(r[1] <= r[3]))) {
+            return vfail(m, GR_ERANGE, 1, "expected xmin zmin xmax zmax with min <= max");
+        }
+        for (i = 0; i < 4; i++) {
+            dst[i] = r[i];
+        }
+        return GR_OK;
     }
     if (k->kind == V_REAL) {
         gr_real *dst = (gr_real *)(void *)((char *)s + k->off);
@@ -1012,9 +1128,50 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put_real(&b, "depth", s->water.depth);
     put_vec(&b, "floor_albedo", s->water.floor_albedo);
 
-    put(&b, "\n# waves: model flat (a still mirror)\n");
+    put(&b, "\n# waves: model flat (a still mirror), gerstner or spectrum; grid: vertices\n"
+            "# per side; gerstner: direction(deg) wavelength(m) amplitude(m) steepness\n"
+            "# phase(deg); ... ; wind m/s and degrees, fetch, patch, calm_box, calm_blend\n"
+            "# in m (docs/scene.md)\n");
     put(&b, "[waves]\n");
-    put(&b, "model = flat\n");
+    put(&b, "model = %s\n", (s->waves.model == GR_WAVES_GERSTNER)   ? "gerstner"
+                             : (s->waves.model == GR_WAVES_SPECTRUM) ? "spectrum"
+                                                                     : "flat");
+    put(&b, "grid = %d\n", s->waves.grid);
+    if (s->waves.n_gerstner <= 0) {
+        put(&b, "gerstner = none\n");
+    } else {
+        int i = 0;
+        put(&b, "gerstner =");
+        for (i = 0; i < s->waves.n_gerstner && i < GR_GERSTNER_MAX; i++) {
+            const gr_gerstner_wave *g = &s->waves.gerstner[i];
+            char t[5][32];
+            real_text(g->direction, t[0], sizeof t[0]);
+            real_text(g->wavelength, t[1], sizeof t[1]);
+            real_text(g->amplitude, t[2], sizeof t[2]);
+            real_text(g->steepness, t[3], sizeof t[3]);
+            real_text(g->phase, t[4], sizeof t[4]);
+            put(&b, "%s %s %s %s %s %s", (i > 0) ? ";" : "", t[0], t[1], t[2], t[3], t[4]);
+        }
+        put(&b, "\n");
+    }
+    put(&b, "spectrum = %s\n",
+        (s->waves.spectrum == GR_SPECTRUM_PHILLIPS) ? "phillips" : "jonswap");
+    put_real(&b, "wind_speed", s->waves.wind_speed);
+    put_real(&b, "wind_direction", s->waves.wind_direction);
+    put_real(&b, "fetch", s->waves.fetch);
+    put_real(&b, "patch", s->waves.patch);
+    put(&b, "resolution = %d\n", s->waves.resolution);
+    put_real(&b, "choppy", s->waves.choppy);
+    put_real(&b, "calm", s->waves.calm);
+    {
+        char a[32], c[32], d[32], e[32];
+        real_text(s->waves.calm_box[0], a, sizeof a);
+        real_text(s->waves.calm_box[1], c, sizeof c);
+        real_text(s->waves.calm_box[2], d, sizeof d);
+        real_text(s->waves.calm_box[3], e, sizeof e);
+        put(&b, "calm_box = %s %s %s %s\n", a, c, d, e);
+    }
+    put_real(&b, "calm_blend", s->waves.calm_blend);
 
     put(&b, "\n# cave: mesh builtin, none or an OBJ path (relative to this file)\n");
     put(&b, "[cave]\n");

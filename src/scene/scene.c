@@ -96,8 +96,43 @@ void gr_scene_default(gr_scene *s)
     s->water.depth = 16.0f; /* m: floor at y = -16 */
     s->water.floor_albedo = gr_v3(0.6f, 0.55f, 0.45f); /* pale sand */
 
-    /* [waves] */
+    /* [waves]: flat by default (the golden images); the other models'
+     * parameters are ready for `model = gerstner` or `spectrum`: a gentle
+     * swell running into the cave (azimuth 0 = toward -z), a 6 m/s breeze
+     * over 20 km of fetch, and the cave's water at 20% of the open sea's
+     * amplitude inside the built-in cave's footprint (x in [-14, 14],
+     * z in [-57, 0]), rising to full over 2.5 m past the entrance. */
     s->waves.model = GR_WAVES_FLAT;
+    s->waves.grid = 256; /* the paper's 256 x 256 vertices */
+    s->waves.n_gerstner = 3;
+    s->waves.gerstner[0].direction = 0.0f;
+    s->waves.gerstner[0].wavelength = 7.0f;
+    s->waves.gerstner[0].amplitude = 0.06f;
+    s->waves.gerstner[0].steepness = 0.6f;
+    s->waves.gerstner[0].phase = 0.0f;
+    s->waves.gerstner[1].direction = 25.0f;
+    s->waves.gerstner[1].wavelength = 4.0f;
+    s->waves.gerstner[1].amplitude = 0.03f;
+    s->waves.gerstner[1].steepness = 0.6f;
+    s->waves.gerstner[1].phase = 50.0f;
+    s->waves.gerstner[2].direction = -30.0f;
+    s->waves.gerstner[2].wavelength = 2.5f;
+    s->waves.gerstner[2].amplitude = 0.015f;
+    s->waves.gerstner[2].steepness = 0.5f;
+    s->waves.gerstner[2].phase = 130.0f;
+    s->waves.spectrum = GR_SPECTRUM_JONSWAP;
+    s->waves.wind_speed = 6.0f;     /* m/s */
+    s->waves.wind_direction = 0.0f; /* degrees: blowing toward -z */
+    s->waves.fetch = 20000.0f;      /* m */
+    s->waves.patch = 64.0f;         /* m */
+    s->waves.resolution = 128;
+    s->waves.choppy = 1.0f;
+    s->waves.calm = 0.2f;
+    s->waves.calm_box[0] = -14.0f;
+    s->waves.calm_box[1] = -57.0f;
+    s->waves.calm_box[2] = 14.0f;
+    s->waves.calm_box[3] = 0.0f;
+    s->waves.calm_blend = 2.5f; /* m */
 
     /* [cave] */
     s->cave.builtin = 1;

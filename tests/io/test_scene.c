@@ -306,8 +306,11 @@ static void test_error_enums_and_paths(void **state)
     expect_error("[sky]\nmodel = analytic constant\n", GR_EFORMAT,
                  "scene.ini:2: sky.model: unknown value 'analytic constant' (known: analytic, "
                  "constant, envmap)");
-    expect_error("[waves]\nmodel = gerstner\n", GR_EFORMAT,
-                 "scene.ini:2: waves.model: unknown value 'gerstner' (known: flat)");
+    expect_error("[waves]\nmodel = ocean\n", GR_EFORMAT,
+                 "scene.ini:2: waves.model: unknown value 'ocean' (known: flat, gerstner, "
+                 "spectrum)");
+    expect_error("[waves]\nspectrum = pm\n", GR_EFORMAT,
+                 "scene.ini:2: waves.spectrum: unknown value 'pm' (known: phillips, jonswap)");
     expect_error("[render]\nmethod = path\n", GR_EFORMAT,
                  "scene.ini:2: render.method: unknown value 'path' (known: first_light)");
     expect_error("[cave]\nmesh = \"abc\n", GR_EFORMAT,
@@ -334,6 +337,72 @@ static void test_error_enums_and_paths(void **state)
         assert_int_equal(strlen(s.sky.envmap), GR_PATH_MAX - 1);
     }
     free(text);
+}
+
+/* The [waves] keys of issue 5: the Gerstner tuples, the power-of-two
+ * resolution, the calm box. */
+static void test_waves_keys(void **state)
+{
+    gr_scene s;
+    gr_error err;
+    (void)state;
+    assert_int_equal(parse_str("[waves]\nmodel = gerstner\ngerstner = 90 10 0.5 1 -45\n"
+                                      "calm_box = -1 -2 3 4\nresolution = 1024\ngrid = 2\n",
+                                      &s, &err),
+                     GR_OK);
+    assert_int_equal(s.waves.model, GR_WAVES_GERSTNER);
+    assert_int_equal(s.waves.n_gerstner, 1);
+    assert_true(s.waves.gerstner[0].direction == 90.0f && s.waves.gerstner[0].wavelength == 10.0f &&
+                s.waves.gerstner[0].amplitude == 0.5f && s.waves.gerstner[0].steepness == 1.0f &&
+                s.waves.gerstner[0].phase == -45.0f);
+    /* the slots past n_gerstner are cleared, so scenes compare with memcmp */
+    assert_true(s.waves.gerstner[1].wavelength == 0.0f && s.waves.gerstner[2].amplitude == 0.0f);
+    assert_true(s.waves.calm_box[0] == -1.0f && s.waves.calm_box[3] == 4.0f);
+    assert_int_equal(s.waves.resolution, 1024);
+    assert_int_equal(s.waves.grid, 2);
+    assert_round_trip(&s);
+    assert_int_equal(parse_str("[waves]\ngerstner = none\nspectrum = phillips\n"
+                                      "model = spectrum\n",
+                                      &s, &err),
+                     GR_OK);
+    assert_int_equal(s.waves.n_gerstner, 0);
+    assert_int_equal(s.waves.spectrum, GR_SPECTRUM_PHILLIPS);
+    assert_round_trip(&s);
+    set_ok(&s, "waves.gerstner=1 2 3 0.5 4;5 6 7 0 8 ; -1,1e-3,0,0,360;0 1 0 0 0;0 1 0 0 0;"
+               "0 1 0 0 0;0 1 0 0 0;0 1 0 0 1");
+    assert_int_equal(s.waves.n_gerstner, 8);
+    assert_true(s.waves.gerstner[2].wavelength == 1e-3f && s.waves.gerstner[7].phase == 1.0f);
+    assert_round_trip(&s);
+    expect_error("[waves]\ngerstner = 0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;"
+                 "0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0\n",
+                 GR_ERANGE,
+                 "scene.ini:2: waves.gerstner = 0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 "
+                 "0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0;0 1 0 0 0: more than 8 components");
+    expect_error("[waves]\ngerstner = 0 1 0 0\n", GR_EFORMAT,
+                 "scene.ini:2: waves.gerstner = 0 1 0 0: component 1: expected 5 numbers "
+                 "(direction wavelength amplitude steepness phase), got 4");
+    expect_error("[waves]\ngerstner = 0 1 0 0 0;\n", GR_EFORMAT,
+                 "scene.ini:2: waves.gerstner = 0 1 0 0 0;: empty component (before or after a "
+                 "';')");
+    expect_error("[waves]\ngerstner = 0 1 0 0 0; 0 0 1 0.5 0\n", GR_ERANGE,
+                 "scene.ini:2: waves.gerstner = 0 1 0 0 0; 0 0 1 0.5 0: component 2: "
+                 "wavelength out of range (0, 10000]");
+    expect_error("[waves]\ngerstner = 0 1 0 1.5 0\n", GR_ERANGE,
+                 "scene.ini:2: waves.gerstner = 0 1 0 1.5 0: component 1: steepness out of "
+                 "range [0, 1]");
+    expect_error("[waves]\nresolution = 96\n", GR_ERANGE,
+                 "scene.ini:2: waves.resolution = 96: not a power of two");
+    expect_error("[waves]\nresolution = 2048\n", GR_ERANGE,
+                 "scene.ini:2: waves.resolution = 2048: out of range [4, 1024]");
+    expect_error("[waves]\ncalm_box = 1 0 0 1\n", GR_ERANGE,
+                 "scene.ini:2: waves.calm_box = 1 0 0 1: expected xmin zmin xmax zmax with min "
+                 "<= max");
+    expect_error("[waves]\ncalm_box = 0 0 1\n", GR_EFORMAT,
+                 "scene.ini:2: waves.calm_box = 0 0 1: expected 4 numbers, got 3");
+    expect_error("[waves]\nwind_speed = 0\n", GR_ERANGE,
+                 "scene.ini:2: waves.wind_speed = 0: out of range (0, 50]");
+    expect_error("[waves]\ncalm = 1.5\n", GR_ERANGE,
+                 "scene.ini:2: waves.calm = 1.5: out of range [0, 1]");
 }
 
 static void test_error_sun_forms(void **state)
@@ -831,6 +900,7 @@ int main(void)
         cmocka_unit_test(test_error_integers),
         cmocka_unit_test(test_error_ranges),
         cmocka_unit_test(test_error_enums_and_paths),
+        cmocka_unit_test(test_waves_keys),
         cmocka_unit_test(test_error_sun_forms),
         cmocka_unit_test(test_error_bytes),
         cmocka_unit_test(test_error_null_err),

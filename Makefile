@@ -19,6 +19,9 @@
 #   PNG=1|0               default 1 when <stb/stb_image_write.h> is present
 #   EMBREE=1|0            default 1 when <embree3/rtcore.h> and -lembree3 are
 #                         present (the benchmark's anchor only, bench/)
+#   OSMESA=1|0            default 1 when <GL/osmesa.h> and -lOSMesa are present
+#   FFTW=1|0              default 1 when <fftw3.h> and -lfftw3f are present
+#                         (both anchors of `grotto bench raster` only, bench/)
 #   BUILD=build           where every object and binary goes
 
 ifneq ($(TOOLCHAIN),)
@@ -58,6 +61,21 @@ EMBREE_PROBE := $(shell printf '$(HASH)include <embree3/rtcore.h>\nint main(void
 EMBREE ?= $(EMBREE_PROBE)
 ifeq ($(EMBREE),1)
 EMBREE_LIBS := -lembree3
+endif
+# Mesa's llvmpipe (through OSMesa) and FFTW 3 are the anchors of `grotto
+# bench raster` (bench/osmesa_anchor.c, bench/fftw_anchor.c), the same way:
+# linked into the CLI when <GL/osmesa.h> + -lOSMesa and <fftw3.h> +
+# -lfftw3f are found, stubs otherwise. They may pull in libm through their
+# own libraries; the library and the anchor-less CLI still need no -lm.
+OSMESA_PROBE := $(shell printf '$(HASH)include <GL/osmesa.h>\nint main(void){return OSMesaGetCurrentContext() != 0;}\n' | $(CC) -x c - -o /dev/null -lOSMesa 2>/dev/null && echo 1 || echo 0)
+OSMESA ?= $(OSMESA_PROBE)
+ifeq ($(OSMESA),1)
+OSMESA_LIBS := -lOSMesa
+endif
+FFTW_PROBE := $(shell printf '$(HASH)include <fftw3.h>\nint main(void){fftwf_cleanup(); return 0;}\n' | $(CC) -x c - -o /dev/null -lfftw3f 2>/dev/null && echo 1 || echo 0)
+FFTW ?= $(FFTW_PROBE)
+ifeq ($(FFTW),1)
+FFTW_LIBS := -lfftw3f
 endif
 
 WARN := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
@@ -104,7 +122,7 @@ all: $(LIB) $(CLI)
 # Objects depend on the flags they were built with, so switching CC, PNG or
 # OPENMP rebuilds them.
 FLAGS_STAMP := $(BUILD)/.flags
-FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(OMP_FLAGS) PNG=$(PNG) EMBREE=$(EMBREE)
+FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(OMP_FLAGS) PNG=$(PNG) EMBREE=$(EMBREE) OSMESA=$(OSMESA) FFTW=$(FFTW)
 $(shell mkdir -p $(BUILD) && (printf '%s\n' '$(FLAGS_NOW)' | cmp -s - $(FLAGS_STAMP) || printf '%s\n' '$(FLAGS_NOW)' > $(FLAGS_STAMP)))
 $(LIB_OBJ) $(CLI_OBJ) $(BENCH_OBJ) $(SUPPORT_OBJ): $(FLAGS_STAMP)
 
@@ -135,7 +153,7 @@ check:
 # The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the
 # same bytes as the host: bit-exactness across architectures.
 cross-check: $(CLI)
-	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cross_check.sh
+	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 
 $(BUILD)/obj/src/io/%.o: src/io/%.c
 	@mkdir -p $(dir $@)
@@ -150,7 +168,8 @@ $(BUILD)/obj/src/cli/%.o: src/cli/%.c
 $(BUILD)/obj/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -DGR_EMBREE=$(EMBREE) -c $< -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $(OMP_FLAGS) -DGR_EMBREE=$(EMBREE) -DGR_OSMESA=$(OSMESA) \
+	    -DGR_FFTW=$(FFTW) -c $< -o $@
 
 $(BUILD)/obj/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
@@ -168,10 +187,12 @@ $(LIB): $(LIB_OBJ)
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)$(AR) rcs $@ $^
 
-# No -lm: the library and the CLI must link without libm.
+# No -lm: the library and the CLI must link without libm (the anchors' own
+# libraries may bring it in).
 $(CLI): $(CLI_OBJ) $(BENCH_OBJ) $(LIB)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(BENCH_OBJ) $(LIB) $(EMBREE_LIBS) -o $@
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $(CLI_OBJ) $(BENCH_OBJ) $(LIB) $(EMBREE_LIBS) \
+	    $(OSMESA_LIBS) $(FFTW_LIBS) -o $@
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUPPORT_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
@@ -185,12 +206,14 @@ tests: $(TEST_BIN) $(CLI)
 test: tests
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(RUN) ./$$t; done
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cli/run.sh
+	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
 	@$(MAKE) --no-print-directory check-install
 	@echo "all tests passed"
 
-golden: $(BUILD)/tests/shade/test_golden
+golden: $(BUILD)/tests/shade/test_golden $(CLI)
 	GR_GOLDEN_UPDATE=1 $(RUN) ./$(BUILD)/tests/shade/test_golden
+	GR_GOLDEN_UPDATE=1 BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 
 # Installs into a scratch prefix and builds demos/hello.c through pkg-config.
 check-install: $(LIB) $(CLI)

@@ -24,6 +24,7 @@
 #include "grotto/raster.h"
 #include "grotto/scene.h"
 #include "grotto/sky.h"
+#include "grotto/water.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -40,6 +41,9 @@ typedef struct gr_first_light {
     const gr_sky *sky;
     gr_sun sun;
     gr_camera cam;
+    const gr_waves *waves; /* NULL, or a flat model: a still mirror; else
+                            * reflection uses the wavy normal of
+                            * gr_waves_sample (set by gr_fl_set_waves) */
     gr_vec3 *normals;      /* n_verts, caller-owned, filled by prepare */
     /* n_verts * 6: sky irradiance (RGB) at each vertex on the side its
      * normal points to, then on the other side; double-sided, because an
@@ -61,6 +65,19 @@ GR_API void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1);
 
 /* Renders rows [y0, y1) into img (width and height as given to init). */
 GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img);
+
+/* Lets reflection use the wavy normal of waves (at the time of its last
+ * gr_waves_update) where a view ray meets the mean surface y = 0; NULL
+ * restores the still mirror. Transmission (a later issue) keeps the flat
+ * surface, as in the paper. waves must outlive the context. */
+GR_API void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves);
+
+/* Shades the band gb holds (rows gb->y0 .. gb->y1 of img), from what the
+ * rasterizer saw at each pixel: GR_GB_ROCK pixels (triangle id = cave
+ * triangle index) as rock, GR_GB_WATER pixels (the surface grid: world
+ * position and interpolated wavy normal) as water, and the rest along the
+ * camera ray as gr_fl_radiance does (the sea beyond the grid, the sky). */
+GR_API void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img);
 
 /* Radiance along one camera ray (for tests and probes). */
 GR_API gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray);

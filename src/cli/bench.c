@@ -28,7 +28,10 @@
  *
  * A benchmark, not a test: it reports numbers and never fails on them.
  * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC).
+ *
+ * `grotto bench raster` lives in bench_raster.c; cli_bench hands it over.
  */
+#include "bench_int.h"
 #include "cli.h"
 #include "grotto/optics.h"
 #include "grotto/raster.h"
@@ -60,7 +63,9 @@ void cli_help_bench(void)
            "  --runs N        timed runs per measurement, the median is reported (default 5)\n"
            "  --threads N     threads for the all-threads runs (default: all cores)\n"
            "  --rays M        directions per grid point for (b) and (c) (default 256)\n"
-           "  --quick         a small smoke run: 160x120 view, 8 directions, 1 run\n");
+           "  --quick         a small smoke run: 160x120 view, 8 directions, 1 run\n"
+           "\n");
+    cli_help_bench_raster();
 }
 
 /* ---- settings --------------------------------------------------------- */
@@ -279,18 +284,6 @@ static long make_aset(const gr_bvh *bvh, int w, int h, gr_ray **out)
 
 /* ---- timing ------------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x < y) ? -1 : ((x > y) ? 1 : 0);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return ((n & 1) != 0) ? v[n / 2] : (0.5 * (v[(n / 2) - 1] + v[n / 2]));
-}
-
 /* Any-hit over stored rays; out[i] = result; returns the hit count. */
 static long run_stored(occ_fn fn, const void *eng, const gr_ray *rays, long n, uint8_t *out,
                        int nthr)
@@ -483,7 +476,7 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                 m[i].mrays_all = m[i].mrays_1; /* all threads is one thread */
                 continue;
             }
-            med = median(dt[i], runs[i]);
+            med = bench_median(dt[i], runs[i]);
             rate = (med > 0.0) ? ((double)n_rays[i] / med) * 1e-6 : 0.0;
             if (pass == 0) {
                 m[i].mrays_1 = rate;
@@ -555,7 +548,7 @@ static gr_status build_bvh(const gr_mesh *mesh, int runs, void **tree, void **sc
         dt[r] = cli_now() - t0;
     }
     if (st == GR_OK) {
-        *ms = median(dt, runs) * 1e3;
+        *ms = bench_median(dt, runs) * 1e3;
     }
     free(dt);
     return st;
@@ -919,11 +912,6 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
     }
 }
 
-static void json_num(const char *key, double v, int last)
-{
-    printf("\"%s\": %.6g%s", key, v, last ? "" : ", ");
-}
-
 static void print_json(const mesh_report *reps, int n, const bench_opts *o, int all)
 {
     int k, s;
@@ -941,14 +929,14 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
         const mesh_report *r = &reps[k];
         printf("%s{\"name\": \"%s\", \"triangles\": %u, ", (k > 0) ? ", " : "", r->name,
                (unsigned)r->n_tris);
-        json_num("build_ms", r->build_ms, 0);
-        json_num("bytes_per_tri", r->bytes_per_tri, 0);
+        bench_json_num("build_ms", r->build_ms, 0);
+        bench_json_num("bytes_per_tri", r->bytes_per_tri, 0);
         printf("\"nodes\": %u, \"leaves\": %u, \"max_depth\": %u, ", (unsigned)r->st.n_nodes,
                (unsigned)r->st.n_leaves, (unsigned)r->st.max_depth);
-        json_num("sah_cost", r->st.sah_cost, 0);
+        bench_json_num("sah_cost", r->st.sah_cost, 0);
         if (r->has_emb) {
-            json_num("embree_build_ms", r->emb_build_ms, 0);
-            json_num("embree_bytes_per_tri", r->emb_bytes_per_tri, 0);
+            bench_json_num("embree_build_ms", r->emb_build_ms, 0);
+            bench_json_num("embree_bytes_per_tri", r->emb_bytes_per_tri, 0);
         } else {
             printf("\"embree_build_ms\": null, \"embree_bytes_per_tri\": null, ");
         }
@@ -957,18 +945,18 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
             const set_report *e = &reps[k].sets[s];
             printf("%s\"%s\": {\"rays\": %ld, \"hits\": %ld, ", (s > 0) ? ", " : "", e->name,
                    e->bvh.rays, e->bvh.hits);
-            json_num("mrays_1", e->bvh.mrays_1, 0);
-            json_num("mrays_all", e->bvh.mrays_all, 0);
-            json_num("scaling", ratio(e->bvh.mrays_all, e->bvh.mrays_1), 0);
-            json_num("exhaustive_mrays_1", e->exh.mrays_1, 0);
-            json_num("ratio_exhaustive", ratio(e->bvh.mrays_1, e->exh.mrays_1), 0);
+            bench_json_num("mrays_1", e->bvh.mrays_1, 0);
+            bench_json_num("mrays_all", e->bvh.mrays_all, 0);
+            bench_json_num("scaling", ratio(e->bvh.mrays_all, e->bvh.mrays_1), 0);
+            bench_json_num("exhaustive_mrays_1", e->exh.mrays_1, 0);
+            bench_json_num("ratio_exhaustive", ratio(e->bvh.mrays_1, e->exh.mrays_1), 0);
             printf("\"exhaustive_rays\": %ld, \"exhaustive_mismatch\": %ld, ", e->exh_rays,
                    e->exh_mismatch);
             if (e->has_emb) {
-                json_num("embree_mrays_1", e->emb.mrays_1, 0);
-                json_num("embree_mrays_all", e->emb.mrays_all, 0);
-                json_num("ratio_embree_1", ratio(e->bvh.mrays_1, e->emb.mrays_1), 0);
-                json_num("ratio_embree_all", ratio(e->bvh.mrays_all, e->emb.mrays_all), 0);
+                bench_json_num("embree_mrays_1", e->emb.mrays_1, 0);
+                bench_json_num("embree_mrays_all", e->emb.mrays_all, 0);
+                bench_json_num("ratio_embree_1", ratio(e->bvh.mrays_1, e->emb.mrays_1), 0);
+                bench_json_num("ratio_embree_all", ratio(e->bvh.mrays_all, e->emb.mrays_all), 0);
                 printf("\"embree_hits\": %ld, \"embree_mismatch\": %ld}", e->emb.hits,
                        e->emb_mismatch);
             } else {
@@ -983,21 +971,6 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
 }
 
 /* ---- the command ---------------------------------------------------------- */
-
-static int parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *end = NULL;
-    long v = 0;
-    if (s == NULL || *s == '\0') {
-        return 0;
-    }
-    v = strtol(s, &end, 10);
-    if (*end != '\0' || v < lo || v > hi) {
-        return 0;
-    }
-    *out = (int)v;
-    return 1;
-}
 
 int cli_bench(int argc, char **argv)
 {
@@ -1021,13 +994,16 @@ int cli_bench(int argc, char **argv)
     o.height = 480;
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
-            return cli_usage("bench needs a benchmark name: bvh%s", "");
+            return cli_usage("bench needs a benchmark name: bvh or raster%s", "");
         }
         cli_help_bench();
         return 0;
     }
+    if (strcmp(argv[1], "raster") == 0) {
+        return cli_bench_raster(argc, argv);
+    }
     if (strcmp(argv[1], "bvh") != 0) {
-        return cli_usage("unknown benchmark '%s' (there is: bvh)", argv[1]);
+        return cli_usage("unknown benchmark '%s' (there are: bvh, raster)", argv[1]);
     }
     for (i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -1046,17 +1022,17 @@ int cli_bench(int argc, char **argv)
                 return cli_usage("%s needs a value", a);
             }
             if (a[2] == 'r' && a[3] == 'u') {
-                if (!parse_int(argv[i + 1], 1, 1000, &val)) {
+                if (!bench_parse_int(argv[i + 1], 1, 1000, &val)) {
                     return cli_usage("--runs '%s': expected 1..1000", argv[i + 1]);
                 }
                 o.runs = val;
             } else if (a[2] == 't') {
-                if (!parse_int(argv[i + 1], 0, 256, &val)) {
+                if (!bench_parse_int(argv[i + 1], 0, 256, &val)) {
                     return cli_usage("--threads '%s': expected 0..256 (0 = all cores)", argv[i + 1]);
                 }
                 o.threads = val;
             } else {
-                if (!parse_int(argv[i + 1], 1, 65536, &val)) {
+                if (!bench_parse_int(argv[i + 1], 1, 65536, &val)) {
                     return cli_usage("--rays '%s': expected 1..65536", argv[i + 1]);
                 }
                 o.dirs = val;

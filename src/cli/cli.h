@@ -8,6 +8,9 @@
 #include "grotto/io.h"
 #include "grotto/scene.h"
 #include "grotto/sky.h"
+#include "grotto/raster.h"
+#include "grotto/shade.h"
+#include "grotto/water.h"
 
 /* Exit codes: 0 success, 1 a runtime failure (out of memory, cannot write
  * the output), 2 a usage or input error. */
@@ -63,6 +66,31 @@ double cli_now(void);
 gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error *err);
 /* n bytes aligned to 16 (posix_memalign), NULL on failure; free with free(). */
 void *cli_alloc16(size_t n);
+
+/* One frame of `grotto render` (frame.c): waves, primary visibility by
+ * ray casting or by the rasterizer, shading. */
+typedef struct cli_frame {
+    const gr_scene *scene;
+    cli_world *w;
+    gr_first_light *fl;
+    int raster;                      /* 1: rasterize the grid and the cave */
+    int n_threads;
+    void *waves_mem;
+    gr_waves *waves;
+    int grid_n;                      /* vertices per side of the grid */
+    gr_vec3 *gpos, *gnrm;            /* the grid's vertices and normals */
+    uint32_t *gidx;
+    gr_mesh grid;
+    gr_raster_vertex *xf_cave, *xf_grid; /* transformed vertices */
+    gr_gbuffer *gbs;          /* one G-buffer band per thread */
+    void **gb_mem;
+} cli_frame;
+
+gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,
+                         int raster, int n_threads, gr_error *err);
+gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *prog,
+                           gr_error *err);
+void cli_frame_free(cli_frame *f);
 
 int cli_render(int argc, char **argv);
 int cli_scene(int argc, char **argv);

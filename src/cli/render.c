@@ -20,7 +20,8 @@
 void cli_help_render(void)
 {
     printf("usage: grotto render [SCENE] [-o FILE] [--size WxH] [--threads N] [--seed N]\n"
-           "                     [--set section.key=value]... [--quiet]\n"
+           "                     [--set section.key=value]... [--primary raycast|raster]\n"
+           "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -32,6 +33,14 @@ void cli_help_render(void)
            "  --seed N        seed of the deterministic sampling (render.seed)\n"
            "  --set K=V       override any scene key, e.g. --set water.depth=5; repeatable,\n"
            "                  applied in order after the scene file\n"
+           "  --primary P     how pixels find what they see: raster (default: the scanline\n"
+           "                  rasterizer draws the displaced surface grid and the cave\n"
+           "                  into G-buffer bands) or raycast (camera rays against the\n"
+           "                  cave and the mean surface, with wavy normals; a cross-check)\n"
+           "  --time T        the waves at time T seconds (default 0)\n"
+           "  --frames A:B    render frames A..B at times frame / fps, into numbered files:\n"
+           "                  -o sea.png writes sea-0000.png ..., -o 'f%%03d.png' f000.png ...\n"
+           "  --fps F         frames per second for --frames (default 25)\n"
            "  --quiet         no progress line (it is shown only when stderr is a terminal)\n");
 }
 
@@ -136,24 +145,91 @@ static int has_ext(const char *path, const char *ext)
     return 1;
 }
 
+/* Parses a finite decimal number (strtod; the CLI never sets a locale). */
+static int parse_num(const char *s, double *out)
+{
+    char *end = NULL;
+    double v = 0.0;
+    if (s == NULL || *s == '\0') {
+        return 0;
+    }
+    v = strtod(s, &end);
+    if (*end != '\0' || !(v - v == 0.0)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* The file of frame number frame: a '%' in pattern is a printf format for
+ * the number (e.g. "sea-%04d.png"); otherwise "-NNNN" goes before the
+ * extension. 0 when the name does not fit. */
+static int frame_name(const char *pattern, long frame, char *out, size_t cap)
+{
+    const char *pct = strchr(pattern, '%');
+    const char *dot = strrchr(pattern, '.');
+    int n = 0;
+    if (pct != NULL) {
+        /* Only one conversion, an integer one: anything else is refused
+         * before any work by the caller. */
+        char fmt[64];
+        size_t k = (size_t)(pct - pattern);
+        if (strlen(pattern) + 8 >= sizeof fmt + k) {
+            return 0;
+        }
+        n = snprintf(out, cap, "%.*s", (int)k, pattern);
+        if (n < 0 || (size_t)n >= cap) {
+            return 0;
+        }
+        {
+            const char *q = pct + 1;
+            size_t fl = 0;
+            while (*q >= '0' && *q <= '9' && fl < 8) {
+                q++;
+                fl++;
+            }
+            if (*q != 'd') {
+                return 0;
+            }
+            memcpy(fmt, pct, (size_t)(q - pct));
+            fmt[q - pct] = 'l';
+            fmt[q - pct + 1] = 'd';
+            fmt[q - pct + 2] = '\0';
+            n += snprintf(out + n, cap - (size_t)n, fmt, frame);
+            if ((size_t)n >= cap) {
+                return 0;
+            }
+            n += snprintf(out + n, cap - (size_t)n, "%s", q + 1);
+        }
+    } else {
+        size_t k = (dot != NULL) ? (size_t)(dot - pattern) : strlen(pattern);
+        n = snprintf(out, cap, "%.*s-%04ld%s", (int)k, pattern, frame, pattern + k);
+    }
+    return n >= 0 && (size_t)n < cap;
+}
+
 int cli_render(int argc, char **argv)
 {
     cli_scene_opts o;
     const char *out = "grotto.png";
-    const char *size = NULL, *threads = NULL, *seed = NULL;
-    int quiet = 0, code = 0, i = 0, n_threads = 1;
+    const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
+    const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
+    int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0;
+    long f_first = 0, f_last = 0, f = 0;
+    double t0 = 0.0, fps = 25.0;
     gr_scene scene;
     gr_error err;
     cli_world w;
+    cli_frame fr;
     gr_first_light fl;
     gr_image img;
     gr_vec3 *normals = NULL;
     gr_real *skyvis = NULL;
     cli_progress prog;
     gr_status st = GR_OK;
-    int rows_done = 0;
 
     memset(&o, 0, sizeof o);
+    memset(&fr, 0, sizeof fr);
     gr_error_clear(&err);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -167,18 +243,29 @@ int cli_render(int argc, char **argv)
             continue;
         }
         if (strcmp(a, "-o") == 0 || strcmp(a, "--size") == 0 || strcmp(a, "--threads") == 0 ||
-            strcmp(a, "--seed") == 0) {
+            strcmp(a, "--seed") == 0 || strcmp(a, "--primary") == 0 || strcmp(a, "--time") == 0 ||
+            strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0) {
+            const char *v = NULL;
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
             }
-            if (a[1] == 'o') {
-                out = argv[++i];
-            } else if (a[2] == 's' && a[3] == 'i') {
-                size = argv[++i];
-            } else if (a[2] == 't') {
-                threads = argv[++i];
+            v = argv[++i];
+            if (strcmp(a, "-o") == 0) {
+                out = v;
+            } else if (strcmp(a, "--size") == 0) {
+                size = v;
+            } else if (strcmp(a, "--threads") == 0) {
+                threads = v;
+            } else if (strcmp(a, "--seed") == 0) {
+                seed = v;
+            } else if (strcmp(a, "--primary") == 0) {
+                primary = v;
+            } else if (strcmp(a, "--time") == 0) {
+                time_s = v;
+            } else if (strcmp(a, "--frames") == 0) {
+                frames_s = v;
             } else {
-                seed = argv[++i];
+                fps_s = v;
             }
             continue;
         }
@@ -191,13 +278,47 @@ int cli_render(int argc, char **argv)
         }
     }
 
-    /* Check the output format before any work. */
+    /* Check the options and the output format before any work. */
+    if (strcmp(primary, "raster") == 0) {
+        raster = 1;
+    } else if (strcmp(primary, "raycast") != 0) {
+        return cli_usage("--primary '%s': expected raycast or raster", primary);
+    }
+    if (time_s != NULL && !parse_num(time_s, &t0)) {
+        return cli_usage("--time '%s': expected a number of seconds", time_s);
+    }
+    if (fps_s != NULL && (!parse_num(fps_s, &fps) || !(fps > 0.0) || fps > 1e6)) {
+        return cli_usage("--fps '%s': expected a number of frames per second in (0, 1e6]", fps_s);
+    }
+    if (frames_s != NULL) {
+        char *end = NULL;
+        f_first = strtol(frames_s, &end, 10);
+        if (end == frames_s || *end != ':' || f_first < 0) {
+            return cli_usage("--frames '%s': expected FIRST:LAST, e.g. 0:99", frames_s);
+        }
+        {
+            const char *b = end + 1;
+            f_last = strtol(b, &end, 10);
+            if (end == b || *end != '\0' || f_last < f_first || f_last > 999999) {
+                return cli_usage("--frames '%s': expected FIRST:LAST, e.g. 0:99", frames_s);
+            }
+        }
+    } else if (fps_s != NULL) {
+        return cli_usage("--fps needs --frames%s", "");
+    }
     if (!has_ext(out, ".png") && !has_ext(out, ".ppm") && !has_ext(out, ".pfm")) {
         return cli_usage("%s: unknown image format (use .png, .ppm or .pfm)", out);
     }
     if (has_ext(out, ".png") && !gr_png_available()) {
         return cli_usage("%s: PNG output needs stb_image_write (Debian package libstb-dev); "
                          "rebuild with it installed, or write .ppm or .pfm", out);
+    }
+    if (frames_s != NULL) {
+        char probe[GR_PATH_MAX];
+        if (!frame_name(out, f_last, probe, sizeof probe)) {
+            return cli_usage("%s: with --frames, a '%%' in -o must be one %%d (e.g. sea-%%04d.png)",
+                             out);
+        }
     }
 
     st = cli_load_scene(&o, &scene, &err);
@@ -257,7 +378,10 @@ int cli_render(int argc, char **argv)
     st = gr_fl_init(&fl, &scene, &w.mesh, w.bvh, &w.sky, img.width, img.height, normals, skyvis,
                     &err);
     if (st == GR_OK) {
-        int n_verts = (int)w.mesh.n_verts, v = 0, y = 0;
+        st = cli_frame_init(&fr, &scene, &w, &fl, raster, n_threads, &err);
+    }
+    if (st == GR_OK) {
+        int n_verts = (int)w.mesh.n_verts, v = 0;
         cli_progress_begin(&prog, "sky light", quiet);
 #if GR_OPENMP
 #pragma omp parallel for schedule(dynamic, 8) num_threads(n_threads)
@@ -266,40 +390,40 @@ int cli_render(int argc, char **argv)
             gr_fl_prepare_range(&fl, (uint32_t)v, (uint32_t)v + 1u);
         }
         cli_progress_end(&prog);
-        cli_progress_begin(&prog, "rendering", quiet);
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-#endif
-        for (y = 0; y < img.height; y++) {
-            int done = 0;
-            gr_fl_render_rows(&fl, y, y + 1, &img);
-#if GR_OPENMP
-#pragma omp atomic capture
-#endif
-            done = ++rows_done;
-            /* Any thread may report (one that finishes no row must not
-             * silence the line); the update itself is rate-limited. */
-#if GR_OPENMP
-#pragma omp critical(grotto_progress)
-#endif
-            cli_progress_update(&prog, (double)done / (double)img.height);
+        if (frames_s == NULL) {
+            f_first = f_last = 0;
         }
-        cli_progress_end(&prog);
-        st = gr_image_write(out, &img, (float)scene.image.exposure, &err);
-        if (st != GR_OK) {
-            /* The input was fine; failing to write the output is a
-             * runtime failure. */
-            fprintf(stderr, "grotto: %s\n", err.msg);
-            code = EXIT_RUNTIME;
+        for (f = f_first; f <= f_last && code == 0; f++) {
+            char name[GR_PATH_MAX];
+            double t = (frames_s != NULL) ? ((double)f / fps) : t0;
+            if (frames_s != NULL) {
+                (void)frame_name(out, f, name, sizeof name);
+            } else {
+                snprintf(name, sizeof name, "%s", out);
+            }
+            cli_progress_begin(&prog, "rendering", quiet);
+            st = cli_frame_render(&fr, t, &img, &prog, &err);
+            cli_progress_end(&prog);
+            if (st != GR_OK) {
+                code = cli_fail(st, err.msg);
+                break;
+            }
+            st = gr_image_write(name, &img, (float)scene.image.exposure, &err);
+            if (st != GR_OK) {
+                /* The input was fine; failing to write the output is a
+                 * runtime failure. */
+                fprintf(stderr, "grotto: %s\n", err.msg);
+                code = EXIT_RUNTIME;
+            }
         }
     } else {
         code = cli_fail(st, err.msg);
     }
+    cli_frame_free(&fr);
     free(img.rgb);
     free(normals);
     free(skyvis);
     cli_free_world(&w);
-    (void)n_threads;
     return code;
 }
 

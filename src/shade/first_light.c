@@ -45,6 +45,7 @@ gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *m
     fl->mesh = mesh;
     fl->bvh = bvh;
     fl->sky = sky;
+    fl->waves = NULL;
     fl->normals = normals;
     fl->skyvis = skyvis;
     gr_sun_init(&fl->sun, &scene->sun);
@@ -141,17 +142,18 @@ void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
     }
 }
 
-/* Radiance leaving rock hit h toward -d (d the ray direction). */
-static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const gr_hit *h)
+/* Radiance leaving the rock at p on triangle prim (barycentrics u, v of
+ * its vertices 1 and 2) toward -d (d the direction it is seen along). */
+static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim, gr_real u,
+                             gr_real v, gr_vec3 d)
 {
     const gr_mesh *m = fl->mesh;
     const gr_scene *s = fl->scene;
-    uint32_t i0 = m->idx[3 * h->prim], i1 = m->idx[(3 * h->prim) + 1];
-    uint32_t i2 = m->idx[(3 * h->prim) + 2];
-    gr_real w0 = GR_R(1.0) - h->u - h->v;
-    gr_vec3 p = gr_v3_madd(ray->org, ray->dir, h->t);
-    gr_vec3 n = gr_v3_add(gr_v3_add(gr_v3_scale(fl->normals[i0], w0), gr_v3_scale(fl->normals[i1], h->u)),
-                          gr_v3_scale(fl->normals[i2], h->v));
+    uint32_t i0 = m->idx[3 * prim], i1 = m->idx[(3 * prim) + 1];
+    uint32_t i2 = m->idx[(3 * prim) + 2];
+    gr_real w0 = GR_R(1.0) - u - v;
+    gr_vec3 n = gr_v3_add(gr_v3_add(gr_v3_scale(fl->normals[i0], w0), gr_v3_scale(fl->normals[i1], u)),
+                          gr_v3_scale(fl->normals[i2], v));
     gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
     gr_real cos_sun = GR_R(0.0);
     uint32_t side = 0;
@@ -166,7 +168,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
     {
         gr_vec3 gn = gr_v3_cross(gr_v3_sub(m->verts[i1], m->verts[i0]),
                                  gr_v3_sub(m->verts[i2], m->verts[i0]));
-        if (gr_v3_dot(gn, ray->dir) > GR_R(0.0)) {
+        if (gr_v3_dot(gn, d) > GR_R(0.0)) {
             side = 1;
             gn = gr_v3_scale(gn, GR_R(-1.0));
             n = gr_v3_scale(n, GR_R(-1.0));
@@ -182,7 +184,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, const gr_ray *ray, const 
     e = gr_v3_scale(s->cave.ambient, (GR_R(1.0) - n.y) * GR_R(0.5));
     for (k = 0; k < 3; k++) {
         const gr_real *sv = &fl->skyvis[3 * side];
-        gr_real add = (w0 * sv[(6 * i0) + k]) + (h->u * sv[(6 * i1) + k]) + (h->v * sv[(6 * i2) + k]);
+        gr_real add = (w0 * sv[(6 * i0) + k]) + (u * sv[(6 * i1) + k]) + (v * sv[(6 * i2) + k]);
         if (k == 0) {
             e.x += add;
         } else if (k == 1) {
@@ -204,9 +206,40 @@ static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray)
 {
     gr_hit h;
     if (closest(fl, ray, &h)) {
-        return rock_radiance(fl, ray, &h);
+        return rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
     }
     return gr_v3_add(gr_sky_radiance(fl->sky, ray->dir), gr_sun_radiance(&fl->sun, ray->dir));
+}
+
+/* Light the water sends toward -d from p on the surface with unit normal
+ * n (pointing up, into the air): R L_R, the Fresnel-weighted reflection
+ * of what the mirror direction meets (Kakuta et al. eq. 1-3). Single
+ * reflection only, so two cases need a rule, both continuous in n: a
+ * normal seen from behind (cos_i <= 0, the far side of a wave seen at
+ * grazing angles) is taken at grazing incidence, and a mirror direction
+ * into the water (which would meet the next wave) is mirrored back up
+ * about the horizontal. For a flat sea neither happens. */
+static gr_vec3 water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d)
+{
+    gr_real c = -gr_v3_dot(d, n);
+    gr_vec3 r = gr_reflect(d, n);
+    gr_ray refl;
+    if (!(c > GR_R(1e-4))) {
+        c = GR_R(1e-4);
+    }
+    if (r.y < GR_R(0.0)) {
+        r.y = -r.y;
+    }
+    refl.org = gr_v3_madd(p, gr_v3(0.0f, 1.0f, 0.0f), GR_FL_EPS);
+    refl.dir = r;
+    refl.tmin = GR_R(0.0);
+    refl.tmax = GR_FL_FAR;
+    return gr_v3_scale(trace_above(fl, &refl), gr_fresnel_dielectric(c, fl->scene->water.ior));
+}
+
+void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves)
+{
+    fl->waves = (waves != NULL && gr_waves_model(waves) != GR_WAVES_FLAT) ? waves : NULL;
 }
 
 gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
@@ -225,22 +258,47 @@ gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
     }
     rock = closest(fl, ray, &h);
     if (rock && h.t <= t_water) {
-        return rock_radiance(fl, ray, &h);
+        return rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
     }
     if (t_water < GR_FL_FAR) {
         gr_vec3 n = gr_v3(0.0f, 1.0f, 0.0f);
         gr_vec3 p = gr_v3_madd(ray->org, ray->dir, t_water);
-        gr_vec3 d = gr_v3_normalize(ray->dir);
-        gr_real fr = gr_fresnel_dielectric(-d.y, fl->scene->water.ior);
-        gr_ray refl;
         p.y = GR_R(0.0);
-        refl.org = gr_v3_madd(p, n, GR_FL_EPS);
-        refl.dir = gr_reflect(d, n);
-        refl.tmin = GR_R(0.0);
-        refl.tmax = GR_FL_FAR;
-        return gr_v3_scale(trace_above(fl, &refl), fr);
+        if (fl->waves != NULL) {
+            /* The paper's split: the wavy normal for reflection, the mean
+             * surface for where the view ray meets the water. */
+            gr_waves_sample(fl->waves, p.x, p.z, NULL, &n);
+        }
+        return water_radiance(fl, p, n, gr_v3_normalize(ray->dir));
     }
     return trace_above(fl, ray);
+}
+
+void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
+{
+    int x = 0, y = 0;
+    for (y = gb->y0; y < gb->y1 && y < img->height; y++) {
+        for (x = 0; x < img->width && x < gb->width; x++) {
+            size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
+            gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+            gr_vec3 c;
+            float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
+            if (gb->what[k] == GR_GB_ROCK && gb->id[k] < fl->mesh->n_tris) {
+                c = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
+            } else if (gb->what[k] == GR_GB_WATER && r.org.y > GR_R(0.0)) {
+                gr_vec3 n = gb->nrm[k];
+                if (gb->flags[k] & GR_GB_BACK) {
+                    n = gr_v3_scale(n, GR_R(-1.0));
+                }
+                c = water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir);
+            } else {
+                c = gr_fl_radiance(fl, &r);
+            }
+            px[0] = c.x;
+            px[1] = c.y;
+            px[2] = c.z;
+        }
+    }
 }
 
 void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)

@@ -209,5 +209,48 @@ expect 0 '' -- $G sh gaunt 3
 [ "$(head -n 1 "$T/out")" = "0 0 0 0.28209479177387814" ] && ok || bad "sh gaunt 3 first line: $(head -n 1 "$T/out")"
 expect 2 'L must be an integer' -- $G sh gaunt 0
 
+# Waves, frames and the rasterizer (issue 5): raster and ray-cast primary
+# visibility agree to the byte on a flat sea; wavy frames are the same for
+# any thread count; --frames writes numbered files.
+expect 0 '' -- $G render $SMALL --primary raster -o "$T/r.ppm"
+cmp -s "$T/r.ppm" "$T/a.ppm" && ok || bad "raster and raycast differ on the flat sea"
+expect 0 '' -- $G render $SMALL --primary raster --set waves.model=spectrum --threads 1 -o "$T/w1.ppm"
+expect 0 '' -- $G render $SMALL --primary raster --set waves.model=spectrum --threads 2 -o "$T/w2.ppm"
+cmp -s "$T/w1.ppm" "$T/w2.ppm" && ok || bad "wavy raster frame depends on the thread count"
+cmp -s "$T/w1.ppm" "$T/r.ppm" && bad "waves change nothing" || ok
+expect 0 '' -- $G render $SMALL --set waves.model=gerstner --time 1.5 -o "$T/g15.ppm"
+expect 0 '' -- $G render $SMALL --set waves.model=gerstner --time 1.5 -o "$T/g15b.ppm"
+cmp -s "$T/g15.ppm" "$T/g15b.ppm" && ok || bad "the same frame renders differently twice"
+expect 0 '' -- $G render $SMALL --set waves.model=gerstner --frames 3:4 --fps 2 -o "$T/seq.ppm"
+[ -f "$T/seq-0003.ppm" ] && [ -f "$T/seq-0004.ppm" ] && ok || bad "--frames 3:4 did not write seq-0003.ppm and seq-0004.ppm"
+expect 0 '' -- $G render $SMALL --set waves.model=gerstner --frames 0:0 -o "$T/f%02d.ppm"
+[ -f "$T/f00.ppm" ] && ok || bad "--frames with a %02d pattern"
+expect 0 '' -- $G render $SMALL --set waves.model=gerstner --frames 3:3 --fps 2 -o "$T/t15.ppm"
+cmp -s "$T/t15-0003.ppm" "$T/g15.ppm" && ok || bad "frame 3 at 2 fps is not --time 1.5"
+expect 2 'primary' -- $G render --primary magic -o "$T/x.ppm"
+expect 2 'frames' -- $G render --frames 5:2 -o "$T/x.ppm"
+expect 2 'needs --frames' -- $G render --fps 30 -o "$T/x.ppm"
+expect 2 'time' -- $G render --time abc -o "$T/x.ppm"
+absent "$T/x.ppm"
+
+# bench raster: a smoke run (numbers never checked): one JSON object with
+# the expected keys, and bands of 32 rows give one band's bytes (else exit 1).
+expect 0 '' -- $G bench raster --help
+grep -q 'usage: grotto bench raster' "$T/out" && ok || bad "bench raster --help shows usage"
+expect 2 '^grotto: --runs' -- $G bench raster --runs 0
+expect 2 '^grotto: unknown argument' -- $G bench raster --frob
+expect 0 '' -- $G bench raster --quick --json
+for k in '"bench": "raster"' '"view": [640, 480]' '"grid": 256' '"triangles"' \
+         '"transform_ms_1"' '"transform_ms_all"' '"raster_full_ms_1"' '"raster_band_ms_1"' \
+         '"raster_band_ms_all"' '"frame_ms_1"' '"frame_ms_all"' '"mtris_1"' '"mtris_all"' \
+         '"llvmpipe_ms"' '"ratio_llvmpipe_1"' '"waves_update_ms"' '"grid_build_ms"' \
+         '"fft_us"' '"fftw_us"' '"ratio_fftw"' '"bands_match": true'; do
+    grep -qF "$k" "$T/out" && ok || bad "bench raster --json lacks $k"
+done
+[ "$(head -c 1 "$T/out")" = "{" ] && [ "$(tail -c 2 "$T/out")" = "}" ] && ok || bad "bench raster --json is not one object"
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench raster --json is not valid JSON"
+fi
+
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

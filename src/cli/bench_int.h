@@ -1,0 +1,23 @@
+/*
+ * bench_int.h - helpers shared by the CLI's benchmarks (bench.c: `grotto
+ * bench bvh`; bench_raster.c: `grotto bench raster`). Not part of the
+ * library.
+ */
+#ifndef GROTTO_CLI_BENCH_INT_H
+#define GROTTO_CLI_BENCH_INT_H
+
+/* The median of v[0 .. n) (n >= 1); sorts v in place. */
+double bench_median(double *v, int n);
+
+/* Parses s as a decimal integer in [lo, hi] into *out. 1 on success, 0 when
+ * s is empty, has trailing characters or is out of range (*out untouched). */
+int bench_parse_int(const char *s, long lo, long hi, int *out);
+
+/* Prints "key": v (6 significant digits) and, unless last, ", ". */
+void bench_json_num(const char *key, double v, int last);
+
+/* `grotto bench raster` (bench_raster.c): argv[1] is "raster". */
+int cli_bench_raster(int argc, char **argv);
+void cli_help_bench_raster(void);
+
+#endif /* GROTTO_CLI_BENCH_INT_H */

@@ -1,0 +1,185 @@
+/*
+ * frame.c - one frame of `grotto render`: the waves at time t, then
+ * primary visibility and shading, row band by row band.
+ *
+ * Two ways to find what each pixel sees (--primary):
+ *   raster   (the default) the scanline rasterizer draws the displaced
+ *            surface grid (waves.grid^2 vertices over the water the camera
+ *            sees) and the cave into a G-buffer band of BAND_ROWS rows,
+ *            which is then shaded; pixels that see neither (the sea beyond
+ *            the grid, the sky) fall back to the camera ray.
+ *   raycast  a camera ray per pixel against the cave's BVH and the mean
+ *            surface y = 0; the water's normal there comes from the wave
+ *            model (the paper's split: waves shape the reflection, the
+ *            mean surface the geometry). The library's gr_fl_render_rows,
+ *            as the golden test renders. On a flat sea both give the same
+ *            bytes (the rasterizer places a pixel on the camera ray), which
+ *            tests/cli/run.sh checks.
+ * Bands are independent and each thread has its own G-buffer, so the image
+ * has the same bits for any thread count.
+ */
+#include "cli.h"
+#include "grotto/raster.h"
+#include "grotto/shade.h"
+#include "grotto/water.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#if GR_OPENMP
+#include <omp.h>
+#endif
+
+#define BAND_ROWS 16
+#define GRID_REACH GR_R(400.0) /* m: how far the surface grid reaches */
+#define GRID_PAD GR_R(4.0)     /* m: margin for wave displacement */
+
+gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,
+                         int raster, int n_threads, gr_error *err)
+{
+    size_t wb = gr_waves_size_bytes(&s->waves);
+    gr_status st = GR_OK;
+    int i = 0;
+
+    memset(f, 0, sizeof *f);
+    f->scene = s;
+    f->w = w;
+    f->fl = fl;
+    f->raster = raster;
+    f->n_threads = (n_threads > 0) ? n_threads : 1;
+    f->waves_mem = cli_alloc16(wb);
+    if (wb == 0 || f->waves_mem == NULL) {
+        return gr_error_set(err, (wb == 0) ? GR_EINVAL : GR_ENOMEM,
+                            "cannot set up the waves of the scene");
+    }
+    st = gr_waves_init(&s->waves, s->render.seed, f->waves_mem, wb, &f->waves, err);
+    if (st != GR_OK || !raster) {
+        return st;
+    }
+    {
+        size_t nv = 0, nt = 0;
+        f->grid_n = s->waves.grid;
+        gr_water_grid_counts(f->grid_n, &nv, &nt);
+        f->gpos = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
+        f->gnrm = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
+        f->gidx = (uint32_t *)malloc(sizeof(uint32_t) * 3u * nt);
+        f->xf_grid = (gr_raster_vertex *)malloc(sizeof(gr_raster_vertex) * nv);
+        f->xf_cave = (gr_raster_vertex *)malloc(sizeof(gr_raster_vertex) *
+                                                ((size_t)w->mesh.n_verts + 1u));
+        f->grid.verts = f->gpos;
+        f->grid.idx = f->gidx;
+        f->grid.n_verts = (uint32_t)nv;
+        f->grid.n_tris = (uint32_t)nt;
+    }
+    f->gbs = (gr_gbuffer *)calloc((size_t)f->n_threads, sizeof(gr_gbuffer));
+    f->gb_mem = (void **)calloc((size_t)f->n_threads, sizeof(void *));
+    if (f->gpos == NULL || f->gnrm == NULL || f->gidx == NULL || f->xf_grid == NULL ||
+        f->xf_cave == NULL || f->gbs == NULL || f->gb_mem == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the surface grid");
+    }
+    for (i = 0; i < f->n_threads && st == GR_OK; i++) {
+        size_t gbs = gr_gbuffer_size(s->image.width, BAND_ROWS);
+        f->gb_mem[i] = cli_alloc16(gbs);
+        if (f->gb_mem[i] == NULL) {
+            return gr_error_set(err, GR_ENOMEM, "out of memory for the G-buffer");
+        }
+        st = gr_gbuffer_init(&f->gbs[i], s->image.width, BAND_ROWS, f->gb_mem[i], gbs, err);
+    }
+    return st;
+}
+
+void cli_frame_free(cli_frame *f)
+{
+    int i = 0;
+    free(f->waves_mem);
+    free(f->gpos);
+    free(f->gnrm);
+    free(f->gidx);
+    free(f->xf_grid);
+    free(f->xf_cave);
+    for (i = 0; f->gb_mem != NULL && i < f->n_threads; i++) {
+        free(f->gb_mem[i]);
+    }
+    free(f->gb_mem);
+    free(f->gbs);
+    memset(f, 0, sizeof *f);
+}
+
+gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *prog,
+                           gr_error *err)
+{
+    gr_raster_frame fr;
+    gr_raster_mesh meshes[2];
+    int n_meshes = 0, n_bands = (img->height + BAND_ROWS - 1) / BAND_ROWS, b = 0, done = 0;
+    gr_status st = GR_OK, band_st = GR_OK;
+
+    gr_waves_update(f->waves, t);
+    gr_fl_set_waves(f->fl, f->waves);
+    if (f->raster) {
+        gr_real x0 = 0, z0 = 0, x1 = 0, z1 = 0;
+        gr_water_grid_extent(&f->fl->cam, GRID_REACH, &x0, &z0, &x1, &z1);
+        st = gr_water_grid_build(f->waves, f->grid_n, x0 - GRID_PAD, z0 - GRID_PAD, x1 + GRID_PAD,
+                                 z1 + GRID_PAD, f->gpos, f->gnrm, f->gidx, err);
+        if (st == GR_OK) {
+            st = gr_raster_frame_init(&fr, &f->fl->cam, NULL, err);
+        }
+        if (st != GR_OK) {
+            return st;
+        }
+        if (f->w->mesh.n_tris > 0) {
+            gr_raster_transform(&fr, f->w->mesh.verts, f->w->mesh.n_verts, f->xf_cave);
+            meshes[n_meshes].mesh = &f->w->mesh;
+            meshes[n_meshes].normals = f->fl->normals;
+            meshes[n_meshes].xf = f->xf_cave;
+            meshes[n_meshes].id_offset = 0;
+            meshes[n_meshes].what = GR_GB_ROCK;
+            n_meshes++;
+        }
+        gr_raster_transform(&fr, f->grid.verts, f->grid.n_verts, f->xf_grid);
+        meshes[n_meshes].mesh = &f->grid;
+        meshes[n_meshes].normals = f->gnrm;
+        meshes[n_meshes].xf = f->xf_grid;
+        meshes[n_meshes].id_offset = f->w->mesh.n_tris;
+        meshes[n_meshes].what = GR_GB_WATER;
+        n_meshes++;
+    }
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(f->n_threads)
+#endif
+    for (b = 0; b < n_bands; b++) {
+        int y0 = b * BAND_ROWS;
+        int y1 = (y0 + BAND_ROWS < img->height) ? (y0 + BAND_ROWS) : img->height;
+        int me = 0, now = 0;
+#if GR_OPENMP
+        me = omp_get_thread_num();
+#endif
+        if (f->raster) {
+            gr_error e;
+            gr_status s = gr_raster_band(&fr, meshes, n_meshes, y0, y1, &f->gbs[me], &e);
+            if (s == GR_OK) {
+                gr_fl_shade_gbuffer(f->fl, &f->gbs[me], img);
+            } else {
+#if GR_OPENMP
+#pragma omp critical(grotto_band_error)
+#endif
+                if (band_st == GR_OK) {
+                    band_st = s;
+                    if (err != NULL) {
+                        *err = e;
+                    }
+                }
+            }
+        } else {
+            gr_fl_render_rows(f->fl, y0, y1, img);
+        }
+#if GR_OPENMP
+#pragma omp atomic capture
+#endif
+        now = ++done;
+#if GR_OPENMP
+#pragma omp critical(grotto_progress)
+#endif
+        cli_progress_update(prog, (double)now / (double)n_bands);
+    }
+    return band_st;
+}

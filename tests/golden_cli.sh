@@ -1,0 +1,41 @@
+#!/bin/sh
+# Golden images rendered by the grotto program itself (its default path:
+# the rasterizer, wave models, frames), compared byte for byte with
+# tests/golden/float/<name>.ppm. GR_GOLDEN_UPDATE=1 (make golden) rewrites
+# them. On a mismatch the actual image goes to build/golden/<name>_actual.ppm.
+# make cross-check runs it with an aarch64 build under qemu (RUN): the same
+# bytes on another architecture.
+set -u
+BUILD=${BUILD:-build}
+RUN=${RUN:-}
+G="$RUN $BUILD/grotto"
+fail=0
+mkdir -p build/golden
+# name | scene and options
+while IFS='|' read -r name args; do
+    [ -z "$name" ] && continue
+    gold=tests/golden/float/$name.ppm
+    act=build/golden/${name}_actual.ppm
+    # shellcheck disable=SC2086
+    if ! $G render $args --size 96x72 --quiet -o "$act"; then
+        echo "golden-cli: FAIL: $name: render failed"; fail=1; continue
+    fi
+    if [ -n "${GR_GOLDEN_UPDATE:-}" ]; then
+        cp "$act" "$gold"; echo "golden-cli: wrote $gold"
+    elif cmp -s "$act" "$gold"; then
+        echo "golden-cli: $name: identical"
+        rm -f "$act"
+    else
+        echo "golden-cli: FAIL: $name differs from $gold (actual: $act);"
+        echo "  if the change is intended, run 'make golden' and say why in the commit"
+        fail=1
+    fi
+done <<'CASES'
+calm-grotto|demos/calm-grotto.ini --time 2
+rough-sea|demos/rough-sea.ini --time 5
+rough-sea-raycast|demos/rough-sea.ini --time 5 --primary raycast
+builtin|
+paper|demos/paper.ini
+open-sea|demos/open-sea.ini
+CASES
+exit $fail

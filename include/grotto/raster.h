@@ -11,7 +11,9 @@
  * in arrays the caller sized (gr_gbuffer_size).
  * Threads: gr_raster_band is a pure function of (frame, meshes, band); bands
  * may be rendered concurrently into separate G-buffers, and any split of the
- * image into bands gives the same bytes.
+ * image into bands gives the same bytes. gr_raster_bin (optional, once per
+ * frame) lets gr_raster_band_binned draw a band from its own triangles only,
+ * with the same bytes.
  */
 #ifndef GROTTO_RASTER_H
 #define GROTTO_RASTER_H
@@ -192,6 +194,61 @@ GR_API gr_status gr_gbuffer_init(gr_gbuffer *gb, int width, int rows, void *mem,
  * band, y0 == y1, is fine). */
 GR_API gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
                                 int n_meshes, int y0, int y1, gr_gbuffer *gb, gr_error *err);
+
+/* ---- per-frame binning (optional) --------------------------------------
+ * gr_raster_band walks every triangle of every mesh, so many thin bands pay
+ * for the whole scene each. gr_raster_bin, once per frame after the
+ * transforms, sorts the triangles into the bands of band_rows rows their
+ * pixel-centre rows touch; gr_raster_band_binned then draws a band from its
+ * bin only, with exactly the bytes gr_raster_band gives for that band.
+ * A triangle touching more than two bands, or one that needs clipping (its
+ * screen extent is only known after clipping), goes to one shared "tall"
+ * list that every band walks instead: so each triangle takes at most two
+ * entries, and the memory bound depends on the triangle count only. */
+typedef struct gr_raster_bins {
+    int band_rows;   /* rows per band: band k is rows [k band_rows,
+                      * min((k + 1) band_rows, height)) */
+    int n_bands;     /* ceil(height / band_rows) */
+    int n_meshes;    /* as binned */
+    int height;      /* the frame's image height */
+    uint32_t n_entries;           /* entries used */
+    const uint32_t *off__private; /* (n_bands + 1) n_meshes + 1 offsets */
+    const uint32_t *tri__private; /* triangle indices */
+} gr_raster_bins;
+
+/* Bytes gr_raster_bin needs for an image of height rows in bands of
+ * band_rows rows and n_meshes meshes of n_tris triangles in all: 4 bytes
+ * for each (band or tall list) x mesh and 4 more, plus 12 bytes a triangle
+ * (at most two entries and a scratch code); or 0 when height or band_rows
+ * is outside [1, GR_RASTER_MAX_SIZE], n_meshes outside
+ * [0, GR_RASTER_MAX_MESHES], n_tris at or above 2^31 or the size overflows
+ * size_t. */
+GR_API size_t gr_raster_bin_size(int height, int band_rows, int n_meshes, uint64_t n_tris);
+
+/* Bins meshes[0 .. n_meshes) (transformed for frame fr) into bands of
+ * band_rows rows, in mem[0 .. size) (aligned to 4 bytes, at least
+ * gr_raster_bin_size(fr's height, band_rows, n_meshes, the meshes' total
+ * triangles) long), and describes the bins in *bins (which points into
+ * mem: keep it alive). Deterministic: the bins are a function of the
+ * inputs only. GR_OK, or GR_EINVAL (*bins untouched) for the argument
+ * errors of gr_raster_band, a NULL or misaligned mem, band_rows out of
+ * range or mem too short. */
+GR_API gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                               int band_rows, void *mem, size_t size, gr_raster_bins *bins,
+                               gr_error *err);
+
+/* gr_raster_band for band band_index of *bins (rows as gr_raster_bins
+ * says), drawing only the triangles binned there: the same bytes as
+ * gr_raster_band for those rows, provided fr and meshes (and their
+ * transformed vertices) are those gr_raster_bin saw (otherwise the result
+ * is unspecified, but nothing is read out of bounds). Pure like
+ * gr_raster_band: bands may be drawn concurrently from one *bins. GR_OK,
+ * or GR_EINVAL for gr_raster_band's argument errors, a NULL bins, bins of
+ * another mesh count or image height, or band_index outside
+ * [0, bins->n_bands). */
+GR_API gr_status gr_raster_band_binned(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                       int n_meshes, const gr_raster_bins *bins, int band_index,
+                                       gr_gbuffer *gb, gr_error *err);
 
 /* Depth complexity, for tests and statistics: adds to counts[(j - y0) *
  * width + i] the number of triangles (after clipping) whose coverage, under

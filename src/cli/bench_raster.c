@@ -13,6 +13,9 @@
  *   - gr_raster_band: one band of 480 rows (one thread), and bands of 32
  *     rows (one thread; all threads, OpenMP over bands, each thread its own
  *     G-buffer band);
+ *   - the same bands drawn from per-frame bins (gr_raster_bin once, one
+ *     thread, then gr_raster_band_binned per band), the bin step alone, and
+ *     the frame that way (transform + bin + binned bands);
  *   - the frame, transform plus bands of 32, and its triangles/s;
  *   - the ocean: gr_waves_update of the spectral patch and
  *     gr_water_grid_build (one thread);
@@ -27,8 +30,8 @@
  * load hits all of them alike and the ratios stay fair.
  *
  * A benchmark, not a test: it never fails on a number. It does check that
- * bands of 32 rows give the same G-buffer bytes as one band of 480 (the
- * rasterizer's promise; a difference is a bug and exits 1).
+ * bands of 32 rows, binned or not, give the same G-buffer bytes as one band
+ * of 480 (the rasterizer's promise; a difference is a bug and exits 1).
  */
 #include "bench_int.h"
 #include "cli.h"
@@ -50,8 +53,9 @@ void cli_help_bench_raster(void)
            "\n"
            "Benchmarks primary visibility and the sea at 640x480 with the default camera:\n"
            "the 256x256 spectral-ocean grid plus the built-in cave rasterized into the\n"
-           "G-buffer (transform, one band of 480 rows, bands of 32 rows; ms per frame and\n"
-           "triangles/s on one thread and on all threads), the ocean update (spectral\n"
+           "G-buffer (transform, one band of 480 rows, bands of 32 rows, plain and from\n"
+           "per-frame bins; ms per frame and triangles/s on one thread and on all\n"
+           "threads), the ocean update (spectral\n"
            "patch, 256-point FFT) and the grid build, and our 256x256 FFT. Compares, in\n"
            "the same run, with Mesa's llvmpipe (libosmesa6-dev) on the same triangles and\n"
            "with FFTW (libfftw3-dev) on the same FFT when built with them. See\n"
@@ -85,6 +89,11 @@ enum {
     M_B32_N,
     M_FRAME_1,
     M_FRAME_N,
+    M_BIN,
+    M_BB32_1,
+    M_BB32_N,
+    M_BFRAME_1,
+    M_BFRAME_N,
     M_GL,
     M_WAVES,
     M_GRID,
@@ -111,6 +120,9 @@ typedef struct rb {
     gr_gbuffer *band;  /* per thread: a band of RB_BAND rows */
     void **band_mem;
     int n_band;
+    void *bin_mem;     /* gr_raster_bin's memory, bands of RB_BAND */
+    size_t bin_size;
+    gr_raster_bins bins;
     /* the ocean: the state, and the grid build's own output arrays (the
      * timed builds run at other times than the frame's t = 0) */
     gr_waves *waves;
@@ -174,6 +186,28 @@ static int do_bands(rb *b, int nthr)
     return fails;
 }
 
+/* The frame's bins (one thread: it is one pass over the triangles), then
+ * the bands from them as do_bands. */
+static int do_bands_binned(rb *b, int nthr)
+{
+    int nb = (RB_HEIGHT + RB_BAND - 1) / RB_BAND, k, fails = 0;
+    (void)nthr;
+    if (gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, NULL) != GR_OK) {
+        return nb;
+    }
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthr) if (nthr > 1) reduction(+ : fails)
+#endif
+    for (k = 0; k < nb; k++) {
+        int me = 0;
+#if GR_OPENMP
+        me = omp_get_thread_num();
+#endif
+        fails += gr_raster_band_binned(&b->fr, b->rm, 2, &b->bins, k, &b->band[me], NULL) != GR_OK;
+    }
+    return fails;
+}
+
 static double run_one(rb *b, int m)
 {
     double t0 = cli_now(), reps[RB_FFT_REPS];
@@ -201,6 +235,23 @@ static double run_one(rb *b, int m)
     case M_FRAME_N:
         do_transform(b, b->threads);
         (void)do_bands(b, b->threads);
+        break;
+    case M_BIN:
+        (void)gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, NULL);
+        break;
+    case M_BB32_1:
+        (void)do_bands_binned(b, 1);
+        break;
+    case M_BB32_N:
+        (void)do_bands_binned(b, b->threads);
+        break;
+    case M_BFRAME_1:
+        do_transform(b, 1);
+        (void)do_bands_binned(b, 1);
+        break;
+    case M_BFRAME_N:
+        do_transform(b, b->threads);
+        (void)do_bands_binned(b, b->threads);
         break;
     case M_GL:
         gl_anchor_draw(b->gl, b->both, 2);
@@ -340,6 +391,7 @@ static void free_rb(rb *b)
     }
     free(b->band_mem);
     free(b->band);
+    free(b->bin_mem);
     free(b->waves_mem);
     free(b->tb_pos);
     free(b->tb_nrm);
@@ -468,6 +520,14 @@ static gr_status setup(rb *b, int quick, gr_error *err)
         }
     }
 
+    /* The bins: sized for the triangle counts. */
+    b->bin_size = gr_raster_bin_size(RB_HEIGHT, RB_BAND, 2,
+                                     (uint64_t)b->grid.n_tris + (uint64_t)b->cave.n_tris);
+    b->bin_mem = (b->bin_size > 0) ? cli_alloc16(b->bin_size) : NULL;
+    if (b->bin_mem == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the bins");
+    }
+
     /* The FFT: a plan and deterministic input in [-1, 1). */
     sz = gr_fft_plan_size(RB_FFT_N);
     b->plan_mem = cli_alloc16(sz);
@@ -543,6 +603,16 @@ static gr_status check(rb *b, rb_checks *c, gr_error *err)
         }
         c->bands_match &= same_rows(&b->full, &b->band[0]);
     }
+    st = gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, err);
+    for (i = 0; st == GR_OK && i < (long)b->bins.n_bands; i++) {
+        st = gr_raster_band_binned(&b->fr, b->rm, 2, &b->bins, (int)i, &b->band[0], err);
+        if (st == GR_OK) {
+            c->bands_match &= same_rows(&b->full, &b->band[0]);
+        }
+    }
+    if (st != GR_OK) {
+        return st;
+    }
     c->gl_covered = -1;
     if (b->gl != NULL) {
         gl_anchor_draw(b->gl, b->both, 2);
@@ -614,11 +684,17 @@ static void print_table(const rb *b, const double *s, const rb_checks *c)
     printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "frame (transform + bands of 32)",
            s[M_FRAME_1] * 1e3, s[M_FRAME_N] * 1e3, mtris(b, s[M_FRAME_1]),
            mtris(b, s[M_FRAME_N]));
+    printf("%-34s %9.3f %9s\n", "bin (once per frame, bands of 32)", s[M_BIN] * 1e3, "-");
+    printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "raster, bands of 32, binned (+bin)",
+           s[M_BB32_1] * 1e3, s[M_BB32_N] * 1e3, mtris(b, s[M_BB32_1]), mtris(b, s[M_BB32_N]));
+    printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "frame (transform + bin + binned)",
+           s[M_BFRAME_1] * 1e3, s[M_BFRAME_N] * 1e3, mtris(b, s[M_BFRAME_1]),
+           mtris(b, s[M_BFRAME_N]));
     if (b->gl != NULL) {
         printf("%-34s %9s %9.3f %11s %11.1f\n", "llvmpipe frame (clear+draw+finish)", "-",
                s[M_GL] * 1e3, "-", mtris(b, s[M_GL]));
         printf("%-34s %9.3f %9.3f   (ours / llvmpipe, time; target <= 0.1)\n", "x llvmpipe",
-               ratio(s[M_FRAME_1], s[M_GL]), ratio(s[M_FRAME_N], s[M_GL]));
+               ratio(s[M_BFRAME_1], s[M_GL]), ratio(s[M_BFRAME_N], s[M_GL]));
     } else {
         printf("%-34s %s\n", "llvmpipe", gl_anchor_name());
     }
@@ -639,7 +715,8 @@ static void print_table(const rb *b, const double *s, const rb_checks *c)
     if (c->gl_covered >= 0) {
         printf(", llvmpipe %ld", c->gl_covered);
     }
-    printf("; bands of 32 = one band of 480: %s", c->bands_match ? "yes" : "NO (a bug)");
+    printf("; bands of 32 (binned or not) = one band of 480: %s",
+           c->bands_match ? "yes" : "NO (a bug)");
     if (c->fft_rel_err >= 0.0) {
         printf("; FFT max |ours - FFTW| / max |FFTW| = %.2g (FFTW plan %.0f ms)",
                c->fft_rel_err, b->fftw_plan_ms);
@@ -676,12 +753,18 @@ static void print_json(const rb *b, const double *s, const rb_checks *c)
     bench_json_num("raster_band_ms_all", s[M_B32_N] * 1e3, 0);
     bench_json_num("frame_ms_1", s[M_FRAME_1] * 1e3, 0);
     bench_json_num("frame_ms_all", s[M_FRAME_N] * 1e3, 0);
+    bench_json_num("bin_ms", s[M_BIN] * 1e3, 0);
+    bench_json_num("raster_binned_ms_1", s[M_BB32_1] * 1e3, 0);
+    bench_json_num("raster_binned_ms_all", s[M_BB32_N] * 1e3, 0);
+    bench_json_num("frame_binned_ms_1", s[M_BFRAME_1] * 1e3, 0);
+    bench_json_num("frame_binned_ms_all", s[M_BFRAME_N] * 1e3, 0);
     bench_json_num("mtris_1", mtris(b, s[M_FRAME_1]), 0);
     bench_json_num("mtris_all", mtris(b, s[M_FRAME_N]), 0);
     if (b->gl != NULL) {
         bench_json_num("llvmpipe_ms", s[M_GL] * 1e3, 0);
-        bench_json_num("ratio_llvmpipe_1", ratio(s[M_FRAME_1], s[M_GL]), 0);
-        bench_json_num("ratio_llvmpipe_all", ratio(s[M_FRAME_N], s[M_GL]), 0);
+        /* Against the binned frame: the one `grotto render` draws. */
+        bench_json_num("ratio_llvmpipe_1", ratio(s[M_BFRAME_1], s[M_GL]), 0);
+        bench_json_num("ratio_llvmpipe_all", ratio(s[M_BFRAME_N], s[M_GL]), 0);
         printf("\"llvmpipe_covered\": %ld, ", c->gl_covered);
     } else {
         printf("\"llvmpipe_ms\": null, \"ratio_llvmpipe_1\": null, \"ratio_llvmpipe_all\": null, "

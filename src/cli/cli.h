@@ -84,6 +84,8 @@ typedef struct cli_frame {
     gr_raster_vertex *xf_cave, *xf_grid; /* transformed vertices */
     gr_gbuffer *gbs;          /* one G-buffer band per thread */
     void **gb_mem;
+    void *bin_mem;            /* gr_raster_bin's memory, sized once */
+    size_t bin_size;
 } cli_frame;
 
 gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,

@@ -5,9 +5,11 @@
  * Two ways to find what each pixel sees (--primary):
  *   raster   (the default) the scanline rasterizer draws the displaced
  *            surface grid (waves.grid^2 vertices over the water the camera
- *            sees) and the cave into a G-buffer band of BAND_ROWS rows,
- *            which is then shaded; pixels that see neither (the sea beyond
- *            the grid, the sky) fall back to the camera ray.
+ *            sees) and the cave into a G-buffer band of BAND_ROWS rows
+ *            (from the frame's bins, gr_raster_bin, so a band walks only
+ *            the triangles that reach it), which is then shaded; pixels
+ *            that see neither (the sea beyond the grid, the sky) fall back
+ *            to the camera ray.
  *   raycast  a camera ray per pixel against the cave's BVH and the mean
  *            surface y = 0; the water's normal there comes from the wave
  *            model (the paper's split: waves shape the reflection, the
@@ -70,11 +72,17 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
         f->grid.idx = f->gidx;
         f->grid.n_verts = (uint32_t)nv;
         f->grid.n_tris = (uint32_t)nt;
+        /* The bins of every frame: the bound depends on the triangle
+         * counts only (two entries a triangle at most), which do not
+         * change between frames. */
+        f->bin_size = gr_raster_bin_size(s->image.height, BAND_ROWS, 2,
+                                         (uint64_t)w->mesh.n_tris + (uint64_t)nt);
+        f->bin_mem = (f->bin_size > 0) ? cli_alloc16(f->bin_size) : NULL;
     }
     f->gbs = (gr_gbuffer *)calloc((size_t)f->n_threads, sizeof(gr_gbuffer));
     f->gb_mem = (void **)calloc((size_t)f->n_threads, sizeof(void *));
     if (f->gpos == NULL || f->gnrm == NULL || f->gidx == NULL || f->xf_grid == NULL ||
-        f->xf_cave == NULL || f->gbs == NULL || f->gb_mem == NULL) {
+        f->xf_cave == NULL || f->gbs == NULL || f->gb_mem == NULL || f->bin_mem == NULL) {
         return gr_error_set(err, GR_ENOMEM, "out of memory for the surface grid");
     }
     for (i = 0; i < f->n_threads && st == GR_OK; i++) {
@@ -102,6 +110,7 @@ void cli_frame_free(cli_frame *f)
     }
     free(f->gb_mem);
     free(f->gbs);
+    free(f->bin_mem);
     memset(f, 0, sizeof *f);
 }
 
@@ -110,9 +119,11 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
 {
     gr_raster_frame fr;
     gr_raster_mesh meshes[2];
+    gr_raster_bins bins;
     int n_meshes = 0, n_bands = (img->height + BAND_ROWS - 1) / BAND_ROWS, b = 0, done = 0;
     gr_status st = GR_OK, band_st = GR_OK;
 
+    memset(&bins, 0, sizeof bins);
     gr_waves_update(f->waves, t);
     gr_fl_set_waves(f->fl, f->waves);
     if (f->raster) {
@@ -142,6 +153,12 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
         meshes[n_meshes].id_offset = f->w->mesh.n_tris;
         meshes[n_meshes].what = GR_GB_WATER;
         n_meshes++;
+        /* Once per frame, so each band walks only the triangles that reach
+         * it instead of all of them (the same bytes as gr_raster_band). */
+        st = gr_raster_bin(&fr, meshes, n_meshes, BAND_ROWS, f->bin_mem, f->bin_size, &bins, err);
+        if (st != GR_OK) {
+            return st;
+        }
     }
 #if GR_OPENMP
 #pragma omp parallel for schedule(dynamic, 1) num_threads(f->n_threads)
@@ -155,7 +172,7 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
 #endif
         if (f->raster) {
             gr_error e;
-            gr_status s = gr_raster_band(&fr, meshes, n_meshes, y0, y1, &f->gbs[me], &e);
+            gr_status s = gr_raster_band_binned(&fr, meshes, n_meshes, &bins, b, &f->gbs[me], &e);
             if (s == GR_OK) {
                 gr_fl_shade_gbuffer(f->fl, &f->gbs[me], img);
             } else {

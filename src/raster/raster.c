@@ -570,64 +570,96 @@ static void raster_clipped(const gr_raster_frame *fr, const band *b, const gr_ra
     }
 }
 
+/* Triangle t of mesh rm (key base kbase) into the band; ylo, yhi are the
+ * band's first and last centre rows in fixed point. One body for the full
+ * walk and the binned one, so both draw exactly the same. */
+static void raster_one(const gr_raster_frame *fr, const band *b, const gr_raster_mesh *rm,
+                       uint64_t kbase, int32_t ylo, int32_t yhi, uint32_t t)
+{
+    const uint32_t *ix = rm->mesh->idx + ((size_t)t * 3u);
+    const gr_raster_vertex *xf = rm->xf;
+    const uint32_t nv = rm->mesh->n_verts;
+    const uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];
+    const gr_raster_vertex *v0, *v1, *v2;
+    uint64_t key;
+    dplane q = { GR_R(0.0), GR_R(0.0), GR_R(0.0) };
+    if (i0 >= nv || i1 >= nv || i2 >= nv) {
+        return;
+    }
+    v0 = &xf[i0];
+    v1 = &xf[i1];
+    v2 = &xf[i2];
+    key = kbase | ((uint64_t)(rm->id_offset + t) << 16);
+    if ((v0->clip | v1->clip | v2->clip) == 0) {
+        int32_t X[3], Y[3];
+        int box[4];
+        Y[0] = v0->fy;
+        Y[1] = v1->fy;
+        Y[2] = v2->fy;
+        if ((Y[0] < ylo && Y[1] < ylo && Y[2] < ylo) || (Y[0] > yhi && Y[1] > yhi && Y[2] > yhi)) {
+            return;
+        }
+        X[0] = v0->fx;
+        X[1] = v1->fx;
+        X[2] = v2->fx;
+        if (!centre_box(b, X, Y, box)) {
+            return;
+        }
+        /* Overdraw mode checks the plane too: it counts exactly what a
+         * band draws. */
+        if (!depth_plane(v0, v1, v2, &q)) {
+            return;
+        }
+        raster_tri(b, X, Y, box, &q, key);
+    } else {
+        uint32_t all = v0->clip & v1->clip & v2->clip;
+        uint32_t any = v0->clip | v1->clip | v2->clip;
+        if (all != 0 || (any & CLIP_BAD) != 0) {
+            return; /* wholly outside one plane, or not finite */
+        }
+        if (!depth_plane(v0, v1, v2, &q)) {
+            return;
+        }
+        raster_clipped(fr, b, v0, v1, v2, any, &q, key);
+    }
+}
+
+/* The band's first and last centre rows in fixed point: a cheap reject
+ * before anything else. */
+static int32_t band_ylo(const band *b)
+{
+    return (int32_t)(((int32_t)b->y0 << SUB) + HALF);
+}
+static int32_t band_yhi(const band *b)
+{
+    return (int32_t)(((int32_t)(b->y1 - 1) << SUB) + HALF);
+}
+
 /* Every triangle of one mesh into the band. */
 static void raster_mesh(const gr_raster_frame *fr, const band *b, const gr_raster_mesh *rm,
                         uint32_t mesh_index)
 {
-    const gr_mesh *m = rm->mesh;
-    const gr_raster_vertex *xf = rm->xf;
-    const uint32_t *ix = m->idx;
-    const uint32_t nv = m->n_verts, nt = m->n_tris;
+    const uint32_t nt = rm->mesh->n_tris;
     const uint64_t kbase = ((uint64_t)rm->what << 48) | mesh_index;
-    /* The band's first and last centre rows in fixed point: a cheap
-     * reject before anything else. */
-    const int32_t ylo = (int32_t)(((int32_t)b->y0 << SUB) + HALF);
-    const int32_t yhi = (int32_t)(((int32_t)(b->y1 - 1) << SUB) + HALF);
+    const int32_t ylo = band_ylo(b), yhi = band_yhi(b);
     uint32_t t;
+    for (t = 0; t < nt; t++) {
+        raster_one(fr, b, rm, kbase, ylo, yhi, t);
+    }
+}
 
-    for (t = 0; t < nt; t++, ix += 3) {
-        const uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];
-        const gr_raster_vertex *v0, *v1, *v2;
-        uint64_t key;
-        dplane q = { GR_R(0.0), GR_R(0.0), GR_R(0.0) };
-        if (i0 >= nv || i1 >= nv || i2 >= nv) {
-            continue;
-        }
-        v0 = &xf[i0];
-        v1 = &xf[i1];
-        v2 = &xf[i2];
-        key = kbase | ((uint64_t)(rm->id_offset + t) << 16);
-        if ((v0->clip | v1->clip | v2->clip) == 0) {
-            int32_t X[3], Y[3];
-            int box[4];
-            Y[0] = v0->fy;
-            Y[1] = v1->fy;
-            Y[2] = v2->fy;
-            if ((Y[0] < ylo && Y[1] < ylo && Y[2] < ylo) || (Y[0] > yhi && Y[1] > yhi && Y[2] > yhi)) {
-                continue;
-            }
-            X[0] = v0->fx;
-            X[1] = v1->fx;
-            X[2] = v2->fx;
-            if (!centre_box(b, X, Y, box)) {
-                continue;
-            }
-            /* Overdraw mode checks the plane too: it counts exactly what a
-             * band draws. */
-            if (!depth_plane(v0, v1, v2, &q)) {
-                continue;
-            }
-            raster_tri(b, X, Y, box, &q, key);
-        } else {
-            uint32_t all = v0->clip & v1->clip & v2->clip;
-            uint32_t any = v0->clip | v1->clip | v2->clip;
-            if (all != 0 || (any & CLIP_BAD) != 0) {
-                continue; /* wholly outside one plane, or not finite */
-            }
-            if (!depth_plane(v0, v1, v2, &q)) {
-                continue;
-            }
-            raster_clipped(fr, b, v0, v1, v2, any, &q, key);
+/* The listed triangles tri[0 .. n) of one mesh into the band. Indices at
+ * or beyond the mesh's count (bins of other meshes) are ignored. */
+static void raster_list(const gr_raster_frame *fr, const band *b, const gr_raster_mesh *rm,
+                        uint32_t mesh_index, const uint32_t *tri, uint32_t n)
+{
+    const uint32_t nt = rm->mesh->n_tris;
+    const uint64_t kbase = ((uint64_t)rm->what << 48) | mesh_index;
+    const int32_t ylo = band_ylo(b), yhi = band_yhi(b);
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        if (tri[k] < nt) {
+            raster_one(fr, b, rm, kbase, ylo, yhi, tri[k]);
         }
     }
 }
@@ -872,11 +904,12 @@ static gr_real slope_y(const gr_camera *cam, gr_real py)
     return (GR_R(1.0) - (GR_R(2.0) * py / (gr_real)cam->height)) * cam->tan_half_h;
 }
 
-gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
-                         int y0, int y1, gr_gbuffer *gb, gr_error *err)
+/* The checks of gr_raster_band, then the band cleared and its slopes and
+ * target *bd set up for rows [y0, y1). */
+static gr_status band_begin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                            int y0, int y1, gr_gbuffer *gb, band *bd, gr_error *err)
 {
     gr_status st;
-    band b;
     size_t k, n;
     int i;
     if (gb == NULL) {
@@ -901,18 +934,243 @@ gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes
     for (i = y0; i < y1; i++) {
         gb->sy__private[i - y0] = slope_y(&fr->cam, (gr_real)i + GR_R(0.5));
     }
-    b.width = gb->width;
-    b.y0 = y0;
-    b.y1 = y1;
-    b.sx = gb->sx__private;
-    b.sy = gb->sy__private;
-    b.zb = gb->depth; /* holds 1/z until the resolve writes z */
-    b.kb = gb->key__private;
-    b.cnt = NULL;
+    bd->width = gb->width;
+    bd->y0 = y0;
+    bd->y1 = y1;
+    bd->sx = gb->sx__private;
+    bd->sy = gb->sy__private;
+    bd->zb = gb->depth; /* holds 1/z until the resolve writes z */
+    bd->kb = gb->key__private;
+    bd->cnt = NULL;
+    return GR_OK;
+}
+
+gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                         int y0, int y1, gr_gbuffer *gb, gr_error *err)
+{
+    band b;
+    int i;
+    gr_status st = band_begin(fr, meshes, n_meshes, y0, y1, gb, &b, err);
+    if (st != GR_OK) {
+        return st;
+    }
     if (y1 > y0) {
         for (i = 0; i < n_meshes; i++) {
             raster_mesh(fr, &b, &meshes[i], (uint32_t)i);
         }
+    }
+    resolve(fr, meshes, y0, y1, gb);
+    gb->y0 = y0;
+    gb->y1 = y1;
+    return GR_OK;
+}
+
+/* ---- per-frame binning ----------------------------------------------------- */
+
+/* Where triangle t of rm goes: 0 nowhere (it draws nothing in any band),
+ * 1 bands [*ba, *bb] (at most two), 2 the tall list. The test for 1 is
+ * centre_box's against the whole image, so a band gets the triangle exactly
+ * when gr_raster_band's box test would pass it; clipped triangles get their
+ * extent only after clipping, so they are tall (conservative: a band they
+ * miss draws nothing of them). Skips only what raster_one skips. */
+static int bin_of(const gr_raster_frame *fr, const gr_raster_mesh *rm, uint32_t t, uint64_t recip,
+                  int *ba, int *bb)
+{
+    const uint32_t *ix = rm->mesh->idx + ((size_t)t * 3u);
+    const uint32_t nv = rm->mesh->n_verts;
+    const gr_raster_vertex *v0, *v1, *v2;
+    int32_t xmin, xmax, ymin, ymax;
+    int ya, yb;
+    uint32_t any;
+    if (ix[0] >= nv || ix[1] >= nv || ix[2] >= nv) {
+        return 0;
+    }
+    v0 = &rm->xf[ix[0]];
+    v1 = &rm->xf[ix[1]];
+    v2 = &rm->xf[ix[2]];
+    any = v0->clip | v1->clip | v2->clip;
+    if (any != 0) {
+        if ((v0->clip & v1->clip & v2->clip) != 0 || (any & CLIP_BAD) != 0) {
+            return 0;
+        }
+        return 2;
+    }
+    /* centre_box against the whole image, written out: this runs for
+     * every triangle twice a frame. */
+    xmin = xmax = v0->fx;
+    ymin = ymax = v0->fy;
+    if (v1->fx < xmin) xmin = v1->fx;
+    if (v1->fx > xmax) xmax = v1->fx;
+    if (v2->fx < xmin) xmin = v2->fx;
+    if (v2->fx > xmax) xmax = v2->fx;
+    if (v1->fy < ymin) ymin = v1->fy;
+    if (v1->fy > ymax) ymax = v1->fy;
+    if (v2->fy < ymin) ymin = v2->fy;
+    if (v2->fy > ymax) ymax = v2->fy;
+    ya = floor_centre(ymin - 1) + 1;
+    yb = floor_centre(ymax);
+    if (ya < 0) ya = 0;
+    if (yb > fr->cam.height - 1) yb = fr->cam.height - 1;
+    if (ya > yb || floor_centre(xmax) < 0 || floor_centre(xmin - 1) + 1 > fr->cam.width - 1) {
+        return 0;
+    }
+    /* row / band_rows by the rounded-up reciprocal: exact for rows and
+     * band_rows below 2^14 (the error term stays below 2^28 / 2^32), and
+     * no integer division in the loop. */
+    *ba = (int)(((uint64_t)(uint32_t)ya * recip) >> 32);
+    *bb = (int)(((uint64_t)(uint32_t)yb * recip) >> 32);
+    return (*bb - *ba > 1) ? 2 : 1;
+}
+
+/* gr_raster_bin's code of a triangle that goes nowhere (cells are fewer
+ * than 2^31, so no cell's code reaches it). */
+#define SKIP_CODE UINT32_MAX
+
+size_t gr_raster_bin_size(int height, int band_rows, int n_meshes, uint64_t n_tris)
+{
+    uint64_t n_bands, n;
+    if (height < 1 || height > GR_RASTER_MAX_SIZE || band_rows < 1 || band_rows > GR_RASTER_MAX_SIZE
+        || n_meshes < 0 || n_meshes > GR_RASTER_MAX_MESHES || n_tris >= ((uint64_t)1 << 31)) {
+        return 0;
+    }
+    n_bands = ((uint64_t)height + (uint64_t)band_rows - 1u) / (uint64_t)band_rows;
+    /* Offsets of every (band or tall list, mesh) cell and one past the
+     * end; two entries a triangle at most (see gr_raster_bins); and a
+     * scratch code a triangle, so the triangles are classified once. */
+    n = (4u * (((n_bands + 1u) * (uint64_t)n_meshes) + 1u)) + (12u * n_tris);
+    if (n > (uint64_t)SIZE_MAX) {
+        return 0;
+    }
+    return (size_t)n;
+}
+
+gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                        int band_rows, void *mem, size_t size, gr_raster_bins *bins, gr_error *err)
+{
+    gr_status st;
+    uint64_t total = 0;
+    size_t need, cells, c;
+    uint32_t *off, *tri, *code;
+    uint64_t recip, q;
+    int m, n_bands;
+    if (bins == NULL || mem == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bins or memory given");
+    }
+    if (((uintptr_t)mem & 3u) != 0) {
+        return gr_error_set(err, GR_EINVAL, "raster: bin memory not aligned to 4 bytes");
+    }
+    st = check_args(fr, meshes, n_meshes, 0, (fr != NULL) ? fr->cam.height : 0, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    for (m = 0; m < n_meshes; m++) {
+        total += meshes[m].mesh->n_tris;
+    }
+    need = gr_raster_bin_size(fr->cam.height, band_rows, n_meshes, total);
+    if (need == 0 || size < need) {
+        return gr_error_set(err, GR_EINVAL, "raster: bins of %d rows for %d meshes: %zu bytes given, "
+                            "%zu needed (0: out of range)", band_rows, n_meshes, size, need);
+    }
+    n_bands = (fr->cam.height + band_rows - 1) / band_rows;
+    /* ceil(2^32 / band_rows), by a 32-bit division (no int64 division, as
+     * everywhere here). */
+    recip = (uint64_t)(UINT32_MAX / (uint32_t)band_rows) + 1u;
+    cells = (size_t)(n_bands + 1) * (size_t)n_meshes;
+    off = (uint32_t *)mem;
+    tri = off + cells + 1u;
+    /* A counting sort: classify and count per cell into off[c + 1], prefix
+     * sums (off[c] is then where cell c starts), fill advancing off[c]
+     * (then the end of c) from the saved codes, and shift back by one.
+     * Each cell lists its triangles in increasing index order. */
+    for (c = 0; c <= cells; c++) {
+        off[c] = 0;
+    }
+    code = tri + (2u * (size_t)total);
+    for (m = 0, q = 0; m < n_meshes; m++) {
+        const uint32_t nt = meshes[m].mesh->n_tris;
+        const size_t ct = ((size_t)n_bands * (size_t)n_meshes) + (size_t)m;
+        uint32_t t;
+        for (t = 0; t < nt; t++, q++) {
+            int ba = 0, bb = 0, k = bin_of(fr, &meshes[m], t, recip, &ba, &bb);
+            /* The cell of the first band, and one bit for a second band;
+             * the fill pass reads this instead of classifying again. */
+            if (k == 2) {
+                code[q] = (uint32_t)ct << 1;
+                off[ct + 1u]++;
+            } else if (k == 1) {
+                const size_t c0 = ((size_t)ba * (size_t)n_meshes) + (size_t)m;
+                code[q] = ((uint32_t)c0 << 1) | (uint32_t)(bb - ba);
+                off[c0 + 1u]++;
+                if (bb > ba) {
+                    off[c0 + (size_t)n_meshes + 1u]++;
+                }
+            } else {
+                code[q] = SKIP_CODE;
+            }
+        }
+    }
+    for (c = 0; c < cells; c++) {
+        off[c + 1u] += off[c];
+    }
+    for (m = 0, q = 0; m < n_meshes; m++) {
+        const uint32_t nt = meshes[m].mesh->n_tris;
+        uint32_t t;
+        for (t = 0; t < nt; t++, q++) {
+            const uint32_t cd = code[q];
+            if (cd != SKIP_CODE) {
+                const size_t c0 = (size_t)(cd >> 1);
+                tri[off[c0]++] = t;
+                if ((cd & 1u) != 0) {
+                    tri[off[c0 + (size_t)n_meshes]++] = t;
+                }
+            }
+        }
+    }
+    for (c = cells; c > 0; c--) {
+        off[c] = off[c - 1u];
+    }
+    off[0] = 0;
+    bins->band_rows = band_rows;
+    bins->n_bands = n_bands;
+    bins->n_meshes = n_meshes;
+    bins->height = fr->cam.height;
+    bins->n_entries = off[cells];
+    bins->off__private = off;
+    bins->tri__private = tri;
+    return GR_OK;
+}
+
+gr_status gr_raster_band_binned(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                int n_meshes, const gr_raster_bins *bins, int band_index,
+                                gr_gbuffer *gb, gr_error *err)
+{
+    band b;
+    gr_status st;
+    int i, y0, y1;
+    if (bins == NULL || fr == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bins or frame given");
+    }
+    if (bins->n_meshes != n_meshes || bins->height != fr->cam.height || bins->band_rows < 1) {
+        return gr_error_set(err, GR_EINVAL, "raster: bins of %d meshes, height %d; given %d, %d",
+                            bins->n_meshes, bins->height, n_meshes, fr->cam.height);
+    }
+    if (band_index < 0 || band_index >= bins->n_bands) {
+        return gr_error_set(err, GR_EINVAL, "raster: band %d outside [0, %d)", band_index,
+                            bins->n_bands);
+    }
+    y0 = band_index * bins->band_rows;
+    y1 = (bins->height - y0 > bins->band_rows) ? y0 + bins->band_rows : bins->height;
+    st = band_begin(fr, meshes, n_meshes, y0, y1, gb, &b, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    for (i = 0; i < n_meshes; i++) {
+        const uint32_t *off = bins->off__private;
+        const size_t c = ((size_t)band_index * (size_t)n_meshes) + (size_t)i;
+        const size_t ct = ((size_t)bins->n_bands * (size_t)n_meshes) + (size_t)i;
+        raster_list(fr, &b, &meshes[i], (uint32_t)i, bins->tri__private + off[c], off[c + 1u] - off[c]);
+        raster_list(fr, &b, &meshes[i], (uint32_t)i, bins->tri__private + off[ct],
+                    off[ct + 1u] - off[ct]);
     }
     resolve(fr, meshes, y0, y1, gb);
     gb->y0 = y0;

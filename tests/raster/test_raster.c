@@ -10,7 +10,10 @@
  * + gr_mesh_intersect: the same triangle except within a hair of an edge,
  * position and depth to float precision); z-buffer order and ties
  * independent of submission order; band independence (one band, bands of
- * 1, 7 and 64 rows: the same bytes); determinism; degenerate, NaN,
+ * 1, 7 and 64 rows: the same bytes); binned bands (gr_raster_bin,
+ * gr_raster_band_binned) give gr_raster_band's bytes for bands of 1, 7, 16
+ * and 64 rows, on the grid and cave and on random triangles through the
+ * near plane and off screen, within the size bound; determinism; degenerate, NaN,
  * off-screen and behind-the-camera triangles; normals and the back flag;
  * argument checks.
  */
@@ -859,6 +862,154 @@ static void test_bands_and_determinism(void **state)
     scene_free(&s);
 }
 
+/* ---- per-frame binning ------------------------------------------------------ */
+
+/* Bins the frame of (fr, rm) in bands of rows rows (exactly the queried
+ * size, garbage-filled, and one byte short must fail), then draws every
+ * band binned and unbinned and expects the same bytes. */
+static void expect_binned_same(const gr_raster_frame *fr, const gr_raster_mesh *rm, int n_meshes,
+                               int rows)
+{
+    const int W = fr->cam.width, H = fr->cam.height;
+    uint64_t n_tris = 0;
+    size_t size;
+    uint32_t *mem;
+    gr_raster_bins bins;
+    gbuf a, b;
+    int k, band, n_bands = (H + rows - 1) / rows;
+    for (k = 0; k < n_meshes; k++) {
+        n_tris += rm[k].mesh->n_tris;
+    }
+    size = gr_raster_bin_size(H, rows, n_meshes, n_tris);
+    assert_true(size > 0);
+    /* The bound: the offsets of every cell, two entries and a scratch code
+     * a triangle. */
+    assert_int_equal(size, 4u * ((size_t)(n_bands + 1) * (size_t)n_meshes + 1u) + 12u * (size_t)n_tris);
+    mem = malloc(size);
+    assert_non_null(mem);
+    memset(mem, 0xa5, size);
+    assert_int_equal(gr_raster_bin(fr, rm, n_meshes, rows, mem, size - 1u, &bins, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_bin(fr, rm, n_meshes, rows, mem, size, &bins, NULL), GR_OK);
+    assert_int_equal(bins.n_bands, n_bands);
+    assert_int_equal(bins.band_rows, rows);
+    assert_true((uint64_t)bins.n_entries <= 2u * n_tris);
+    print_message("bins of %d rows: %u entries for %u triangles\n", rows, bins.n_entries,
+                  (unsigned)n_tris);
+    gb_alloc(&a, W, rows);
+    gb_alloc(&b, W, rows);
+    for (band = 0; band < n_bands; band++) {
+        int y0 = band * rows, y1 = y0 + rows > H ? H : y0 + rows;
+        assert_int_equal(gr_raster_band(fr, rm, n_meshes, y0, y1, &a.gb, NULL), GR_OK);
+        assert_int_equal(gr_raster_band_binned(fr, rm, n_meshes, &bins, band, &b.gb, NULL), GR_OK);
+        assert_int_equal(b.gb.y0, y0);
+        assert_int_equal(b.gb.y1, y1);
+        expect_same(&a, &b, (y1 - y0) * W);
+    }
+    assert_int_equal(gr_raster_band_binned(fr, rm, n_meshes, &bins, n_bands, &b.gb, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_band_binned(fr, rm, n_meshes, &bins, -1, &b.gb, NULL), GR_EINVAL);
+    if (n_meshes > 1) {
+        assert_int_equal(gr_raster_band_binned(fr, rm, n_meshes - 1, &bins, 0, &b.gb, NULL), GR_EINVAL);
+    }
+    gb_free(&a);
+    gb_free(&b);
+    free(mem);
+}
+
+static void test_binned_grid_and_cave(void **state)
+{
+    scene s;
+    static const int rows[] = {1, 7, 16, 64};
+    size_t r;
+    (void)state;
+    scene_build(&s, 320, 240, 256);
+    for (r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        expect_binned_same(&s.fr, s.rm, 2, rows[r]);
+    }
+    scene_free(&s);
+}
+
+static void test_binned_random(void **state)
+{
+    gr_camera cam;
+    gr_raster_frame fr;
+    tmesh t[2];
+    gr_raster_mesh rm[2];
+    static const int rows[] = {1, 7, 16, 64};
+    const uint32_t nt = 400;
+    uint32_t k;
+    int m;
+    size_t r;
+    (void)state;
+    make_camera(&cam, &fr, gr_v3(1.0f, 2.0f, 3.0f), gr_v3(0.0f, 0.5f, -5.0f), 60.0f, 160, 120);
+    gr_test_seed(4242);
+    for (m = 0; m < 2; m++) {
+        tm_alloc(&t[m], 3 * nt, nt);
+        for (k = 0; k < nt; k++) {
+            /* Centres ahead, beside and behind the camera (near-plane
+             * crossers), off screen in every direction, sizes from a pixel
+             * to far beyond the guard band. One random number a statement,
+             * for the same geometry with every compiler. */
+            float df = -6.0f + 30.0f * gr_test_rnd();
+            float dr = 40.0f * gr_test_rnds();
+            float du = 30.0f * gr_test_rnds();
+            float sz = (k % 7 == 0) ? 4000.0f : (k % 3 == 0) ? 8.0f : 0.6f;
+            gr_vec3 c = gr_v3_madd(gr_v3_madd(gr_v3_madd(cam.pos, cam.fwd, df), cam.right, dr), cam.up, du);
+            int e;
+            for (e = 0; e < 3; e++) {
+                float ox = sz * gr_test_rnds();
+                float oy = sz * gr_test_rnds();
+                float oz = sz * gr_test_rnds();
+                t[m].v[3 * k + e] = gr_v3_add(c, gr_v3(ox, oy, oz));
+                t[m].idx[3 * k + e] = 3 * k + e;
+                t[m].n[3 * k + e] = gr_v3(0.0f, 1.0f, 0.0f);
+            }
+        }
+        /* A bad index and a non-finite vertex: skipped the same way. */
+        t[m].idx[3] = 3 * nt + 5;
+        t[m].v[7].x = INFINITY;
+        rm[m] = tm_submit(&t[m], &fr, (uint8_t)(m + 1), (uint32_t)m * nt, m);
+    }
+    for (r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        expect_binned_same(&fr, rm, 2, rows[r]);
+    }
+    tm_free(&t[0]);
+    tm_free(&t[1]);
+}
+
+static void test_binned_errors(void **state)
+{
+    gr_camera cam;
+    gr_raster_frame fr;
+    gr_raster_bins bins;
+    uint32_t mem[64];
+    gbuf g;
+    (void)state;
+    default_camera(&cam, &fr, 32, 24);
+    assert_int_equal(gr_raster_bin_size(0, 16, 1, 10), 0);
+    assert_int_equal(gr_raster_bin_size(24, 0, 1, 10), 0);
+    assert_int_equal(gr_raster_bin_size(24, 16, -1, 10), 0);
+    assert_int_equal(gr_raster_bin_size(24, 16, 1, (uint64_t)1 << 31), 0);
+    assert_int_equal(gr_raster_bin_size(24, 16, 0, 0), 4);
+    assert_int_equal(gr_raster_bin(NULL, NULL, 0, 16, mem, sizeof mem, &bins, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_bin(&fr, NULL, 0, 16, NULL, sizeof mem, &bins, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_bin(&fr, NULL, 0, 16, (char *)mem + 1, 16, &bins, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_bin(&fr, NULL, 0, 0, mem, sizeof mem, &bins, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_bin(&fr, NULL, 0, 16, mem, sizeof mem, NULL, NULL), GR_EINVAL);
+    /* No meshes: two empty bands, drawn as nothing. */
+    assert_int_equal(gr_raster_bin(&fr, NULL, 0, 16, mem, sizeof mem, &bins, NULL), GR_OK);
+    assert_int_equal(bins.n_bands, 2);
+    gb_alloc(&g, 32, 16);
+    assert_int_equal(gr_raster_band_binned(&fr, NULL, 0, &bins, 1, &g.gb, NULL), GR_OK);
+    assert_int_equal(g.gb.y0, 16);
+    assert_int_equal(g.gb.y1, 24);
+    assert_int_equal(g.gb.id[0], GR_GB_NO_ID);
+    assert_int_equal(gr_raster_band_binned(&fr, NULL, 0, NULL, 0, &g.gb, NULL), GR_EINVAL);
+    assert_int_equal(gr_raster_band_binned(&fr, NULL, 0, &bins, 0, NULL, NULL), GR_EINVAL);
+    bins.height = 23;
+    assert_int_equal(gr_raster_band_binned(&fr, NULL, 0, &bins, 0, &g.gb, NULL), GR_EINVAL);
+    gb_free(&g);
+}
+
 /* ---- degenerate input -------------------------------------------------------- */
 
 static void test_degenerate_and_nan(void **state)
@@ -1096,6 +1247,9 @@ int main(void)
         cmocka_unit_test(test_guard_band_clipping),
         cmocka_unit_test(test_zbuffer_order),
         cmocka_unit_test(test_bands_and_determinism),
+        cmocka_unit_test(test_binned_grid_and_cave),
+        cmocka_unit_test(test_binned_random),
+        cmocka_unit_test(test_binned_errors),
         cmocka_unit_test(test_degenerate_and_nan),
         cmocka_unit_test(test_normals_and_back_flag),
         cmocka_unit_test(test_errors),

@@ -161,6 +161,8 @@ GR_API double gr_floor(double x);
 GR_API int gr_isfinitef(float x);
 GR_API int gr_isfinite(double x);
 GR_API int gr_isnanf(float x);
+/* +inf (float), from its bit pattern: no <math.h> in the core. */
+GR_API float gr_inff(void);
 
 static GR_INLINE gr_real gr_minr(gr_real a, gr_real b) { return (a < b) ? a : b; }
 static GR_INLINE gr_real gr_maxr(gr_real a, gr_real b) { return (a > b) ? a : b; }

@@ -1022,17 +1022,17 @@ int cli_bench(int argc, char **argv)
                 return cli_usage("%s needs a value", a);
             }
             if (a[2] == 'r' && a[3] == 'u') {
-                if (!bench_parse_int(argv[i + 1], 1, 1000, &val)) {
+                if (!cli_parse_int(argv[i + 1], 1, 1000, &val)) {
                     return cli_usage("--runs '%s': expected 1..1000", argv[i + 1]);
                 }
                 o.runs = val;
             } else if (a[2] == 't') {
-                if (!bench_parse_int(argv[i + 1], 0, 256, &val)) {
+                if (!cli_parse_int(argv[i + 1], 0, 256, &val)) {
                     return cli_usage("--threads '%s': expected 0..256 (0 = all cores)", argv[i + 1]);
                 }
                 o.threads = val;
             } else {
-                if (!bench_parse_int(argv[i + 1], 1, 65536, &val)) {
+                if (!cli_parse_int(argv[i + 1], 1, 65536, &val)) {
                     return cli_usage("--rays '%s': expected 1..65536", argv[i + 1]);
                 }
                 o.dirs = val;

@@ -20,21 +20,6 @@ double bench_median(double *v, int n)
     return ((n & 1) != 0) ? v[n / 2] : (0.5 * (v[(n / 2) - 1] + v[n / 2]));
 }
 
-int bench_parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *end = NULL;
-    long v = 0;
-    if (s == NULL || *s == '\0') {
-        return 0;
-    }
-    v = strtol(s, &end, 10);
-    if (*end != '\0' || v < lo || v > hi) {
-        return 0;
-    }
-    *out = (int)v;
-    return 1;
-}
-
 void bench_json_num(const char *key, double v, int last)
 {
     printf("\"%s\": %.6g%s", key, v, last ? "" : ", ");

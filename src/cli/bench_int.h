@@ -9,9 +9,7 @@
 /* The median of v[0 .. n) (n >= 1); sorts v in place. */
 double bench_median(double *v, int n);
 
-/* Parses s as a decimal integer in [lo, hi] into *out. 1 on success, 0 when
- * s is empty, has trailing characters or is out of range (*out untouched). */
-int bench_parse_int(const char *s, long lo, long hi, int *out);
+/* (Integer options go through cli_parse_int in cli.h.) */
 
 /* Prints "key": v (6 significant digits) and, unless last, ", ". */
 void bench_json_num(const char *key, double v, int last);

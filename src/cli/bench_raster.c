@@ -815,11 +815,11 @@ int cli_bench_raster(int argc, char **argv)
                 return cli_usage("%s needs a value", a);
             }
             if (a[2] == 'r') {
-                if (!bench_parse_int(argv[i + 1], 1, RB_MAX_RUNS, &runs)) {
+                if (!cli_parse_int(argv[i + 1], 1, RB_MAX_RUNS, &runs)) {
                     return cli_usage("--runs '%s': expected 1..1000", argv[i + 1]);
                 }
                 runs_given = 1;
-            } else if (!bench_parse_int(argv[i + 1], 0, 256, &threads)) {
+            } else if (!cli_parse_int(argv[i + 1], 0, 256, &threads)) {
                 return cli_usage("--threads '%s': expected 0..256 (0 = all cores)", argv[i + 1]);
             }
             i++;

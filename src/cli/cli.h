@@ -64,6 +64,10 @@ double cli_now(void);
 /* Builds the BVH of mesh into fresh memory (*tree, 16-byte aligned; free
  * with free()). Scratch memory is freed before it returns. */
 gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error *err);
+/* Parses the whole string s as a decimal integer in [lo, hi] into *out;
+ * 1 on success, 0 otherwise (*out untouched). */
+int cli_parse_int(const char *s, long lo, long hi, int *out);
+
 /* n bytes aligned to 16 (posix_memalign), NULL on failure; free with free(). */
 void *cli_alloc16(size_t n);
 

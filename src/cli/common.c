@@ -112,6 +112,21 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
     return st;
 }
 
+int cli_parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *end = NULL;
+    long v = 0;
+    if (s == NULL || *s == '\0') {
+        return 0;
+    }
+    v = strtol(s, &end, 10);
+    if (*end != '\0' || v < lo || v > hi) {
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
+}
+
 void *cli_alloc16(size_t n)
 {
     void *p = NULL;

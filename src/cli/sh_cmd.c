@@ -42,22 +42,6 @@ void cli_help_sh(void)
            GR_SH_MAX_BANDS);
 }
 
-/* A decimal integer in [lo, hi], the whole string. */
-static int parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *end = NULL;
-    long v = 0;
-    if (s == NULL || *s == '\0') {
-        return 0;
-    }
-    v = strtol(s, &end, 10);
-    if (*end != '\0' || v < lo || v > hi) {
-        return 0;
-    }
-    *out = (int)v;
-    return 1;
-}
-
 /* A finite real number, the whole string. */
 static int parse_real(const char *s, double *out)
 {
@@ -88,7 +72,7 @@ static int sh_eval(int argc, char **argv)
     if (argc != 5) {
         return cli_usage("sh eval needs L X Y Z%s", "");
     }
-    if (!parse_int(argv[1], 1, GR_SH_MAX_BANDS, &L)) {
+    if (!cli_parse_int(argv[1], 1, GR_SH_MAX_BANDS, &L)) {
         return cli_usage("sh eval: bands L must be an integer 1..16, got '%s'", argv[1]);
     }
     for (i = 0; i < 3; i++) {
@@ -129,7 +113,7 @@ static int sh_sky(int argc, char **argv)
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a band count 1..16", a);
             }
-            if (!parse_int(argv[i + 1], 1, GR_SH_MAX_BANDS, &L)) {
+            if (!cli_parse_int(argv[i + 1], 1, GR_SH_MAX_BANDS, &L)) {
                 return cli_usage("--bands must be an integer 1..16, got '%s'", argv[i + 1]);
             }
             i++;

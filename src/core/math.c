@@ -167,6 +167,7 @@ static void two_prod_d(double a, double b, double *p, double *e)
 
 int gr_isfinitef(float x) { return (fb(x) & 0x7f800000u) != 0x7f800000u; }
 int gr_isfinite(double x) { return (db(x) & 0x7ff0000000000000ull) != 0x7ff0000000000000ull; }
+float gr_inff(void) { return inff_(); }
 int gr_isnanf(float x) { return (fb(x) & 0x7fffffffu) > 0x7f800000u; }
 
 float gr_floorf(float x)

@@ -29,17 +29,6 @@
  * well above float rounding of the cross product of unit vectors. */
 #define PARALLEL_EPS GR_R(1e-4)
 
-/* +inf without <math.h>: the IEEE 754 single-precision bit pattern. */
-static gr_real pos_inf(void)
-{
-    union {
-        uint32_t u;
-        float f;
-    } b;
-    b.u = 0x7f800000u;
-    return b.f;
-}
-
 static int finite3(gr_vec3 v)
 {
     return gr_isfinitef(v.x) && gr_isfinitef(v.y) && gr_isfinitef(v.z);
@@ -112,6 +101,6 @@ gr_ray gr_camera_ray(const gr_camera *cam, gr_real px, gr_real py)
     r.org = cam->pos;
     r.dir = gr_v3_normalize(d);
     r.tmin = GR_R(0.0);
-    r.tmax = pos_inf();
+    r.tmax = gr_inff();
     return r;
 }

@@ -102,16 +102,6 @@
 GR_STATIC_ASSERT(GR_RASTER_MAX_SIZE <= (1 << 14), image_centre_within_2_13);
 GR_STATIC_ASSERT(GR_RASTER_GUARD <= (1 << 17), guard_band_within_2_17);
 
-static gr_real pos_inf(void)
-{
-    union {
-        uint32_t u;
-        float f;
-    } b;
-    b.u = 0x7f800000u;
-    return b.f;
-}
-
 gr_raster_config gr_raster_config_default(void)
 {
     gr_raster_config c;
@@ -762,7 +752,7 @@ static void resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int
                     gr_gbuffer *gb)
 {
     const int w = gb->width;
-    const gr_real inf = pos_inf();
+    const gr_real inf = gr_inff();
     const gr_vec3 zero = gr_v3(GR_R(0.0), GR_R(0.0), GR_R(0.0));
     /* Zeroed (static storage) although the first covered pixel always runs
      * setup_tri: the compiler cannot see that. */

@@ -500,6 +500,33 @@ typedef struct set_report {
     int has_emb;
 } set_report;
 
+/* Fills s from an any-hit measurement m (BVH, exhaustive subsample, Embree)
+ * and counts the rays whose answers differ: the exhaustive loop answered
+ * every stride-th of the n rays (n_sub of them), Embree all n (when
+ * has_emb). */
+static void record_anyhit(set_report *s, const meas *m, const uint8_t *out_bvh,
+                          const uint8_t *out_exh, long stride, long n_sub,
+                          const uint8_t *out_emb, long n, int has_emb)
+{
+    long i = 0, mis = 0;
+    s->bvh = m[0];
+    s->exh = m[1];
+    for (i = 0; i < n_sub; i++) {
+        mis += out_exh[i] != out_bvh[i * stride];
+    }
+    s->exh_rays = n_sub;
+    s->exh_mismatch = mis;
+    if (has_emb) {
+        for (mis = 0, i = 0; i < n; i++) {
+            mis += out_emb[i] != out_bvh[i];
+        }
+        s->emb = m[2];
+        s->has_emb = 1;
+        s->emb_mismatch = mis;
+    }
+}
+
+
 typedef struct mesh_report {
     char name[64];
     uint32_t n_tris;
@@ -696,21 +723,8 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         th[0] = th[2] = all;
         th[1] = 1;
         measure(jobs, nj, nr, rn, th, m);
-        rep->sets[0].bvh = m[0];
-        rep->sets[0].exh = m[1];
-        for (mis = 0, i = 0; i < n_sub; i++) {
-            mis += out_exh[i] != out_bvh[i * stride];
-        }
-        rep->sets[0].exh_rays = n_sub;
-        rep->sets[0].exh_mismatch = mis;
-        if (emb != NULL) {
-            for (mis = 0, i = 0; i < n_a; i++) {
-                mis += out_emb[i] != out_bvh[i];
-            }
-            rep->sets[0].emb = m[2];
-            rep->sets[0].has_emb = 1;
-            rep->sets[0].emb_mismatch = mis;
-        }
+        record_anyhit(&rep->sets[0], m, out_bvh, out_exh, stride, n_sub, out_emb, n_a,
+                      emb != NULL);
 
         /* ---- (a) closest ---- */
         memset(jobs, 0, sizeof jobs);
@@ -780,21 +794,8 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         nr[0] = nr[2] = n_b;
         nr[1] = n_sub;
         measure(jobs, nj, nr, rn, th, m);
-        rep->sets[2].bvh = m[0];
-        rep->sets[2].exh = m[1];
-        for (mis = 0, i = 0; i < n_sub; i++) {
-            mis += out_exh[i] != out_bvh[i * stride];
-        }
-        rep->sets[2].exh_rays = n_sub;
-        rep->sets[2].exh_mismatch = mis;
-        if (emb != NULL) {
-            for (mis = 0, i = 0; i < n_b; i++) {
-                mis += out_emb[i] != out_bvh[i];
-            }
-            rep->sets[2].emb = m[2];
-            rep->sets[2].has_emb = 1;
-            rep->sets[2].emb_mismatch = mis;
-        }
+        record_anyhit(&rep->sets[2], m, out_bvh, out_exh, stride, n_sub, out_emb, n_b,
+                      emb != NULL);
         /* (c) against the BVH's single rays (b) (run again beside it, so
          * the two rates share the machine's state); the exhaustive and
          * Embree rates of (b) are the same rays'. */

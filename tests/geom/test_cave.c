@@ -69,29 +69,6 @@ static int teardown(void **state)
     return 0;
 }
 
-/* A random direction, uniform on the sphere (rejection from the cube). */
-static gr_vec3 rnd_dir(void)
-{
-    for (;;) {
-        gr_vec3 d = gr_v3(gr_test_rnds(), gr_test_rnds(), gr_test_rnds());
-        float l2 = gr_v3_dot(d, d);
-        if (l2 > 1e-4f && l2 <= 1.0f) {
-            return gr_v3_scale(d, 1.0f / sqrtf(l2));
-        }
-    }
-}
-
-/* FNV-1a over 32-bit words, fed as integers: independent of byte order. */
-static uint64_t fnv_word(uint64_t h, uint32_t w)
-{
-    int i;
-    for (i = 0; i < 4; i++) {
-        h ^= (w >> (8 * i)) & 0xffu;
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 static uint64_t cave_checksum(const cave *c)
 {
     uint64_t h = 0xcbf29ce484222325ULL;
@@ -103,10 +80,10 @@ static uint64_t cave_checksum(const cave *c)
         f[1] = c->v[i].y;
         f[2] = c->v[i].z;
         memcpy(w, f, sizeof w);
-        h = fnv_word(fnv_word(fnv_word(h, w[0]), w[1]), w[2]);
+        h = gr_test_fnv_word(gr_test_fnv_word(gr_test_fnv_word(h, w[0]), w[1]), w[2]);
     }
     for (i = 0; i < 3 * c->m.n_tris; i++) {
-        h = fnv_word(h, c->idx[i]);
+        h = gr_test_fnv_word(h, c->idx[i]);
     }
     return h;
 }
@@ -246,7 +223,7 @@ static int shoot_from(const cave *c, gr_vec3 o, int n)
 {
     int i, escaped = 0;
     for (i = 0; i < n; i++) {
-        gr_ray r = gr_test_ray(o, rnd_dir(), 0.0f, INFINITY);
+        gr_ray r = gr_test_ray(o, gr_test_rnd_dir(), 0.0f, INFINITY);
         gr_hit h;
         int hit = gr_mesh_intersect(&c->m, &r, &h);
         assert_int_equal(gr_mesh_occluded(&c->m, &r), hit);
@@ -503,7 +480,7 @@ static void test_normals_face_open_space(void **state)
         int i2;
         gr_test_seed(3u);
         for (i2 = 0; i2 < 5000; i2++) {
-            gr_ray r = gr_test_ray(gr_v3(0.0f, 2.0f, -25.0f), rnd_dir(), 0.0f, INFINITY);
+            gr_ray r = gr_test_ray(gr_v3(0.0f, 2.0f, -25.0f), gr_test_rnd_dir(), 0.0f, INFINITY);
             gr_hit h;
             if (gr_mesh_intersect(&c->m, &r, &h)) {
                 const uint32_t *t = c->idx + 3 * h.prim;
@@ -514,7 +491,7 @@ static void test_normals_face_open_space(void **state)
         }
         /* And from the sea outside. */
         for (i2 = 0; i2 < 5000; i2++) {
-            gr_vec3 d = rnd_dir();
+            gr_vec3 d = gr_test_rnd_dir();
             gr_ray r = gr_test_ray(gr_v3(0.0f, 3.0f, 30.0f), d, 0.0f, INFINITY);
             gr_hit h;
             if (d.z < 0.0f && gr_mesh_intersect(&c->m, &r, &h)) {

@@ -58,28 +58,6 @@ static int teardown(void **state)
     return 0;
 }
 
-static gr_vec3 rnd_dir(void)
-{
-    for (;;) {
-        gr_vec3 d = gr_v3(gr_test_rnds(), gr_test_rnds(), gr_test_rnds());
-        float l2 = gr_v3_dot(d, d);
-        if (l2 > 1e-4f && l2 <= 1.0f) {
-            return gr_v3_scale(d, 1.0f / sqrtf(l2));
-        }
-    }
-}
-
-/* FNV-1a over 32-bit words fed as integers: independent of byte order. */
-static uint64_t fnv_word(uint64_t h, uint32_t w)
-{
-    int i;
-    for (i = 0; i < 4; i++) {
-        h ^= (w >> (8 * i)) & 0xffu;
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 static uint64_t checksum(const gr_mesh *m)
 {
     uint64_t h = 0xcbf29ce484222325ULL;
@@ -87,10 +65,10 @@ static uint64_t checksum(const gr_mesh *m)
     for (i = 0; i < m->n_verts; i++) {
         uint32_t w[3];
         memcpy(w, &m->verts[i], sizeof w);
-        h = fnv_word(fnv_word(fnv_word(h, w[0]), w[1]), w[2]);
+        h = gr_test_fnv_word(gr_test_fnv_word(gr_test_fnv_word(h, w[0]), w[1]), w[2]);
     }
     for (i = 0; i < 3 * m->n_tris; i++) {
-        h = fnv_word(h, m->idx[i]);
+        h = gr_test_fnv_word(h, m->idx[i]);
     }
     return h;
 }
@@ -273,7 +251,7 @@ static void test_closed_from_inside(void **state)
         gr_vec3 o = gr_v3(pts[k][0], pts[k][1], pts[k][2]);
         gr_test_seed(300u + k);
         for (i = 0; i < 400; i++) {
-            r = gr_test_ray(o, rnd_dir(), 0.0f, INFINITY);
+            r = gr_test_ray(o, gr_test_rnd_dir(), 0.0f, INFINITY);
             if (!gr_mesh_occluded(&c->m, &r)) {
                 assert_escape_through_hole(r);
                 escaped++;

@@ -160,3 +160,24 @@ float gr_test_rnds(void)
 {
     return (gr_test_rnd() * 2.0f) - 1.0f;
 }
+
+gr_vec3 gr_test_rnd_dir(void)
+{
+    for (;;) {
+        gr_vec3 d = gr_v3(gr_test_rnds(), gr_test_rnds(), gr_test_rnds());
+        float l2 = gr_v3_dot(d, d);
+        if (l2 > 1e-4f && l2 <= 1.0f) {
+            return gr_v3_scale(d, 1.0f / sqrtf(l2));
+        }
+    }
+}
+
+uint64_t gr_test_fnv_word(uint64_t h, uint32_t w)
+{
+    int i;
+    for (i = 0; i < 4; i++) {
+        h ^= (w >> (8 * i)) & 0xffu;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}

@@ -85,4 +85,12 @@ float gr_test_rnd(void);
 /* The next number in [-1, 1): 2 gr_test_rnd() - 1. */
 float gr_test_rnds(void);
 
+/* A random unit direction, uniform on the sphere (rejection from the cube),
+ * from the same generator. */
+gr_vec3 gr_test_rnd_dir(void);
+
+/* One step of FNV-1a over the 4 bytes of w, fed as an integer (low byte
+ * first): a checksum independent of the machine's byte order. */
+uint64_t gr_test_fnv_word(uint64_t h, uint32_t w);
+
 #endif

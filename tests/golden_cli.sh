@@ -31,11 +31,17 @@ while IFS='|' read -r name args; do
         fail=1
     fi
 done <<'CASES'
-calm-grotto|demos/calm-grotto.ini --time 2
-rough-sea|demos/rough-sea.ini --time 5
-rough-sea-raycast|demos/rough-sea.ini --time 5 --primary raycast
-builtin|
-paper|demos/paper.ini
-open-sea|demos/open-sea.ini
+calm-grotto|demos/calm-grotto.ini --time 2 --method first_light
+rough-sea|demos/rough-sea.ini --time 5 --method first_light
+rough-sea-raycast|demos/rough-sea.ini --time 5 --primary raycast --method first_light
+builtin|--method first_light
+paper|demos/paper.ini --method first_light
+open-sea|demos/open-sea.ini --method first_light
+fast-grotto|tests/golden/quick.ini
+fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black
+fast-grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid
+reference-grotto|tests/golden/quick.ini --method reference --spp 8
+fast-open-sea|demos/open-sea.ini --set render.rays=48 --set render.steps=8
+fast-rough-sea|demos/rough-sea.ini --time 5 --set render.rays=48 --set render.steps=8
 CASES
 exit $fail

@@ -197,6 +197,17 @@ static GR_INLINE uint64_t gr_hash64(uint64_t x)
 /* A float in [0, 1) from 24 bits of a hash. */
 static GR_INLINE float gr_hash_unit(uint64_t h) { return (float)(h >> 40) * (1.0f / 16777216.0f); }
 
+/* Hashing bytes (cache keys, core/hash.c): 64-bit FNV-1a, continued from
+ * h (start with GR_HASH_INIT). gr_hash_u64 feeds the 8 bytes of v low byte
+ * first and gr_hash_f32 / gr_hash_f64 the IEEE-754 bits of x the same way,
+ * so a key is the same on every host whatever its byte order (hashing a
+ * struct's raw memory is not). Feed a length before variable-length data. */
+#define GR_HASH_INIT 0xcbf29ce484222325ULL
+GR_API uint64_t gr_hash_bytes(uint64_t h, const void *p, size_t n);
+GR_API uint64_t gr_hash_u64(uint64_t h, uint64_t v);
+GR_API uint64_t gr_hash_f32(uint64_t h, float x);
+GR_API uint64_t gr_hash_f64(uint64_t h, double x);
+
 #ifdef __cplusplus
 }
 #endif

@@ -133,7 +133,9 @@ typedef struct gr_cave_desc {
 } gr_cave_desc;
 
 typedef enum gr_method {
-    GR_METHOD_FIRST_LIGHT = 0 /* occluded reflection, plain rock (issue 2) */
+    GR_METHOD_FIRST_LIGHT = 0, /* occluded reflection, plain rock (issue 2) */
+    GR_METHOD_FAST,            /* the paper: SH-precomputed transmission */
+    GR_METHOD_REFERENCE        /* the same equations by brute force */
 } gr_method;
 
 typedef struct gr_render_desc {
@@ -145,6 +147,19 @@ typedef struct gr_render_desc {
     int rays;             /* M: rays per precomputed point, 1..1048576 */
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
+    int spp;              /* reference: samples per integral, 1..1048576 */
+    int extent_auto;      /* 1: the grids' extent from the mesh */
+    gr_real extent[4];    /* m: xmin zmin xmax zmax of the floor and
+                             volume grids (min < max), unless extent_auto */
+    int paper_interface;  /* 1: the paper's eq. 6 and 10 (no n^2, no beam
+                             narrowing); 0: the physical form */
+    int above_water_only; /* 1: the paper's occlusion test (above the
+                             water only); 0: the underwater path too */
+    int black_reflection; /* 1: an occluded reflection is black (the
+                             paper); 0: it shows the rock's radiance */
+    int sun_grid;         /* 1: the sun's visibility in the water from a
+                             grid (the volume grid's points); 0: traced
+                             at every sample */
 } gr_render_desc;
 
 typedef struct gr_scene {

@@ -24,11 +24,32 @@
 #include "grotto/raster.h"
 #include "grotto/scene.h"
 #include "grotto/sky.h"
+#include "grotto/transport.h"
 #include "grotto/water.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* What an image shows (--aov): the full radiance, or one part of it
+ * (gr_tr_parts), or 1 where the pixel sees water. */
+typedef enum gr_aov {
+    GR_AOV_BEAUTY = 0,
+    GR_AOV_REFLECTION,
+    GR_AOV_TRANSMISSION, /* the four parts below plus rock under the water */
+    GR_AOV_FLOOR_SUN,
+    GR_AOV_FLOOR_SKY,
+    GR_AOV_SCATTER_SUN,
+    GR_AOV_SCATTER_SKY,
+    GR_AOV_ROCK,         /* rock seen directly (not through the water) */
+    GR_AOV_WATER_MASK,
+    GR_AOV_COUNT
+} gr_aov;
+
+/* The --aov name of a (e.g. "scatter-sun"); NULL out of range. */
+GR_API const char *gr_aov_name(gr_aov a);
+/* The AOV of a name, or -1. */
+GR_API int gr_aov_from_name(const char *name);
 
 /* Rays per vertex of the sky-visibility precompute. */
 #define GR_FL_SKYVIS_RAYS 64
@@ -49,6 +70,12 @@ typedef struct gr_first_light {
      * normal points to, then on the other side; double-sided, because an
      * OBJ's winding may face either way. */
     gr_real *skyvis;
+    /* The paper's transmission (set by gr_fl_set_transport; NULL: none,
+     * the first light of issue 2) and how to evaluate it. */
+    const gr_transport *tr;
+    int reference; /* 1: brute force (gr_transport_reference) */
+    int spp;       /* samples per integral of the reference */
+    gr_aov aov;    /* what the image shows */
 } gr_first_light;
 
 /* Sets up the context for an image of width x height. bvh, if not NULL,
@@ -62,6 +89,14 @@ GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_
 /* Precomputes the sky irradiance of vertices [v0, v1). Independent per
  * vertex: may be called concurrently on disjoint ranges. */
 GR_API void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1);
+
+/* Adds the transmitted light of tr (which must outlive the context and
+ * have its fields precomputed or loaded, and its sky set) to the water,
+ * and light under the water to the rock: fast (reference 0) or by brute
+ * force with spp samples per integral. Call before gr_fl_prepare_range.
+ * tr NULL: first light again. */
+GR_API void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int reference,
+                                int spp);
 
 /* Renders rows [y0, y1) into img (width and height as given to init). */
 GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img);

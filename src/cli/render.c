@@ -22,6 +22,8 @@ void cli_help_render(void)
     printf("usage: grotto render [SCENE] [-o FILE] [--size WxH] [--threads N] [--seed N]\n"
            "                     [--set section.key=value]... [--primary raycast|raster]\n"
            "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
+           "                     [--method fast|reference|first_light] [--spp N]\n"
+           "                     [--aov NAME] [--cache FILE]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -41,7 +43,16 @@ void cli_help_render(void)
            "  --frames A:B    render frames A..B at times frame / fps, into numbered files:\n"
            "                  -o sea.png writes sea-0000.png ..., -o 'f%%03d.png' f000.png ...\n"
            "  --fps F         frames per second for --frames (default 25)\n"
-           "  --quiet         no progress line (it is shown only when stderr is a terminal)\n");
+           "  --quiet         no progress line (it is shown only when stderr is a terminal)\n"
+           "  --method M      fast (default: the paper's SH-precomputed transmission),\n"
+           "                  reference (the same equations by brute force: the ruler)\n"
+           "                  or first_light (reflection only) (render.method)\n"
+           "  --spp N         reference: samples per integral (render.spp, default 64)\n"
+           "  --aov NAME      write one part instead of the image: reflection,\n"
+           "                  transmission, floor-sun, floor-sky, scatter-sun,\n"
+           "                  scatter-sky, rock or water-mask (use .pfm for linear values)\n"
+           "  --cache FILE    keep the precomputed fields in FILE: reused when every input\n"
+           "                  they depend on is unchanged, else recomputed and rewritten\n");
 }
 
 void cli_help_scene(void)
@@ -214,6 +225,9 @@ int cli_render(int argc, char **argv)
     const char *out = "grotto.png";
     const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
+    const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL;
+    cli_transport ct;
+    int aov_i = 0;
     int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0;
     long f_first = 0, f_last = 0, f = 0;
     double t0 = 0.0, fps = 25.0;
@@ -244,7 +258,8 @@ int cli_render(int argc, char **argv)
         }
         if (strcmp(a, "-o") == 0 || strcmp(a, "--size") == 0 || strcmp(a, "--threads") == 0 ||
             strcmp(a, "--seed") == 0 || strcmp(a, "--primary") == 0 || strcmp(a, "--time") == 0 ||
-            strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0) {
+            strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0 || strcmp(a, "--method") == 0 ||
+            strcmp(a, "--spp") == 0 || strcmp(a, "--aov") == 0 || strcmp(a, "--cache") == 0) {
             const char *v = NULL;
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
@@ -264,6 +279,14 @@ int cli_render(int argc, char **argv)
                 time_s = v;
             } else if (strcmp(a, "--frames") == 0) {
                 frames_s = v;
+            } else if (strcmp(a, "--method") == 0) {
+                method = v;
+            } else if (strcmp(a, "--spp") == 0) {
+                spp = v;
+            } else if (strcmp(a, "--aov") == 0) {
+                aov = v;
+            } else if (strcmp(a, "--cache") == 0) {
+                cache = v;
             } else {
                 fps_s = v;
             }
@@ -283,6 +306,14 @@ int cli_render(int argc, char **argv)
         raster = 1;
     } else if (strcmp(primary, "raycast") != 0) {
         return cli_usage("--primary '%s': expected raycast or raster", primary);
+    }
+    if (aov != NULL) {
+        aov_i = gr_aov_from_name(aov);
+        if (aov_i < 0) {
+            return cli_usage("--aov '%s': expected beauty, reflection, transmission, floor-sun, "
+                             "floor-sky, scatter-sun, scatter-sky, rock or water-mask",
+                             aov);
+        }
     }
     if (time_s != NULL && !parse_num(time_s, &t0)) {
         return cli_usage("--time '%s': expected a number of seconds", time_s);
@@ -352,6 +383,13 @@ int cli_render(int argc, char **argv)
         !set_override(&scene, "render.seed", seed, "--seed", seed, &err)) {
         st = err.code;
     }
+    if (st == GR_OK && method != NULL &&
+        !set_override(&scene, "render.method", method, "--method", method, &err)) {
+        st = err.code;
+    }
+    if (st == GR_OK && spp != NULL && !set_override(&scene, "render.spp", spp, "--spp", spp, &err)) {
+        st = err.code;
+    }
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
@@ -379,6 +417,15 @@ int cli_render(int argc, char **argv)
                     &err);
     if (st == GR_OK) {
         st = cli_frame_init(&fr, &scene, &w, &fl, raster, n_threads, &err);
+    }
+    memset(&ct, 0, sizeof ct);
+    fl.aov = (gr_aov)aov_i;
+    if (st == GR_OK && scene.render.method != GR_METHOD_FIRST_LIGHT) {
+        st = cli_transport_setup(&ct, &scene, &w, cache, n_threads, quiet, &err);
+        if (st == GR_OK) {
+            gr_fl_set_transport(&fl, &ct.tr, scene.render.method == GR_METHOD_REFERENCE,
+                                scene.render.spp);
+        }
     }
     if (st == GR_OK) {
         int n_verts = (int)w.mesh.n_verts, v = 0;
@@ -420,6 +467,7 @@ int cli_render(int argc, char **argv)
         code = cli_fail(st, err.msg);
     }
     cli_frame_free(&fr);
+    cli_transport_free(&ct);
     free(img.rgb);
     free(normals);
     free(skyvis);

@@ -31,6 +31,7 @@
  * renormalised.
  */
 #include "grotto/io.h"
+#include "grotto/optics.h"
 #include "io_int.h"
 
 #include <errno.h>
@@ -78,7 +79,13 @@ typedef enum special {
     SP_POW2,     /* an int that must be a power of two */
     SP_MINMAX,   /* a V_REAL4 box: xmin zmin xmax zmax, min <= max */
     SP_MESH,
-    SP_METHOD
+    SP_METHOD,
+    SP_EXTENT,    /* render.extent: auto, or a box with min < max */
+    SP_INTERFACE,
+    SP_OCCLUSION,
+    SP_OCC_REFL,
+    SP_WATER_TYPE, /* water.type: a named preset of sigma_a, sigma_s, g */
+    SP_SUN_VIS
 } special;
 
 typedef struct key_def {
@@ -125,6 +132,9 @@ static const key_def keys[] = {
     KREAL("sky", "intensity", V_REAL, SP_NONE, sky.intensity, 0.0f, 1e9f, 0, 0),
     KPATH("sky", "envmap", SP_ENVMAP),
 
+    KENUM("water", "type", SP_WATER_TYPE,
+          "pure, clear-ocean, jerlov-I, jerlov-IA, jerlov-IB, jerlov-II, jerlov-III, jerlov-1C, "
+          "jerlov-3C, jerlov-5C, jerlov-7C, jerlov-9C"),
     KREAL("water", "ior", V_REAL, SP_NONE, water.ior, 1.0f, 2.0f, 0, 0),
     KREAL("water", "sigma_a", V_RGB, SP_NONE, water.sigma_a, 0.0f, 1e6f, 0, 0),
     KREAL("water", "sigma_s", V_RGB, SP_NONE, water.sigma_s, 0.0f, 1e6f, 0, 0),
@@ -150,7 +160,7 @@ static const key_def keys[] = {
     KREAL("cave", "albedo", V_RGB, SP_NONE, cave.albedo, 0.0f, 1.0f, 0, 0),
     KREAL("cave", "ambient", V_RGB, SP_NONE, cave.ambient, 0.0f, 1e9f, 0, 0),
 
-    KENUM("render", "method", SP_METHOD, "first_light"),
+    KENUM("render", "method", SP_METHOD, "fast, reference, first_light"),
     KINT("render", "threads", V_INT, render.threads, 0, 256),
     KINT("render", "seed", V_U32, render.seed, 0, 4294967295LL),
     KINT("render", "floor_grid", V_INT2, render.floor_grid, 2, 1024),
@@ -158,6 +168,12 @@ static const key_def keys[] = {
     KINT("render", "rays", V_INT, render.rays, 1, 1048576),
     KINT("render", "sh_bands", V_INT, render.sh_bands, 1, 8),
     KINT("render", "steps", V_INT, render.steps, 1, 4096),
+    KINT("render", "spp", V_INT, render.spp, 1, 1048576),
+    KREAL("render", "extent", V_REAL4, SP_EXTENT, render.extent, -1e6f, 1e6f, 0, 0),
+    KENUM("render", "interface", SP_INTERFACE, "physical, paper"),
+    KENUM("render", "occlusion", SP_OCCLUSION, "full, above_water"),
+    KENUM("render", "occluded_reflection", SP_OCC_REFL, "rock, black"),
+    KENUM("render", "sun_visibility", SP_SUN_VIS, "traced, grid"),
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -478,9 +494,39 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
     case SP_METHOD:
         if (strcmp(v, "first_light") == 0) {
             s->render.method = GR_METHOD_FIRST_LIGHT;
+        } else if (strcmp(v, "fast") == 0) {
+            s->render.method = GR_METHOD_FAST;
+        } else if (strcmp(v, "reference") == 0) {
+            s->render.method = GR_METHOD_REFERENCE;
         } else {
             ok = 0;
         }
+        break;
+    case SP_INTERFACE:
+        ok = (strcmp(v, "physical") == 0 || strcmp(v, "paper") == 0);
+        s->render.paper_interface = (strcmp(v, "paper") == 0);
+        break;
+    case SP_OCCLUSION:
+        ok = (strcmp(v, "full") == 0 || strcmp(v, "above_water") == 0);
+        s->render.above_water_only = (strcmp(v, "above_water") == 0);
+        break;
+    case SP_WATER_TYPE: {
+        gr_water_optics w;
+        ok = (gr_water_preset(v, &w, NULL) == GR_OK);
+        if (ok) {
+            s->water.sigma_a = w.sigma_a;
+            s->water.sigma_s = w.sigma_s;
+            s->water.g = w.g;
+        }
+        break;
+    }
+    case SP_SUN_VIS:
+        ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0);
+        s->render.sun_grid = (strcmp(v, "grid") == 0);
+        break;
+    case SP_OCC_REFL:
+        ok = (strcmp(v, "rock") == 0 || strcmp(v, "black") == 0);
+        s->render.black_reflection = (strcmp(v, "black") == 0);
         break;
     default:
         ok = 0;
@@ -610,6 +656,10 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         return GR_OK;
     }
 
+    if (k->sp == SP_EXTENT && strcmp(buf, "auto") == 0) {
+        s->render.extent_auto = 1;
+        return GR_OK;
+    }
     if (split_tokens(buf, toks, 4, &n, m) != GR_OK) {
         return m->code;
     }
@@ -682,6 +732,13 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         gr_real *dst = (gr_real *)(void *)((char *)s + k->off);
         if (k->sp == SP_MINMAX && (!(r[0] <= r[2]) || !(r[1] <= r[3]))) {
             return vfail(m, GR_ERANGE, 1, "expected xmin zmin xmax zmax with min <= max");
+        }
+        if (k->sp == SP_EXTENT) {
+            if (!(r[0] < r[2]) || !(r[1] < r[3])) {
+                return vfail(m, GR_ERANGE, 1,
+                             "expected auto, or xmin zmin xmax zmax with min < max");
+            }
+            s->render.extent_auto = 0;
         }
         for (i = 0; i < 4; i++) {
             dst[i] = r[i];
@@ -1187,7 +1244,9 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
 
     put(&b, "\n# render: threads 0 = all cores; the precompute sizes N, K, M, L and steps\n");
     put(&b, "[render]\n");
-    put(&b, "method = first_light\n");
+    put(&b, "method = %s\n", (s->render.method == GR_METHOD_FIRST_LIGHT)
+                                 ? "first_light"
+                                 : ((s->render.method == GR_METHOD_REFERENCE) ? "reference" : "fast"));
     put(&b, "threads = %d\n", s->render.threads);
     put(&b, "seed = %lu\n", (unsigned long)s->render.seed);
     put(&b, "floor_grid = %d %d\n", s->render.floor_grid[0], s->render.floor_grid[1]);
@@ -1196,6 +1255,21 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "rays = %d\n", s->render.rays);
     put(&b, "sh_bands = %d\n", s->render.sh_bands);
     put(&b, "steps = %d\n", s->render.steps);
+    put(&b, "spp = %d\n", s->render.spp);
+    if (s->render.extent_auto) {
+        put(&b, "extent = auto\n");
+    } else {
+        char a[32], c[32], d[32], e[32];
+        real_text(s->render.extent[0], a, sizeof a);
+        real_text(s->render.extent[1], c, sizeof c);
+        real_text(s->render.extent[2], d, sizeof d);
+        real_text(s->render.extent[3], e, sizeof e);
+        put(&b, "extent = %s %s %s %s\n", a, c, d, e);
+    }
+    put(&b, "interface = %s\n", s->render.paper_interface ? "paper" : "physical");
+    put(&b, "occlusion = %s\n", s->render.above_water_only ? "above_water" : "full");
+    put(&b, "occluded_reflection = %s\n", s->render.black_reflection ? "black" : "rock");
+    put(&b, "sun_visibility = %s\n", s->render.sun_grid ? "grid" : "traced");
     return b.len;
 }
 

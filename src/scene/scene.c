@@ -13,6 +13,7 @@
  * with memcmp and the parser's round trip can be checked bit for bit.
  */
 #include "grotto/scene.h"
+#include "grotto/optics.h"
 
 /* Degrees to radians in float: GR_PIF / 180 without a double constant. */
 #define DEG2RAD (GR_PIF / 180.0f)
@@ -90,9 +91,15 @@ void gr_scene_default(gr_scene *s)
      * with a slight blue bias; g = 0.9 is the usual strongly forward
      * peaked sea-water phase function. */
     s->water.ior = 1.34f;
-    s->water.sigma_a = gr_v3(0.340f, 0.0565f, 0.00922f);
-    s->water.sigma_s = gr_v3(0.003f, 0.004f, 0.006f);
-    s->water.g = 0.9f;
+    {
+        /* Jerlov oceanic type IB (docs/optics.md): clear open-sea water,
+         * as at Capri. */
+        gr_water_optics w;
+        (void)gr_water_preset("jerlov-IB", &w, NULL);
+        s->water.sigma_a = w.sigma_a;
+        s->water.sigma_s = w.sigma_s;
+        s->water.g = w.g;
+    }
     s->water.depth = 16.0f; /* m: floor at y = -16 */
     s->water.floor_albedo = gr_v3(0.6f, 0.55f, 0.45f); /* pale sand */
 
@@ -145,7 +152,7 @@ void gr_scene_default(gr_scene *s)
     /* [render]: the precompute sizes are the paper's: N = 32 x 32 floor
      * points, K = 32 x 32 x 8 volume points, M = 3072 rays per point,
      * 4 SH bands (16 coefficients), 32 steps along each view ray. */
-    s->render.method = GR_METHOD_FIRST_LIGHT;
+    s->render.method = GR_METHOD_FAST;
     s->render.threads = 0; /* all cores */
     s->render.seed = 1u;
     s->render.floor_grid[0] = 32;
@@ -156,6 +163,16 @@ void gr_scene_default(gr_scene *s)
     s->render.rays = 3072;
     s->render.sh_bands = 4;
     s->render.steps = 32;
+    s->render.spp = 64;
+    s->render.extent_auto = 1;
+    s->render.extent[0] = -16.0f;
+    s->render.extent[1] = -16.0f;
+    s->render.extent[2] = 16.0f;
+    s->render.extent[3] = 16.0f;
+    s->render.paper_interface = 0;
+    s->render.above_water_only = 0;
+    s->render.black_reflection = 0;
+    s->render.sun_grid = 0;
 
     /* ==== end of the defaults =========================================== */
 

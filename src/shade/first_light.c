@@ -48,6 +48,10 @@ gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *m
     fl->waves = NULL;
     fl->normals = normals;
     fl->skyvis = skyvis;
+    fl->tr = NULL;
+    fl->reference = 0;
+    fl->spp = 1;
+    fl->aov = GR_AOV_BEAUTY;
     gr_sun_init(&fl->sun, &scene->sun);
     st = gr_camera_init(&fl->cam, &scene->camera, width, height, err);
     if (st != GR_OK) {
@@ -115,7 +119,15 @@ static gr_vec3 sky_irradiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, ui
         gr_real x = r * gr_cosf(phi), y = r * gr_sinf(phi);
         gr_real z = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - u1));
         gr_vec3 d = gr_v3_add(gr_v3_add(gr_v3_scale(t, x), gr_v3_scale(b, y)), gr_v3_scale(n, z));
-        if (!occluded(fl, org, d)) {
+        if (p.y < GR_R(0.0)) {
+            /* Under the water: the sky through the surface (only rays
+             * toward it carry light in a single-scattering model). */
+            gr_vec3 a;
+            gr_vec3 e = gr_transport_path(fl->tr, org, d, &a);
+            if (e.x > GR_R(0.0) || e.y > GR_R(0.0) || e.z > GR_R(0.0)) {
+                sum = gr_v3_add(sum, gr_v3_mul(e, gr_sky_radiance(fl->sky, a)));
+            }
+        } else if (!occluded(fl, org, d)) {
             sum = gr_v3_add(sum, gr_sky_radiance(fl->sky, d));
         }
     }
@@ -131,8 +143,9 @@ void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
         uint32_t side = 0;
         for (side = 0; side < 2; side++) {
             gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
-            /* Under the water first light has no light at all. */
-            if (p.y >= GR_R(0.0)) {
+            /* Under the water first light has no light at all; the
+             * transport brings the sky through the surface. */
+            if (p.y >= GR_R(0.0) || fl->tr != NULL) {
                 e = sky_irradiance(fl, p, (side == 0) ? n : gr_v3_scale(n, GR_R(-1.0)), v, side);
             }
             fl->skyvis[(6 * v) + (3 * side) + 0] = e.x;
@@ -159,7 +172,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
     uint32_t side = 0;
     int k = 0;
 
-    if (p.y < GR_R(0.0)) {
+    if (p.y < GR_R(0.0) && fl->tr == NULL) {
         return gr_v3(0.0f, 0.0f, 0.0f);
     }
     /* Shade the side the ray arrives from. An interpolated normal can
@@ -181,7 +194,9 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
     /* The stand-in for the glow of the water: light from an infinite
      * uniform plane below, whose view factor to a surface with normal n
      * is (1 - n.y) / 2 (1 facing down, 1/2 vertical, 0 facing up). */
-    e = gr_v3_scale(s->cave.ambient, (GR_R(1.0) - n.y) * GR_R(0.5));
+    if (p.y >= GR_R(0.0)) {
+        e = gr_v3_scale(s->cave.ambient, (GR_R(1.0) - n.y) * GR_R(0.5));
+    }
     for (k = 0; k < 3; k++) {
         const gr_real *sv = &fl->skyvis[3 * side];
         gr_real add = (w0 * sv[(6 * i0) + k]) + (u * sv[(6 * i1) + k]) + (v * sv[(6 * i2) + k]);
@@ -193,6 +208,10 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
             e.z += add;
         }
     }
+    if (p.y < GR_R(0.0)) {
+        e = gr_v3_add(e, gr_transport_sun_irradiance(fl->tr, gr_v3_madd(p, n, GR_FL_EPS), n));
+        return gr_v3_scale(gr_v3_mul(e, s->cave.albedo), GR_R(1.0) / GR_PIF);
+    }
     cos_sun = gr_v3_dot(n, fl->sun.dir);
     if (cos_sun > GR_R(0.0) && !occluded(fl, gr_v3_madd(p, n, GR_FL_EPS), fl->sun.dir)) {
         e = gr_v3_madd(e, fl->sun.irradiance, cos_sun);
@@ -201,29 +220,68 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
 }
 
 /* Light arriving along ray from what it meets first: rock, or the sky and
- * the sun disc. Water is not considered (the caller handles the sea). */
-static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray)
+ * the sun disc. Water is not considered (the caller handles the sea).
+ * *rock is set to 1 when it met rock. */
+static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray, int *rock)
 {
     gr_hit h;
     if (closest(fl, ray, &h)) {
+        *rock = 1;
         return rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
     }
+    *rock = 0;
     return gr_v3_add(gr_sky_radiance(fl->sky, ray->dir), gr_sun_radiance(&fl->sun, ray->dir));
+}
+
+/* Rock met by a refracted view ray under the water (gr_tr_rock_fn). */
+static gr_vec3 rock_below(const void *ctx, gr_vec3 p, const gr_hit *h, gr_vec3 d)
+{
+    return rock_radiance((const gr_first_light *)ctx, p, h->prim, h->u, h->v, d);
+}
+
+/* What one pixel shows, in parts, before the AOV is chosen. */
+typedef struct px_parts {
+    gr_tr_parts w; /* the water's parts (refl and transmission) */
+    gr_vec3 rock;  /* rock seen directly */
+    gr_vec3 other; /* sky and sun seen directly */
+    int water;
+} px_parts;
+
+static void px_zero(px_parts *o)
+{
+    gr_vec3 z = gr_v3(0.0f, 0.0f, 0.0f);
+    o->w.refl = o->w.floor_sun = o->w.floor_sky = o->w.scat_sun = o->w.scat_sky = z;
+    o->w.rock_below = z;
+    o->rock = o->other = z;
+    o->water = 0;
 }
 
 /* Light the water sends toward -d from p on the surface with unit normal
  * n (pointing up, into the air): R L_R, the Fresnel-weighted reflection
- * of what the mirror direction meets (Kakuta et al. eq. 1-3). Single
- * reflection only, so two cases need a rule, both continuous in n: a
+ * of what the mirror direction meets (Kakuta et al. eq. 1-3), plus, with
+ * a transport, T L_T through the flat mean surface below p (eq. 4-14).
+ * Single reflection only, so two cases need a rule, both continuous in n: a
  * normal seen from behind (cos_i <= 0, the far side of a wave seen at
  * grazing angles) is taken at grazing incidence, and a mirror direction
  * into the water (which would meet the next wave) is mirrored back up
- * about the horizontal. For a flat sea neither happens. */
-static gr_vec3 water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d)
+ * about the horizontal. For a flat sea neither happens. key: the pixel,
+ * for the reference's random numbers. */
+static void water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d, uint64_t key,
+                           px_parts *o)
 {
     gr_real c = -gr_v3_dot(d, n);
-    gr_vec3 r = gr_reflect(d, n);
+    gr_vec3 r = gr_reflect(d, n), lr;
     gr_ray refl;
+    int rock = 0;
+    o->water = 1;
+    if (fl->tr != NULL) {
+        gr_vec3 x = gr_v3(p.x, 0.0f, p.z);
+        if (fl->reference) {
+            gr_transport_reference(fl->tr, fl->sky, x, d, fl->spp, key, rock_below, fl, &o->w);
+        } else {
+            gr_transport_pixel(fl->tr, x, d, rock_below, fl, &o->w);
+        }
+    }
     if (!(c > GR_R(1e-4))) {
         c = GR_R(1e-4);
     }
@@ -234,7 +292,11 @@ static gr_vec3 water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr
     refl.dir = r;
     refl.tmin = GR_R(0.0);
     refl.tmax = GR_FL_FAR;
-    return gr_v3_scale(trace_above(fl, &refl), gr_fresnel_dielectric(c, fl->scene->water.ior));
+    lr = trace_above(fl, &refl, &rock);
+    if (rock && fl->scene->render.black_reflection) {
+        lr = gr_v3(0.0f, 0.0f, 0.0f); /* the paper: V(x, w_ref) = 0 */
+    }
+    o->w.refl = gr_v3_scale(lr, gr_fresnel_dielectric(c, fl->scene->water.ior));
 }
 
 void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves)
@@ -242,23 +304,31 @@ void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves)
     fl->waves = (waves != NULL && gr_waves_model(waves) != GR_WAVES_FLAT) ? waves : NULL;
 }
 
-gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
+void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int reference, int spp)
 {
-    gr_vec3 black = gr_v3(0.0f, 0.0f, 0.0f);
+    fl->tr = tr;
+    fl->reference = (tr != NULL) && reference;
+    fl->spp = (spp > 0) ? spp : 1;
+}
+
+static void radiance_parts(const gr_first_light *fl, const gr_ray *ray, uint64_t key, px_parts *o)
+{
     gr_real t_water = GR_FL_FAR;
     gr_hit h;
     int rock = 0;
 
+    px_zero(o);
     /* The camera under the water sees nothing yet. */
     if (!(ray->org.y > GR_R(0.0))) {
-        return black;
+        return;
     }
     if (ray->dir.y < GR_R(0.0)) {
         t_water = -ray->org.y / ray->dir.y;
     }
     rock = closest(fl, ray, &h);
     if (rock && h.t <= t_water) {
-        return rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
+        o->rock = rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
+        return;
     }
     if (t_water < GR_FL_FAR) {
         gr_vec3 n = gr_v3(0.0f, 1.0f, 0.0f);
@@ -269,9 +339,58 @@ gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
              * surface for where the view ray meets the water. */
             gr_waves_sample(fl->waves, p.x, p.z, NULL, &n);
         }
-        return water_radiance(fl, p, n, gr_v3_normalize(ray->dir));
+        water_radiance(fl, p, n, gr_v3_normalize(ray->dir), key, o);
+        return;
     }
-    return trace_above(fl, ray);
+    o->other = trace_above(fl, ray, &rock);
+    if (rock) {
+        o->rock = o->other;
+        o->other = gr_v3(0.0f, 0.0f, 0.0f);
+    }
+}
+
+/* The AOV the context asks for. */
+static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
+{
+    const gr_tr_parts *w = &o->w;
+    gr_vec3 tr = gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky),
+                                     gr_v3_add(w->scat_sun, w->scat_sky)),
+                           w->rock_below);
+    switch (fl->aov) {
+    case GR_AOV_REFLECTION:
+        return w->refl;
+    case GR_AOV_TRANSMISSION:
+        return tr;
+    case GR_AOV_FLOOR_SUN:
+        return w->floor_sun;
+    case GR_AOV_FLOOR_SKY:
+        return w->floor_sky;
+    case GR_AOV_SCATTER_SUN:
+        return w->scat_sun;
+    case GR_AOV_SCATTER_SKY:
+        return w->scat_sky;
+    case GR_AOV_ROCK:
+        return o->rock;
+    case GR_AOV_WATER_MASK:
+        return o->water ? gr_v3(1.0f, 1.0f, 1.0f) : gr_v3(0.0f, 0.0f, 0.0f);
+    default:
+        return gr_v3_add(gr_v3_add(gr_v3_add(w->refl, tr), o->rock), o->other);
+    }
+}
+
+gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
+{
+    px_parts o;
+    radiance_parts(fl, ray, 0, &o);
+    return pick(fl, &o);
+}
+
+static void put_px(gr_image *img, int x, int y, gr_vec3 c)
+{
+    float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
+    px[0] = c.x;
+    px[1] = c.y;
+    px[2] = c.z;
 }
 
 void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
@@ -281,22 +400,21 @@ void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_imag
         for (x = 0; x < img->width && x < gb->width; x++) {
             size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
             gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
-            gr_vec3 c;
-            float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
+            uint64_t key = ((uint64_t)y * (uint64_t)img->width) + (uint64_t)x;
+            px_parts o;
+            px_zero(&o);
             if (gb->what[k] == GR_GB_ROCK && gb->id[k] < fl->mesh->n_tris) {
-                c = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
+                o.rock = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
             } else if (gb->what[k] == GR_GB_WATER && r.org.y > GR_R(0.0)) {
                 gr_vec3 n = gb->nrm[k];
                 if (gb->flags[k] & GR_GB_BACK) {
                     n = gr_v3_scale(n, GR_R(-1.0));
                 }
-                c = water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir);
+                water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir, key, &o);
             } else {
-                c = gr_fl_radiance(fl, &r);
+                radiance_parts(fl, &r, key, &o);
             }
-            px[0] = c.x;
-            px[1] = c.y;
-            px[2] = c.z;
+            put_px(img, x, y, pick(fl, &o));
         }
     }
 }
@@ -307,11 +425,34 @@ void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
     for (y = y0; y < y1 && y < img->height; y++) {
         for (x = 0; x < img->width; x++) {
             gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
-            gr_vec3 c = gr_fl_radiance(fl, &r);
-            float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
-            px[0] = c.x;
-            px[1] = c.y;
-            px[2] = c.z;
+            px_parts o;
+            radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)img->width) + (uint64_t)x, &o);
+            put_px(img, x, y, pick(fl, &o));
         }
     }
+}
+
+static const char *const aov_names[GR_AOV_COUNT] = {
+    "beauty",      "reflection",  "transmission", "floor-sun", "floor-sky",
+    "scatter-sun", "scatter-sky", "rock",         "water-mask"};
+
+const char *gr_aov_name(gr_aov a)
+{
+    return ((int)a >= 0 && (int)a < GR_AOV_COUNT) ? aov_names[a] : NULL;
+}
+
+int gr_aov_from_name(const char *name)
+{
+    int i = 0;
+    for (i = 0; name != NULL && i < GR_AOV_COUNT; i++) {
+        const char *a = aov_names[i], *b = name;
+        while (*a != '\0' && *a == *b) {
+            a++;
+            b++;
+        }
+        if (*a == '\0' && *b == '\0') {
+            return i;
+        }
+    }
+    return -1;
 }

@@ -10,7 +10,9 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 pass=0
 failed=0
-SMALL="--size 48x36 --quiet"
+# The checks of the CLI itself use first light: no precompute, quick.
+# The transport has its own section below.
+SMALL="--size 48x36 --quiet --method first_light"
 
 ok() { pass=$((pass + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
@@ -67,11 +69,11 @@ cmp -s "$T/t1.ppm" "$T/a.ppm" && ok || bad "default threads change the image"
 
 # Progress: silent when stderr is not a terminal; on a terminal (through
 # script(1), from util-linux, when present) a percent line; --quiet hushes it.
-$G render --size 48x36 -o "$T/p.ppm" 2>"$T/perr" && [ ! -s "$T/perr" ] && ok || bad "progress printed to a non-terminal"
+$G render --size 48x36 --set render.rays=16 -o "$T/p.ppm" 2>"$T/perr" && [ ! -s "$T/perr" ] && ok || bad "progress printed to a non-terminal"
 if command -v script >/dev/null 2>&1 && [ -z "$RUN" ]; then
-    script -qec "$G render --size 64x48 -o $T/p.ppm" "$T/tty" >/dev/null 2>&1
+    script -qec "$G render --size 64x48 --set render.rays=16 -o $T/p.ppm" "$T/tty" >/dev/null 2>&1
     grep -q 'rendering.*%.*elapsed.*left' "$T/tty" && ok || bad "no progress line on a terminal"
-    script -qec "$G render --size 64x48 --quiet -o $T/p.ppm" "$T/tty2" >/dev/null 2>&1
+    script -qec "$G render --size 64x48 --set render.rays=16 --quiet -o $T/p.ppm" "$T/tty2" >/dev/null 2>&1
     grep -q 'rendering' "$T/tty2" && bad "--quiet still shows progress" || ok
 fi
 
@@ -251,6 +253,69 @@ done
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench raster --json is not valid JSON"
 fi
+
+# The paper's transport (render.method fast and reference) on small grids.
+printf '[render]\nfloor_grid = 8 8\nvolume_grid = 8 8 3\nrays = 48\nsteps = 8\n' >"$T/quick.ini"
+Q="$T/quick.ini --size 48x36 --quiet"
+expect 0 '' -- $G render $Q -o "$T/q.ppm"
+expect 0 '' -- $G render $Q --threads 1 -o "$T/q1.ppm"
+cmp -s "$T/q.ppm" "$T/q1.ppm" && ok || bad "fast: 1 thread and all threads differ"
+expect 0 '' -- $G render $Q --primary raycast -o "$T/qc.ppm"
+cmp -s "$T/q.ppm" "$T/qc.ppm" && ok || bad "fast: raster and raycast differ on a flat sea"
+expect 0 '' -- $G render $Q --method reference --spp 4 -o "$T/qr.ppm"
+expect 0 '' -- $G render $Q --method reference --spp 4 --threads 1 -o "$T/qr1.ppm"
+cmp -s "$T/qr.ppm" "$T/qr1.ppm" && ok || bad "reference: 1 thread and all threads differ"
+cmp -s "$T/q.ppm" "$T/qr.ppm" && bad "reference and fast give the same bytes" || ok
+expect 0 '' -- $G render $Q --set render.sun_visibility=grid -o "$T/qg.ppm"
+expect 0 '' -- $G render $Q --set render.interface=paper --set render.occlusion=above_water \
+    --set render.occluded_reflection=black -o "$T/qp.ppm"
+cmp -s "$T/q.ppm" "$T/qp.ppm" && bad "the paper's options change nothing" || ok
+for a in beauty reflection transmission floor-sun floor-sky scatter-sun scatter-sky rock water-mask; do
+    expect 0 '' -- $G render $Q --aov $a -o "$T/aov-$a.pfm"
+done
+expect 0 '' -- $G render $Q --aov beauty -o "$T/qb.ppm"
+cmp -s "$T/q.ppm" "$T/qb.ppm" && ok || bad "--aov beauty is not the image"
+expect 2 '^grotto: --aov .glow.: expected' -- $G render $Q --aov glow -o "$T/x.ppm"
+expect 2 '^grotto: --method magic: unknown value' -- $G render $Q --method magic -o "$T/x.ppm"
+expect 2 '^grotto: --spp 0: out of range' -- $G render $Q --spp 0 -o "$T/x.ppm"
+expect 2 'render.extent' -- $G render $Q --set 'render.extent=1 2 1 3' -o "$T/x.ppm"
+absent "$T/x.ppm"
+# The cache: written, reused (no precompute shown on a terminal), and a
+# damaged, truncated, foreign or stale one recomputed with a notice; the
+# image is the same bytes every time.
+C="$T/fields.cache"
+expect 0 '' -- $G render $Q --cache "$C" -o "$T/c1.ppm"
+[ -s "$C" ] && ok || bad "--cache wrote no file"
+cmp -s "$T/c1.ppm" "$T/q.ppm" && ok || bad "--cache changed the image"
+if command -v script >/dev/null 2>&1; then
+    script -qec "$G render $T/quick.ini --size 48x36 --cache $C -o $T/c2.ppm" "$T/tty3" >/dev/null 2>&1
+    grep -q 'precompute' "$T/tty3" && bad "a valid cache was not reused" || ok
+    cmp -s "$T/c2.ppm" "$T/q.ppm" && ok || bad "the image from the cache differs"
+    script -qec "$G render $T/quick.ini --size 48x36 -o $T/c2.ppm" "$T/tty4" >/dev/null 2>&1
+    grep -q 'precompute' "$T/tty4" && ok || bad "no precompute progress without a cache"
+fi
+cp "$C" "$T/good.cache"
+n=$(wc -c <"$C")
+printf 'x' | dd of="$C" bs=1 seek=$((n / 2)) conv=notrunc 2>/dev/null
+expect 0 '' -- $G render $Q --cache "$C" -o "$T/c3.ppm"
+grep -q '^grotto: .*fields.cache.*recomputing$' "$T/err" && ok || bad "a damaged cache gave no notice"
+[ "$(wc -l <"$T/err")" -eq 1 ] && ok || bad "the notice is not one line"
+cmp -s "$T/c3.ppm" "$T/q.ppm" && ok || bad "a damaged cache changed the image"
+cmp -s "$C" "$T/good.cache" && ok || bad "a damaged cache was not rewritten"
+head -c 100 "$T/good.cache" >"$C"
+expect 0 '' -- $G render $Q --cache "$C" -o "$T/c4.ppm"
+grep -q 'recomputing' "$T/err" && ok || bad "a truncated cache gave no notice"
+printf 'P6\n1 1\n255\nabc' >"$C"
+expect 0 '' -- $G render $Q --cache "$C" -o "$T/c5.ppm"
+grep -q 'recomputing' "$T/err" && ok || bad "a foreign cache gave no notice"
+expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 -o "$T/c6.ppm"
+grep -q 'recomputing' "$T/err" && ok || bad "a stale cache gave no notice"
+expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 -o "$T/c7.ppm"
+[ -s "$T/err" ] && bad "the rewritten cache was not reused silently" || ok
+cmp -s "$T/c6.ppm" "$T/c7.ppm" && ok || bad "the stale-then-rewritten cache changed the image"
+# The sky does not enter the fields: another sky reuses them silently.
+expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 --set sky.model=constant -o "$T/c8.ppm"
+[ -s "$T/err" ] && bad "a new sky invalidated the cache" || ok
 
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

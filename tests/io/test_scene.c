@@ -164,11 +164,12 @@ static void test_error_keys(void **state)
 {
     (void)state;
     expect_error("[water]\nior = 1.3\n\n\n\n\n\n\n\n\n\niorr = 1.3\n", GR_EFORMAT,
-                 "scene.ini:12: unknown key 'iorr' in [water] (known: ior, sigma_a, sigma_s, g, "
+                 "scene.ini:12: unknown key 'iorr' in [water] (known: type, ior, sigma_a, sigma_s, g, "
                  "depth, floor_albedo)");
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, sh_bands, steps)");
+                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, extent, interface, "
+                 "occlusion, occluded_reflection, sun_visibility)");
     expect_error("[water]\nior = 1.3\ndepth = 3\nior = 1.3\n", GR_EFORMAT,
                  "scene.ini:4: duplicate key water.ior (first given on line 2)");
     /* The same key in two sections of the file is still a duplicate. */
@@ -312,7 +313,7 @@ static void test_error_enums_and_paths(void **state)
     expect_error("[waves]\nspectrum = pm\n", GR_EFORMAT,
                  "scene.ini:2: waves.spectrum: unknown value 'pm' (known: phillips, jonswap)");
     expect_error("[render]\nmethod = path\n", GR_EFORMAT,
-                 "scene.ini:2: render.method: unknown value 'path' (known: first_light)");
+                 "scene.ini:2: render.method: unknown value 'path' (known: fast, reference, first_light)");
     expect_error("[cave]\nmesh = \"abc\n", GR_EFORMAT,
                  "scene.ini:2: cave.mesh: missing closing '\"'");
     expect_error("[cave]\nmesh = \"abc\" x\n", GR_EFORMAT,
@@ -667,7 +668,7 @@ static void test_set_errors(void **state)
                      "--set watr.ior=1: unknown section [watr] (known: camera, image, sun, sky, "
                      "water, waves, cave, render)");
     expect_set_error("water.iorr=1", GR_EFORMAT,
-                     "--set water.iorr=1: unknown key 'iorr' in [water] (known: ior, sigma_a, "
+                     "--set water.iorr=1: unknown key 'iorr' in [water] (known: type, ior, sigma_a, "
                      "sigma_s, g, depth, floor_albedo)");
     expect_set_error("sky.model=sunny", GR_EFORMAT,
                      "--set sky.model=sunny: unknown value 'sunny' (known: analytic, constant, "
@@ -696,7 +697,7 @@ static void test_round_trip_default(void **state)
     assert_int_equal(strlen(buf), 9);
     /* The defaults print in their short forms. */
     m = gr_scene_format(&s, buf, sizeof buf);
-    assert_non_null(strstr(buf, "\nsigma_a = 0.34 0.0565 0.00922\n"));
+    assert_non_null(strstr(buf, "\nsigma_a = 0.2278 0.0623 0.0235\n"));
     assert_non_null(strstr(buf, "\nazimuth = 180\n"));
     assert_non_null(strstr(buf, "\nmesh = builtin\n"));
     assert_non_null(strstr(buf, "\nenvmap = \"\"\n"));

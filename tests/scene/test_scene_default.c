@@ -50,12 +50,17 @@ static void test_defaults(void **state)
     assert_int_equal(s.sky.kind, GR_SKY_ANALYTIC);
     assert_string_equal(s.sky.envmap, "");
     assert_true(s.water.ior == 1.34f);
-    assert_true(s.water.sigma_a.x == 0.340f && s.water.sigma_a.y == 0.0565f &&
-                s.water.sigma_a.z == 0.00922f);
+    /* Jerlov IB (docs/optics.md) */
+    assert_true(s.water.sigma_a.x == 0.2278f && s.water.sigma_a.y == 0.0623f &&
+                s.water.sigma_a.z == 0.0235f);
     assert_true(s.water.depth == 16.0f);
     assert_int_equal(s.cave.builtin, 1);
     assert_int_equal(s.cave.none, 0);
-    assert_int_equal(s.render.method, GR_METHOD_FIRST_LIGHT);
+    assert_int_equal(s.render.method, GR_METHOD_FAST);
+    assert_int_equal(s.render.spp, 64);
+    assert_int_equal(s.render.extent_auto, 1);
+    assert_int_equal(s.render.paper_interface, 0);
+    assert_int_equal(s.render.above_water_only, 0);
     assert_int_equal(s.render.floor_grid[0], 32);
     assert_int_equal(s.render.volume_grid[2], 8);
     assert_int_equal(s.render.rays, 3072);

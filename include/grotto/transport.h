@@ -1,0 +1,167 @@
+/*
+ * grotto/transport.h - the paper's light transport under the water
+ * (Kakuta et al. eq. 4-14): the precomputed visibility fields on spherical
+ * harmonics, their per-pixel use, and the brute-force reference integrator
+ * that measures them. docs/transport.md derives every formula used here.
+ *
+ * The fields depend on the geometry and the water only, never on the sky,
+ * the sun or the camera, so one precompute serves an animation and a
+ * change of sky (the cache file of io/ stores them):
+ *   floor  E_f(P_i, w')  = V T exp(-sigma_t l') (n_P . w')        eq. 8
+ *   volume E_v(p_i, w')  = V T exp(-sigma_t l_p)                   eq. 12
+ * at N floor points (y = -depth) and K volume points (y in [-depth, 0]),
+ * each as bands^2 SH coefficients per RGB channel over the UNDERWATER
+ * direction w' toward the surface. V tests the underwater segment p -> P'
+ * against the rock too (the paper tests only P' -> sky; render.occlusion
+ * = above_water gives the paper's form). The sky enters per frame as its
+ * SH seen from under the water (its radiance along the refracted
+ * direction), so eq. 7 is a dot product and eq. 11 a triple product.
+ *
+ * Memory: caller-owned. gr_transport_size says how many bytes the fields
+ * and tables need; gr_transport_init lays them out in one block.
+ * Threads: the precompute calls take disjoint point ranges and may run
+ * concurrently; everything else reads the context only.
+ */
+#ifndef GROTTO_TRANSPORT_H
+#define GROTTO_TRANSPORT_H
+
+#include "grotto/core.h"
+#include "grotto/geom.h"
+#include "grotto/scene.h"
+#include "grotto/sh.h"
+#include "grotto/sky.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GR_TR_MAX_COEFFS 64 /* 8 bands, the scene's limit */
+
+/* The parts of the radiance of a pixel (the --aov names), each as it
+ * reaches the eye: water pixels are refl + the four transmitted parts +
+ * rock_below (rock seen through the water). */
+typedef struct gr_tr_parts {
+    gr_vec3 refl;       /* R L_R */
+    gr_vec3 floor_sun;  /* T L_bottom^sun exp(-sigma_t L) */
+    gr_vec3 floor_sky;  /* T L_bottom^sky exp(-sigma_t L) */
+    gr_vec3 scat_sun;   /* T integral L_s^sun exp(-sigma_t l) */
+    gr_vec3 scat_sky;   /* T integral L_s^sky exp(-sigma_t l) */
+    gr_vec3 rock_below; /* T L_rock exp(-sigma_t L) for rock under water */
+} gr_tr_parts;
+
+typedef struct gr_transport {
+    const gr_scene *scene;
+    const gr_mesh *mesh;
+    const gr_bvh *bvh; /* NULL: the exhaustive loops (same bits) */
+    gr_sun sun;
+    int bands, nc;     /* nc = bands^2 */
+    /* optics, resolved from the scene */
+    gr_vec3 sigma_t, sigma_s;
+    gr_real g, ior, depth;
+    int physical;      /* 1: n^2 radiance and beam narrowing (default) */
+    int underwater;    /* 1: the segment under the water is tested too */
+    /* the grids: nodes at x0 + i (x1 - x0) / (nx - 1), likewise z; the
+     * volume's depth levels at y = -depth * k / (ny - 1) */
+    gr_real x0, z0, x1, z1;
+    int fnx, fnz, vnx, vnz, vny;
+    int rays_theta, rays_phi; /* M = rays_theta * rays_phi */
+    float *floor_e;  /* fnx * fnz points, 3 * nc floats each (channel-major) */
+    float *vol_e;    /* vnx * vnz * vny points, 3 * nc floats each */
+    /* render.sun_visibility = grid: the refracted sun's visibility (0 or
+     * 1) at the volume points, interpolated in between (filled by
+     * gr_transport_sun_grid for the scene's sun); NULL: traced */
+    float *sun_v;
+    /* per sky (gr_transport_set_sky): the sky's SH seen from under the
+     * water and its product matrix per channel */
+    gr_real sky_w[3 * GR_TR_MAX_COEFFS];
+    gr_real *sky_m;  /* 3 * nc * nc */
+    gr_sh_gaunt_entryf *gaunt;
+    size_t n_gaunt;
+    gr_real hg_zonal[8];
+    /* the refracted sun: direction in the water toward the sun (unit,
+     * y > 0) and its irradiance normal to that beam just under the
+     * surface; 0 when the sun is below the horizon */
+    gr_vec3 sun_w, sun_e;
+    int sun_up;
+} gr_transport;
+
+/* Bytes of the block gr_transport_init lays its fields and tables in, for
+ * this scene. GR_ERANGE if the sizes overflow or exceed the documented
+ * limits (docs/transport.md). */
+GR_API gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err);
+
+/* The grid extent the scene asks for: render.extent, or (auto) the
+ * mesh's footprint as docs/transport.md says. */
+GR_API void gr_transport_extent(const gr_scene *scene, const gr_mesh *mesh, gr_real ext[4]);
+
+/* Sets up tr in mem[0 .. size) (16-byte aligned, gr_transport_size
+ * bytes): optics, grids, the Gaunt table, the refracted sun. The fields
+ * are zero until precomputed or loaded. GR_OK, GR_EINVAL or GR_ERANGE. */
+GR_API gr_status gr_transport_init(gr_transport *tr, const gr_scene *scene, const gr_mesh *mesh,
+                                   const gr_bvh *bvh, void *mem, size_t size, gr_error *err);
+
+/* The number of floor and volume points (the precompute's work items:
+ * items [0, n_floor) are floor points, the rest volume points). */
+GR_API uint32_t gr_transport_points(const gr_transport *tr);
+
+/* Precomputes items [i0, i1) (see gr_transport_points). Independent per
+ * item, so ranges may run concurrently; the same bits for any split. */
+GR_API void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1);
+
+/* With render.sun_visibility = grid: fills the sun's visibility at the
+ * volume points [i0, i1) of [0, vnx * vnz * vny); independent per point.
+ * Depends on the sun, so it is not part of the cache. */
+GR_API void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1);
+
+/* Projects the sky as seen from under the water (eq. 7 and 11 need it)
+ * and builds its product matrices. Call after init and whenever the sky
+ * changes; cheap (a fixed quadrature of the sky, no rays). */
+GR_API void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky);
+
+/* A hash of every input the fields depend on (mesh bytes, water optics,
+ * depth, grids, extent, rays, bands, seed, the transport options and the
+ * format version), for the cache file's key. */
+GR_API uint64_t gr_transport_key(const gr_transport *tr);
+
+/* The transmitted parts for the view direction d (unit, d.y < 0) meeting
+ * the mean surface at x (x.y = 0): the fast path of the paper. Rock met
+ * by the refracted ray under the water is shaded by rock_fn (the caller's
+ * shading of rock at a hit; NULL: black). */
+typedef gr_vec3 (*gr_tr_rock_fn)(const void *ctx, gr_vec3 p, const gr_hit *h, gr_vec3 d);
+GR_API void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock_fn rock_fn,
+                               const void *rock_ctx, gr_tr_parts *out);
+
+/* The same quantities by brute force (--method reference): visibility by
+ * a ray at every sample, the sky integrals by stratified Monte Carlo over
+ * spp directions, the scattering integral by spp stratified distances
+ * along the ray. Deterministic for (seed, key). */
+GR_API void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 d,
+                                   int spp, uint64_t key, gr_tr_rock_fn rock_fn,
+                                   const void *rock_ctx, gr_tr_parts *out);
+
+/* ---- the pieces both paths share (transport/path.c) ---- */
+
+/* Light from above reaching p (under the water) along the underwater
+ * direction w (unit, w.y > 0, toward the surface): 0 if blocked (rock on
+ * p -> P' when tr->underwater, rock above P' along the refracted
+ * direction), or per channel T exp(-sigma_t l) [n^2 when physical]; the
+ * air direction it came from goes to *air. Also 0 beyond the critical
+ * angle (that light is reflected back down). */
+GR_API gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, gr_vec3 *air);
+
+/* Is the refracted sun visible from p (under the water)? The same two
+ * segments as gr_transport_path. */
+GR_API int gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p);
+
+/* Irradiance of the sun on a surface at p under the water with unit
+ * normal n (0 if the sun is below the horizon, hidden, or behind n). */
+GR_API gr_vec3 gr_transport_sun_irradiance(const gr_transport *tr, gr_vec3 p, gr_vec3 n);
+
+/* Henyey-Greenstein phase for the cosine between the propagation
+ * directions. */
+GR_API gr_real gr_transport_phase(const gr_transport *tr, gr_real cos_theta);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GROTTO_TRANSPORT_H */

@@ -1,0 +1,110 @@
+/*
+ * transport_cmd.c - setting up the paper's transmission for a render: the
+ * precompute of the floor and volume fields (in parallel over points), or
+ * their reuse from a cache file (--cache FILE), keyed by a hash of every
+ * input that changes them (gr_transport_key) and checked in full by
+ * gr_cache_read; anything but a perfect match is recomputed and the file
+ * rewritten (atomically), never trusted.
+ */
+#include "cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#if GR_OPENMP
+#include <omp.h>
+#endif
+
+#define TAG_FLOOR GR_CACHE_TAG('F', 'L', 'O', 'R')
+#define TAG_VOLUME GR_CACHE_TAG('V', 'O', 'L', 'U')
+
+static void sections(cli_transport *ct, gr_cache_section sec[2])
+{
+    const gr_transport *tr = &ct->tr;
+    sec[0].tag = TAG_FLOOR;
+    sec[0].count = (uint64_t)tr->fnx * (uint64_t)tr->fnz * 3u * (uint64_t)tr->nc;
+    sec[0].data = tr->floor_e;
+    sec[1].tag = TAG_VOLUME;
+    sec[1].count = (uint64_t)tr->vnx * (uint64_t)tr->vnz * (uint64_t)tr->vny * 3u * (uint64_t)tr->nc;
+    sec[1].data = tr->vol_e;
+}
+
+gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w,
+                              const char *cache, int n_threads, int quiet, gr_error *err)
+{
+    size_t bytes = 0;
+    gr_status st = GR_OK;
+    gr_cache_section sec[2];
+    uint64_t key = 0;
+
+    memset(ct, 0, sizeof *ct);
+    st = gr_transport_size(s, &bytes, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    ct->mem = cli_alloc16(bytes);
+    if (ct->mem == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the precomputed fields (%zu bytes)",
+                            bytes);
+    }
+    st = gr_transport_init(&ct->tr, s, &w->mesh, w->bvh, ct->mem, bytes, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    sections(ct, sec);
+    key = gr_transport_key(&ct->tr);
+    if (cache != NULL) {
+        gr_cache_result why = GR_CACHE_OK;
+        gr_error e;
+        if (gr_cache_read(cache, key, sec, 2, &why, &e) == GR_OK) {
+            ct->loaded = 1;
+        } else if (why != GR_CACHE_MISSING) {
+            /* Even with --quiet: a cache that cannot be used is news. */
+            fprintf(stderr, "grotto: %s; recomputing\n", e.msg);
+        }
+    }
+    if (!ct->loaded) {
+        int n = (int)gr_transport_points(&ct->tr), i = 0;
+        cli_progress prog;
+        double t0 = cli_now();
+        cli_progress_begin(&prog, "precompute", quiet);
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 4) num_threads(n_threads)
+#endif
+        for (i = 0; i < n; i++) {
+            gr_transport_precompute(&ct->tr, (uint32_t)i, (uint32_t)i + 1u);
+            if ((i & 63) == 0) {
+#if GR_OPENMP
+#pragma omp critical(grotto_progress)
+#endif
+                cli_progress_update(&prog, (double)i / (double)n);
+            }
+        }
+        cli_progress_end(&prog);
+        ct->precompute_s = cli_now() - t0;
+        if (cache != NULL) {
+            gr_error e;
+            if (gr_cache_write(cache, key, sec, 2, &e) != GR_OK) {
+                fprintf(stderr, "grotto: %s (the render goes on without a cache)\n", e.msg);
+            }
+        }
+    }
+    if (ct->tr.sun_v != NULL) {
+        int n = ct->tr.vnx * ct->tr.vnz * ct->tr.vny, i = 0;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 64) num_threads(n_threads)
+#endif
+        for (i = 0; i < n; i++) {
+            gr_transport_sun_grid(&ct->tr, (uint32_t)i, (uint32_t)i + 1u);
+        }
+    }
+    (void)n_threads;
+    gr_transport_set_sky(&ct->tr, &w->sky);
+    return GR_OK;
+}
+
+void cli_transport_free(cli_transport *ct)
+{
+    free(ct->mem);
+    ct->mem = NULL;
+}

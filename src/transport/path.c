@@ -1,0 +1,141 @@
+/*
+ * path.c - the pieces of the light path the fast path and the reference
+ * integrator share, so that the two differ only in how they integrate:
+ * the two-segment visibility of a point under the water, the refraction
+ * of a direction out of the water, the attenuated transmitted light, the
+ * refracted sun, the phase function.
+ *
+ * The surface is the flat mean plane y = 0 for transmitted light (the
+ * paper's assumption, section 5). A point p under the water sees the sky
+ * along an underwater direction w (toward the surface, w.y > 0) through
+ * the point P' = p + l w on the surface, l = -p.y / w.y; the light came
+ * from the air direction a with a_h = ior w_h (Snell, the horizontal
+ * components), which exists only inside the critical cone.
+ * Self-intersection policy: the segment under the water starts at p
+ * (callers on a surface offset p along its normal first) and ends at P';
+ * the segment above starts GR_TR_EPS above P'.
+ */
+#include "transport_int.h"
+
+#include "grotto/optics.h"
+
+int gr__tr_occluded(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax)
+{
+    gr_ray r;
+    if (tr->mesh == NULL || tr->mesh->n_tris == 0) {
+        return 0;
+    }
+    r.org = org;
+    r.dir = dir;
+    r.tmin = GR_R(0.0);
+    r.tmax = tmax;
+    return (tr->bvh != NULL) ? gr_bvh_occluded(tr->bvh, &r) : gr_mesh_occluded(tr->mesh, &r);
+}
+
+int gr__tr_closest(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax, gr_hit *h)
+{
+    gr_ray r;
+    if (tr->mesh == NULL || tr->mesh->n_tris == 0) {
+        return 0;
+    }
+    r.org = org;
+    r.dir = dir;
+    r.tmin = GR_R(0.0);
+    r.tmax = tmax;
+    return (tr->bvh != NULL) ? gr_bvh_intersect(tr->bvh, &r, h)
+                             : gr_mesh_intersect(tr->mesh, &r, h);
+}
+
+int gr__tr_air_dir(const gr_transport *tr, gr_vec3 w, gr_vec3 *air)
+{
+    gr_real hx = w.x * tr->ior, hz = w.z * tr->ior;
+    gr_real h2 = (hx * hx) + (hz * hz);
+    if (!(w.y > GR_R(0.0)) || !(h2 < GR_R(1.0))) {
+        return 0;
+    }
+    *air = gr_v3(hx, gr_sqrtf(GR_R(1.0) - h2), hz);
+    return 1;
+}
+
+gr_vec3 gr__tr_water_dir(const gr_transport *tr, gr_vec3 a)
+{
+    gr_real hx = a.x / tr->ior, hz = a.z / tr->ior;
+    gr_real h2 = (hx * hx) + (hz * hz);
+    return gr_v3(hx, gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - h2)), hz);
+}
+
+/* Both segments clear? (w unit, w.y > 0, air its refraction.) */
+static int path_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 w, gr_vec3 air, gr_real *len)
+{
+    gr_real l = (p.y < GR_R(0.0)) ? (-p.y / w.y) : GR_R(0.0);
+    gr_vec3 top = gr_v3_madd(p, w, l);
+    *len = l;
+    top.y = GR_TR_EPS;
+    if (tr->underwater && l > GR_R(0.0) && gr__tr_occluded(tr, p, w, l)) {
+        return 0;
+    }
+    return !gr__tr_occluded(tr, top, air, GR_TR_FAR);
+}
+
+gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, gr_vec3 *air)
+{
+    gr_vec3 a, e = gr_v3(0.0f, 0.0f, 0.0f);
+    gr_real l = 0, t = 0;
+    if (!gr__tr_air_dir(tr, w, &a)) {
+        return e;
+    }
+    if (air != NULL) {
+        *air = a;
+    }
+    if (!path_clear(tr, p, w, a, &l)) {
+        return e;
+    }
+    /* Fresnel transmittance at P' (the same both ways: reciprocity), and
+     * radiance scaled by n^2 entering the denser medium (physical form). */
+    t = GR_R(1.0) - gr_fresnel_dielectric(a.y, tr->ior);
+    if (tr->physical) {
+        t *= tr->ior * tr->ior;
+    }
+    e.x = t * gr_expf(-tr->sigma_t.x * l);
+    e.y = t * gr_expf(-tr->sigma_t.y * l);
+    e.z = t * gr_expf(-tr->sigma_t.z * l);
+    return e;
+}
+
+int gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p)
+{
+    gr_real l = 0;
+    if (!tr->sun_up) {
+        return 0;
+    }
+    return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l);
+}
+
+gr_vec3 gr_transport_sun_irradiance(const gr_transport *tr, gr_vec3 p, gr_vec3 n)
+{
+    gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
+    gr_real c = gr_v3_dot(n, tr->sun_w), l = 0;
+    if (!tr->sun_up || !(c > GR_R(0.0)) || !gr_transport_sun_visible(tr, p)) {
+        return e;
+    }
+    l = (p.y < GR_R(0.0)) ? (-p.y / tr->sun_w.y) : GR_R(0.0);
+    e.x = tr->sun_e.x * c * gr_expf(-tr->sigma_t.x * l);
+    e.y = tr->sun_e.y * c * gr_expf(-tr->sigma_t.y * l);
+    e.z = tr->sun_e.z * c * gr_expf(-tr->sigma_t.z * l);
+    return e;
+}
+
+gr_real gr_transport_phase(const gr_transport *tr, gr_real cos_theta)
+{
+    return gr_phase_hg(cos_theta, tr->g);
+}
+
+gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1)
+{
+    /* integral of exp(-k l) over [l0, l1]; k -> 0 gives the length. */
+    if (k * (l1 - l0) < GR_R(1e-4)) {
+        gr_real m = GR_R(0.5) * (l0 + l1);
+        return (l1 - l0) * gr_expf(-k * m);
+    }
+    return (gr_expf(-k * l0) - gr_expf(-k * l1)) / k;
+}

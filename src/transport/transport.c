@@ -1,0 +1,619 @@
+/*
+ * transport.c - the paper's transmitted light L_T (Kakuta et al. eq. 4-14):
+ * setup, the precompute of the floor and volume fields on SH, the sky seen
+ * from under the water, and the per-pixel fast path.
+ *
+ * Conventions (docs/transport.md derives them):
+ *   w   an underwater direction toward the surface (w.y > 0); fields are
+ *       functions of w, zero outside the critical cone.
+ *   a   the air direction w came from: a_h = ior w_h.
+ *   Solid angles: dw = da cos(theta_a) / (ior^2 cos(theta_w)) (Snell).
+ *   The sky seen from under the water S'(w) = L_sky(a(w)), so eq. 7 is
+ *   E_f . S' and eq. 11 the triple product of S', E_v and rho. Fresnel T
+ *   at P' is inside E (as the paper has it), and so is the n^2 by which
+ *   radiance grows entering the water (physical form); the view ray's own
+ *   T (and 1/n^2 leaving the water, physical form) is applied at the end.
+ * Determinism: fixed loop orders, accumulation in double where a sum is
+ * long, hashes for the jitter: the same bits for any thread split.
+ */
+#include "transport_int.h"
+
+#include "grotto/optics.h"
+
+#define TR_FIELD_LIMIT ((uint64_t)1 << 28) /* floats of the two fields */
+#define TR_KEY_VERSION 1u
+
+/* Floats and bytes of each part of the block. */
+typedef struct tr_layout {
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f;
+    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, total;
+} tr_layout;
+
+static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
+
+static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
+{
+    uint64_t nc = (uint64_t)s->render.sh_bands * (uint64_t)s->render.sh_bands;
+    uint64_t nf = (uint64_t)s->render.floor_grid[0] * (uint64_t)s->render.floor_grid[1];
+    uint64_t nv = (uint64_t)s->render.volume_grid[0] * (uint64_t)s->render.volume_grid[1] *
+                  (uint64_t)s->render.volume_grid[2];
+    size_t off = 0;
+    if (s->render.sh_bands < 1 || s->render.sh_bands > 8) {
+        return gr_error_set(err, GR_ERANGE, "render.sh_bands %d outside [1, 8]",
+                            s->render.sh_bands);
+    }
+    /* Each grid side is at most 1024 (the scene's limit), so nv <= 2^30
+     * and the products below stay far inside 64 bits. */
+    lo->floor_f = nf * 3u * nc;
+    lo->vol_f = nv * 3u * nc;
+    if (lo->floor_f + lo->vol_f > TR_FIELD_LIMIT) {
+        return gr_error_set(err, GR_ERANGE,
+                            "render.floor_grid and render.volume_grid: %llu floats of "
+                            "precomputed fields, more than the limit of %llu (docs/transport.md)",
+                            (unsigned long long)(lo->floor_f + lo->vol_f),
+                            (unsigned long long)TR_FIELD_LIMIT);
+    }
+    lo->skym_f = 3u * nc * nc;
+    lo->sun_f = s->render.sun_grid ? nv : 0;
+    lo->n_gaunt = gr_sh_gaunt_count(s->render.sh_bands);
+    lo->off_floor = off;
+    off = align16(off + (size_t)lo->floor_f * sizeof(float));
+    lo->off_vol = off;
+    off = align16(off + (size_t)lo->vol_f * sizeof(float));
+    lo->off_skym = off;
+    off = align16(off + (size_t)lo->skym_f * sizeof(gr_real));
+    lo->off_gaunt = off;
+    off = align16(off + (size_t)lo->n_gaunt * sizeof(gr_sh_gaunt_entryf));
+    lo->off_gaunt_d = off;
+    off = align16(off + (size_t)lo->n_gaunt * sizeof(gr_sh_gaunt_entry));
+    lo->off_sun = off;
+    off = align16(off + (size_t)lo->sun_f * sizeof(float));
+    lo->total = off;
+    return GR_OK;
+}
+
+gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err)
+{
+    tr_layout lo;
+    gr_status st = layout(scene, &lo, err);
+    *bytes = (st == GR_OK) ? lo.total : 0;
+    return st;
+}
+
+void gr_transport_extent(const gr_scene *s, const gr_mesh *mesh, gr_real ext[4])
+{
+    uint32_t i = 0;
+    gr_real m = 0;
+    if (!s->render.extent_auto) {
+        for (i = 0; i < 4; i++) {
+            ext[i] = s->render.extent[i];
+        }
+        return;
+    }
+    if (s->cave.builtin) {
+        /* The chamber (x within +-15 m, z from the entrance at 0 to the
+         * back wall at -58) and 12 m of open water in front of the cliff
+         * (docs/cave.md): the grid's points where the light changes. */
+        ext[0] = GR_R(-16.0);
+        ext[1] = GR_R(-60.0);
+        ext[2] = GR_R(16.0);
+        ext[3] = GR_R(12.0);
+        return;
+    }
+    if (mesh == NULL || mesh->n_verts == 0) {
+        /* No occluder: every point sees the same; any extent serves. */
+        ext[0] = ext[1] = GR_R(-16.0);
+        ext[2] = ext[3] = GR_R(16.0);
+        return;
+    }
+    ext[0] = ext[2] = mesh->verts[0].x;
+    ext[1] = ext[3] = mesh->verts[0].z;
+    for (i = 1; i < mesh->n_verts; i++) {
+        ext[0] = gr_minr(ext[0], mesh->verts[i].x);
+        ext[2] = gr_maxr(ext[2], mesh->verts[i].x);
+        ext[1] = gr_minr(ext[1], mesh->verts[i].z);
+        ext[3] = gr_maxr(ext[3], mesh->verts[i].z);
+    }
+    /* The water around the footprint, where the rock's shadow still falls
+     * at the floor: a margin of half the depth, and never a flat box. */
+    m = gr_maxr(GR_R(1.0), GR_R(0.5) * s->water.depth);
+    ext[0] -= m;
+    ext[1] -= m;
+    ext[2] += m;
+    ext[3] += m;
+}
+
+gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *mesh,
+                            const gr_bvh *bvh, void *mem, size_t size, gr_error *err)
+{
+    tr_layout lo;
+    gr_status st = GR_OK;
+    gr_real ext[4];
+    double hz[8];
+    size_t n = 0;
+    int l = 0, M = s->render.rays, d = 0;
+    unsigned char *base = (unsigned char *)mem;
+
+    st = layout(s, &lo, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (mem == NULL || size < lo.total || ((uintptr_t)mem & 15u) != 0) {
+        return gr_error_set(err, GR_EINVAL, "gr_transport_init: memory missing, short or misaligned");
+    }
+    tr->scene = s;
+    tr->mesh = mesh;
+    tr->bvh = bvh;
+    gr_sun_init(&tr->sun, &s->sun);
+    tr->bands = s->render.sh_bands;
+    tr->nc = tr->bands * tr->bands;
+    tr->sigma_t = gr_v3_add(s->water.sigma_a, s->water.sigma_s);
+    tr->sigma_s = s->water.sigma_s;
+    tr->g = s->water.g;
+    tr->ior = s->water.ior;
+    tr->depth = s->water.depth;
+    tr->physical = !s->render.paper_interface;
+    tr->underwater = !s->render.above_water_only;
+    gr_transport_extent(s, mesh, ext);
+    tr->x0 = ext[0];
+    tr->z0 = ext[1];
+    tr->x1 = ext[2];
+    tr->z1 = ext[3];
+    tr->fnx = s->render.floor_grid[0];
+    tr->fnz = s->render.floor_grid[1];
+    tr->vnx = s->render.volume_grid[0];
+    tr->vnz = s->render.volume_grid[1];
+    tr->vny = s->render.volume_grid[2];
+    /* M = n_theta x n_phi strata with about twice as many azimuths as
+     * polar steps (a hemisphere is 2 pi wide and pi / 2 high): the
+     * largest divisor of M up to sqrt(M / 2). 3072 = 32 x 96. */
+    tr->rays_theta = 1;
+    for (d = 1; (2 * d * d) <= M; d++) {
+        if (M % d == 0) {
+            tr->rays_theta = d;
+        }
+    }
+    tr->rays_phi = M / tr->rays_theta;
+    tr->floor_e = (float *)(void *)(base + lo.off_floor);
+    tr->vol_e = (float *)(void *)(base + lo.off_vol);
+    tr->sky_m = (gr_real *)(void *)(base + lo.off_skym);
+    tr->gaunt = (gr_sh_gaunt_entryf *)(void *)(base + lo.off_gaunt);
+    tr->sun_v = (lo.sun_f > 0) ? (float *)(void *)(base + lo.off_sun) : NULL;
+    for (n = 0; n < lo.off_gaunt; n++) {
+        base[n] = 0;
+    }
+    for (l = 0; l < 3 * GR_TR_MAX_COEFFS; l++) {
+        tr->sky_w[l] = GR_R(0.0);
+    }
+    st = gr_sh_gaunt_build(tr->bands, (gr_sh_gaunt_entry *)(void *)(base + lo.off_gaunt_d),
+                           (size_t)lo.n_gaunt, &n, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    gr_sh_gaunt_compact((const gr_sh_gaunt_entry *)(void *)(base + lo.off_gaunt_d), n, tr->gaunt);
+    tr->n_gaunt = n;
+    gr_sh_zonal_hg(tr->bands, (double)tr->g, hz);
+    for (l = 0; l < 8; l++) {
+        tr->hg_zonal[l] = (l < tr->bands) ? (gr_real)hz[l] : GR_R(0.0);
+    }
+    /* The refracted sun (eq. 6 and 10). Its beam narrows by
+     * cos(theta) / cos(theta') entering the water (the physical form);
+     * the paper keeps T L_sun. */
+    tr->sun_up = (tr->sun.dir.y > GR_R(1e-6));
+    tr->sun_w = gr_v3(0.0f, 1.0f, 0.0f);
+    tr->sun_e = gr_v3(0.0f, 0.0f, 0.0f);
+    if (tr->sun_up) {
+        gr_real t = 0;
+        tr->sun_w = gr__tr_water_dir(tr, tr->sun.dir);
+        t = GR_R(1.0) - gr_fresnel_dielectric(tr->sun.dir.y, tr->ior);
+        if (tr->physical) {
+            t *= tr->sun.dir.y / tr->sun_w.y;
+        }
+        tr->sun_e = gr_v3_scale(tr->sun.irradiance, t);
+    }
+    gr_error_clear(err);
+    return GR_OK;
+}
+
+uint32_t gr_transport_points(const gr_transport *tr)
+{
+    return (uint32_t)((tr->fnx * tr->fnz) + (tr->vnx * tr->vnz * tr->vny));
+}
+
+static gr_real lerp(gr_real a, gr_real b, int i, int n)
+{
+    return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
+}
+
+/* The position of precompute item i. */
+static gr_vec3 item_pos(const gr_transport *tr, uint32_t i, int *is_floor)
+{
+    uint32_t nf = (uint32_t)(tr->fnx * tr->fnz);
+    if (i < nf) {
+        *is_floor = 1;
+        return gr_v3(lerp(tr->x0, tr->x1, (int)(i % (uint32_t)tr->fnx), tr->fnx), -tr->depth,
+                     lerp(tr->z0, tr->z1, (int)(i / (uint32_t)tr->fnx), tr->fnz));
+    }
+    i -= nf;
+    *is_floor = 0;
+    {
+        uint32_t plane = (uint32_t)(tr->vnx * tr->vnz);
+        uint32_t k = i / plane, r = i % plane;
+        return gr_v3(lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->vnx), tr->vnx),
+                     -tr->depth * (gr_real)k / (gr_real)(tr->vny - 1),
+                     lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->vnx), tr->vnz));
+    }
+}
+
+void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
+{
+    uint32_t i = 0, n = gr_transport_points(tr);
+    int nc = tr->nc, nt = tr->rays_theta, np = tr->rays_phi, M = nt * np;
+    double acc[3 * GR_TR_MAX_COEFFS];
+    gr_real y[GR_TR_MAX_COEFFS];
+    uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x7472616e73ull);
+
+    for (i = i0; i < i1 && i < n; i++) {
+        int is_floor = 0, j = 0, k = 0;
+        gr_vec3 p = item_pos(tr, i, &is_floor);
+        float *out = NULL;
+        for (k = 0; k < 3 * nc; k++) {
+            acc[k] = 0.0;
+        }
+        for (j = 0; j < M; j++) {
+            uint64_t h = gr_hash64(gr_hash64(key + i) + (uint64_t)j);
+            gr_real ca = GR_R(1.0) - ((GR_R((j % nt)) + gr_hash_unit(h)) / (gr_real)nt);
+            gr_real phi = GR_R(2.0) * GR_PIF * (GR_R((j / nt)) + gr_hash_unit(gr_hash64(h))) /
+                          (gr_real)np;
+            gr_real sa = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - (ca * ca)));
+            gr_vec3 a = gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
+            gr_vec3 w = gr__tr_water_dir(tr, a);
+            gr_vec3 e = gr_transport_path(tr, p, w, NULL);
+            /* Uniform in the air's solid angle: each ray weighs 2 pi / M
+             * there, times the Jacobian to the water's solid angle. */
+            double wt = (2.0 * 3.14159265358979323846 / (double)M) * (double)ca /
+                        ((double)tr->ior * (double)tr->ior * (double)w.y);
+            if (is_floor) {
+                wt *= (double)w.y; /* n_P . w' with n_P = up (eq. 8) */
+            }
+            if (e.x == GR_R(0.0) && e.y == GR_R(0.0) && e.z == GR_R(0.0)) {
+                continue;
+            }
+            gr_sh_eval_f(tr->bands, w, y);
+            for (k = 0; k < nc; k++) {
+                double yk = (double)y[k] * wt;
+                acc[k] += (double)e.x * yk;
+                acc[nc + k] += (double)e.y * yk;
+                acc[(2 * nc) + k] += (double)e.z * yk;
+            }
+        }
+        if (is_floor) {
+            out = &tr->floor_e[(size_t)i * 3u * (size_t)nc];
+        } else {
+            out = &tr->vol_e[(size_t)(i - (uint32_t)(tr->fnx * tr->fnz)) * 3u * (size_t)nc];
+        }
+        for (k = 0; k < 3 * nc; k++) {
+            out[k] = (float)acc[k];
+        }
+    }
+}
+
+void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
+{
+    uint32_t i = 0, nf = (uint32_t)(tr->fnx * tr->fnz);
+    uint32_t n = (uint32_t)(tr->vnx * tr->vnz * tr->vny);
+    for (i = i0; tr->sun_v != NULL && i < i1 && i < n; i++) {
+        int is_floor = 0;
+        gr_vec3 p = item_pos(tr, nf + i, &is_floor);
+        tr->sun_v[i] = gr_transport_sun_visible(tr, p) ? 1.0f : 0.0f;
+    }
+}
+
+void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
+{
+    /* A midpoint rule over the air's hemisphere in (cos theta, phi):
+     * S'_k = integral L_sky(a) y_k(w(a)) (dw / da) da. (The n^2 of the
+     * physical form is inside the fields, with T: gr_transport_path.)
+     * The integrand is smooth in a (the sky is; the map a -> w is smooth
+     * on the open hemisphere), so 128 x 256 cells are ample for 8 bands. */
+    const int nt = 128, np = 256;
+    int i = 0, j = 0, k = 0, c = 0, nc = tr->nc;
+    double acc[3 * GR_TR_MAX_COEFFS];
+    gr_real y[GR_TR_MAX_COEFFS];
+    double da = (1.0 / (double)nt) * (2.0 * 3.14159265358979323846 / (double)np);
+
+    for (k = 0; k < 3 * nc; k++) {
+        acc[k] = 0.0;
+    }
+    for (i = 0; i < nt; i++) {
+        gr_real ca = (GR_R(i) + GR_R(0.5)) / (gr_real)nt;
+        gr_real sa = gr_sqrtf(GR_R(1.0) - (ca * ca));
+        for (j = 0; j < np; j++) {
+            gr_real phi = GR_R(2.0) * GR_PIF * (GR_R(j) + GR_R(0.5)) / (gr_real)np;
+            gr_vec3 a = gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
+            gr_vec3 w = gr__tr_water_dir(tr, a);
+            gr_vec3 L = gr_sky_radiance(sky, a);
+            double jac = da * (double)ca /
+                         ((double)tr->ior * (double)tr->ior * (double)w.y);
+            gr_sh_eval_f(tr->bands, w, y);
+            for (k = 0; k < nc; k++) {
+                double yk = (double)y[k] * jac;
+                acc[k] += (double)L.x * yk;
+                acc[nc + k] += (double)L.y * yk;
+                acc[(2 * nc) + k] += (double)L.z * yk;
+            }
+        }
+    }
+    for (k = 0; k < 3 * nc; k++) {
+        tr->sky_w[k] = (gr_real)acc[k];
+    }
+    for (c = 0; c < 3; c++) {
+        gr_sh_product_matrixf(tr->gaunt, tr->n_gaunt, tr->bands, &tr->sky_w[c * nc],
+                              &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc]);
+    }
+}
+
+static uint64_t fnv_real(uint64_t h, gr_real x) { return gr_hash_f32(h, x); }
+
+static uint64_t fnv_int(uint64_t h, int64_t x) { return gr_hash_u64(h, (uint64_t)x); }
+
+uint64_t gr_transport_key(const gr_transport *tr)
+{
+    uint64_t h = GR_HASH_INIT;
+    uint32_t i = 0;
+    h = fnv_int(h, TR_KEY_VERSION);
+    h = fnv_int(h, (int64_t)sizeof(gr_real));
+    if (tr->mesh != NULL) {
+        h = fnv_int(h, tr->mesh->n_verts);
+        h = fnv_int(h, tr->mesh->n_tris);
+        for (i = 0; i < tr->mesh->n_verts; i++) {
+            h = fnv_real(h, tr->mesh->verts[i].x);
+            h = fnv_real(h, tr->mesh->verts[i].y);
+            h = fnv_real(h, tr->mesh->verts[i].z);
+        }
+        for (i = 0; i < 3u * tr->mesh->n_tris; i++) {
+            h = fnv_int(h, tr->mesh->idx[i]);
+        }
+    }
+    h = fnv_real(h, tr->sigma_t.x);
+    h = fnv_real(h, tr->sigma_t.y);
+    h = fnv_real(h, tr->sigma_t.z);
+    h = fnv_real(h, tr->ior);
+    h = fnv_real(h, tr->depth);
+    h = fnv_real(h, tr->x0);
+    h = fnv_real(h, tr->z0);
+    h = fnv_real(h, tr->x1);
+    h = fnv_real(h, tr->z1);
+    h = fnv_int(h, tr->fnx);
+    h = fnv_int(h, tr->fnz);
+    h = fnv_int(h, tr->vnx);
+    h = fnv_int(h, tr->vnz);
+    h = fnv_int(h, tr->vny);
+    h = fnv_int(h, tr->rays_theta * tr->rays_phi);
+    h = fnv_int(h, tr->bands);
+    h = fnv_int(h, (int64_t)tr->scene->render.seed);
+    h = fnv_int(h, tr->physical);
+    h = fnv_int(h, tr->underwater);
+    h = fnv_int(h, tr->rays_theta);
+    return h;
+}
+
+/* ---- the per-pixel fast path ---- */
+
+/* Grid coordinate of v in [a, b] with n nodes: cell index and fraction,
+ * clamped to the grid (beyond the extent the edge's values hold). */
+static void cell(gr_real v, gr_real a, gr_real b, int n, int *i, gr_real *f)
+{
+    gr_real t = (v - a) / (b - a) * (gr_real)(n - 1);
+    if (!(t > GR_R(0.0))) {
+        t = GR_R(0.0);
+    }
+    if (t >= (gr_real)(n - 1)) {
+        *i = n - 2;
+        *f = GR_R(1.0);
+        return;
+    }
+    *i = (int)t;
+    *f = t - (gr_real)*i;
+}
+
+static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *out)
+{
+    int ix = 0, iz = 0, k = 0, m = 3 * tr->nc;
+    gr_real fx = 0, fz = 0;
+    const float *a, *b, *c, *d;
+    cell(x, tr->x0, tr->x1, tr->fnx, &ix, &fx);
+    cell(z, tr->z0, tr->z1, tr->fnz, &iz, &fz);
+    a = &tr->floor_e[(size_t)((iz * tr->fnx) + ix) * (size_t)m];
+    b = a + m;
+    c = a + ((size_t)tr->fnx * (size_t)m);
+    d = c + m;
+    for (k = 0; k < m; k++) {
+        gr_real lo = a[k] + (fx * (b[k] - a[k]));
+        gr_real hi = c[k] + (fx * (d[k] - c[k]));
+        out[k] = lo + (fz * (hi - lo));
+    }
+}
+
+static void vol_interp(const gr_transport *tr, gr_vec3 p, gr_real *out)
+{
+    int ix = 0, iz = 0, iy = 0, k = 0, m = 3 * tr->nc;
+    gr_real fx = 0, fz = 0, fy = 0;
+    size_t plane = (size_t)tr->vnx * (size_t)tr->vnz * (size_t)m;
+    const float *a, *b, *c, *d;
+    cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
+    cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
+    cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    a = &tr->vol_e[((size_t)iy * plane) + ((size_t)((iz * tr->vnx) + ix) * (size_t)m)];
+    b = a + m;
+    c = a + ((size_t)tr->vnx * (size_t)m);
+    d = c + m;
+    for (k = 0; k < m; k++) {
+        gr_real lo0 = a[k] + (fx * (b[k] - a[k]));
+        gr_real hi0 = c[k] + (fx * (d[k] - c[k]));
+        gr_real v0 = lo0 + (fz * (hi0 - lo0));
+        gr_real lo1 = a[plane + k] + (fx * (b[plane + k] - a[plane + k]));
+        gr_real hi1 = c[plane + k] + (fx * (d[plane + k] - c[plane + k]));
+        gr_real v1 = lo1 + (fz * (hi1 - lo1));
+        out[k] = v0 + (fy * (v1 - v0));
+    }
+}
+
+/* The sun's visibility at p under the water: traced, or (sun grid)
+ * interpolated between the volume points, a number in [0, 1]. */
+static gr_real sun_vis(const gr_transport *tr, gr_vec3 p)
+{
+    int ix = 0, iz = 0, iy = 0;
+    gr_real fx = 0, fz = 0, fy = 0;
+    size_t plane = (size_t)tr->vnx * (size_t)tr->vnz, o = 0;
+    const float *v = tr->sun_v;
+    gr_real a, b, c, d;
+    if (v == NULL) {
+        return gr_transport_sun_visible(tr, p) ? GR_R(1.0) : GR_R(0.0);
+    }
+    if (!tr->sun_up) {
+        return GR_R(0.0);
+    }
+    cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
+    cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
+    cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    o = ((size_t)iy * plane) + (size_t)((iz * tr->vnx) + ix);
+    a = v[o] + (fx * (v[o + 1] - v[o]));
+    b = v[o + (size_t)tr->vnx] + (fx * (v[o + (size_t)tr->vnx + 1] - v[o + (size_t)tr->vnx]));
+    c = v[o + plane] + (fx * (v[o + plane + 1] - v[o + plane]));
+    d = v[o + plane + (size_t)tr->vnx] +
+        (fx * (v[o + plane + (size_t)tr->vnx + 1] - v[o + plane + (size_t)tr->vnx]));
+    a = a + (fz * (b - a));
+    c = c + (fz * (d - c));
+    return a + (fy * (c - a));
+}
+
+int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len)
+{
+    gr_real c = -d.y;
+    if (!(c > GR_R(1e-6)) || !gr_refract(d, gr_v3(0.0f, 1.0f, 0.0f), tr->ior, wv)) {
+        return 0;
+    }
+    *exit = GR_R(1.0) - gr_fresnel_dielectric(c, tr->ior);
+    if (tr->physical) {
+        *exit /= tr->ior * tr->ior;
+    }
+    *len = tr->depth / -wv->y;
+    return 1;
+}
+
+static gr_vec3 v3_pos(gr_vec3 a)
+{
+    return gr_v3(gr_maxr(a.x, GR_R(0.0)), gr_maxr(a.y, GR_R(0.0)), gr_maxr(a.z, GR_R(0.0)));
+}
+
+static gr_real dot_n(const gr_real *a, const gr_real *b, int n)
+{
+    gr_real s = 0;
+    int k = 0;
+    for (k = 0; k < n; k++) {
+        s += a[k] * b[k];
+    }
+    return s;
+}
+
+/* The channel c of a vector. */
+static gr_real ch(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
+
+void gr__tr_parts_zero(gr_tr_parts *o)
+{
+    gr_vec3 z = gr_v3(0.0f, 0.0f, 0.0f);
+    o->refl = o->floor_sun = o->floor_sky = o->scat_sun = o->scat_sky = o->rock_below = z;
+}
+
+void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock_fn rock_fn,
+                        const void *rock_ctx, gr_tr_parts *out)
+{
+    gr_vec3 wv, sig_t = tr->sigma_t;
+    gr_real exit = 0, len = 0, lend = 0, dl = 0, ph_sun = 0;
+    gr_real rho[GR_TR_MAX_COEFFS], e[3 * GR_TR_MAX_COEFFS], acc[3 * GR_TR_MAX_COEFFS];
+    gr_real wsk[GR_TR_MAX_COEFFS];
+    gr_real ksun[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
+    int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
+    gr_hit h;
+
+    gr__tr_parts_zero(out);
+    x.y = GR_R(0.0);
+    if (!gr__tr_view(tr, d, &wv, &exit, &len)) {
+        return;
+    }
+    hit = gr__tr_closest(tr, x, wv, len, &h);
+    lend = hit ? h.t : len;
+    dl = lend / (gr_real)steps;
+    for (k = 0; k < 3 * nc; k++) {
+        acc[k] = GR_R(0.0);
+    }
+    /* rho(w', wv) as an SH function of w': HG about the axis wv, with the
+     * cosine between the propagation directions -w' and -wv (eq. 14). */
+    gr_sh_zonal_rotate_f(tr->bands, tr->hg_zonal, wv, rho);
+    ph_sun = gr_transport_phase(tr, gr_v3_dot(tr->sun_w, wv));
+    for (c = 0; c < 3; c++) {
+        /* The sun's path to depth z = l |wv.y| is z / sun_w.y long. */
+        ksun[c] = ch(sig_t, c) * (GR_R(1.0) + (-wv.y / tr->sun_w.y));
+    }
+    for (s = 0; s < steps; s++) {
+        gr_real l0 = dl * (gr_real)s, l1 = dl * (gr_real)(s + 1);
+        gr_vec3 p = gr_v3_madd(x, wv, GR_R(0.5) * (l0 + l1));
+        vol_interp(tr, p, e);
+        for (c = 0; c < 3; c++) {
+            gr_real seg = gr__tr_seg_exp(ch(sig_t, c), l0, l1);
+            for (k = 0; k < nc; k++) {
+                acc[(c * nc) + k] += e[(c * nc) + k] * seg;
+            }
+        }
+        /* Eq. 10 with the exponentials integrated exactly over the step;
+         * the visibility at the step's midpoint. */
+        if (tr->sun_up) {
+            gr_real vis = sun_vis(tr, p);
+            for (c = 0; c < 3 && vis > GR_R(0.0); c++) {
+                sun_acc[c] += vis * gr__tr_seg_exp(ksun[c], l0, l1);
+            }
+        }
+    }
+    for (c = 0; c < 3; c++) {
+        const gr_real *m = &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc];
+        for (k = 0; k < nc; k++) {
+            wsk[k] = dot_n(&m[(size_t)k * (size_t)nc], rho, nc);
+        }
+        scat_sky[c] = ch(tr->sigma_s, c) * dot_n(&acc[c * nc], wsk, nc);
+        sun_acc[c] *= ch(tr->sigma_s, c) * ch(tr->sun_e, c) * ph_sun;
+    }
+    out->scat_sky = v3_pos(gr_v3_scale(gr_v3(scat_sky[0], scat_sky[1], scat_sky[2]), exit));
+    out->scat_sun = gr_v3_scale(gr_v3(sun_acc[0], sun_acc[1], sun_acc[2]), exit);
+    {
+        gr_vec3 att = gr_v3(gr_expf(-sig_t.x * lend), gr_expf(-sig_t.y * lend),
+                            gr_expf(-sig_t.z * lend));
+        gr_vec3 bottom = gr_v3_madd(x, wv, lend);
+        att = gr_v3_scale(att, exit);
+        if (hit) {
+            if (rock_fn != NULL) {
+                out->rock_below = gr_v3_mul(att, rock_fn(rock_ctx, bottom, &h, wv));
+            }
+            return;
+        }
+        /* Eq. 5-9: f_r = albedo / pi, the floor facing up. */
+        floor_interp(tr, bottom.x, bottom.z, e);
+        for (c = 0; c < 3; c++) {
+            fl_sky[c] = dot_n(&e[c * nc], &tr->sky_w[c * nc], nc);
+        }
+        {
+            gr_vec3 fr = gr_v3_scale(tr->scene->water.floor_albedo, GR_R(1.0) / GR_PIF);
+            gr_vec3 esun = gr_v3(0.0f, 0.0f, 0.0f);
+            if (tr->sun_up) {
+                /* eq. 6: T L_sun exp(-sigma_t L') V (n_P . w'_sun) */
+                gr_real lp = tr->depth / tr->sun_w.y;
+                gr_real kv = sun_vis(tr, bottom) * tr->sun_w.y;
+                esun = gr_v3(tr->sun_e.x * kv * gr_expf(-sig_t.x * lp),
+                             tr->sun_e.y * kv * gr_expf(-sig_t.y * lp),
+                             tr->sun_e.z * kv * gr_expf(-sig_t.z * lp));
+            }
+            out->floor_sky = v3_pos(gr_v3_mul(gr_v3_mul(fr, att), gr_v3(fl_sky[0], fl_sky[1], fl_sky[2])));
+            out->floor_sun = gr_v3_mul(gr_v3_mul(fr, att), esun);
+        }
+    }
+}

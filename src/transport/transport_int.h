@@ -1,0 +1,30 @@
+/*
+ * transport_int.h - what the files of transport/ share (not installed).
+ */
+#ifndef GROTTO_TRANSPORT_INT_H
+#define GROTTO_TRANSPORT_INT_H
+
+#include "grotto/transport.h"
+
+#define GR_TR_EPS GR_R(1e-3) /* m: offset of ray origins off surfaces */
+#define GR_TR_FAR GR_R(1e30) /* "infinite" tmax */
+
+int gr__tr_occluded(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax);
+int gr__tr_closest(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax, gr_hit *h);
+/* The air direction of the underwater direction w (toward the surface);
+ * 0 beyond the critical angle. */
+int gr__tr_air_dir(const gr_transport *tr, gr_vec3 w, gr_vec3 *air);
+/* The underwater direction (toward the surface) of the air direction a
+ * (toward the sky, a.y > 0). */
+gr_vec3 gr__tr_water_dir(const gr_transport *tr, gr_vec3 a);
+/* integral over [l0, l1] of exp(-k l). */
+gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1);
+/* The refracted view ray of d at the flat surface: returns 0 if d does
+ * not go down; else the underwater direction *wv, the eye-side factor
+ * *exit (T, divided by n^2 in the physical form), and the length *len to
+ * the floor. */
+int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len);
+
+void gr__tr_parts_zero(gr_tr_parts *o);
+
+#endif

@@ -1,0 +1,439 @@
+/*
+ * test_transport.c - the paper's transmitted light (transport/), fast path
+ * and reference integrator, against what can be known without them:
+ *   - the closed form of single scattering in a homogeneous layer lit by a
+ *     refracted directional sun (docs/transport.md derives it), evaluated
+ *     here in double with our own Fresnel and Snell written out again;
+ *   - the reference converging to it as spp grows;
+ *   - sigma_s = 0: no scattering at all;
+ *   - a closed box: no transmitted light at all;
+ *   - a box whose only opening is under the water: light still arrives,
+ *     and the underwater wall's shadow, which the paper's above-water test
+ *     misses;
+ *   - the fast path's sky term against the reference where the SH are
+ *     exact enough (open water, a constant sky);
+ *   - determinism of the precompute for any split of the work.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "grotto/optics.h"
+#include "grotto/transport.h"
+#include "gr_test.h"
+
+#define PI 3.14159265358979323846
+
+typedef struct world {
+    gr_scene s;
+    gr_mesh mesh;
+    gr_vec3 verts[64];
+    uint32_t idx[3 * 64];
+    gr_sky sky;
+    gr_transport tr;
+    void *mem;
+} world;
+
+/* An open sea, sun only (black sky), no floor light, paper's defaults
+ * otherwise; grids small so the precompute is quick. */
+static void open_sea(world *w)
+{
+    gr_error err;
+    memset(w, 0, sizeof *w);
+    gr_scene_default(&w->s);
+    w->s.cave.builtin = 0;
+    w->s.cave.none = 1;
+    w->s.sky.kind = GR_SKY_CONSTANT;
+    w->s.sky.color = gr_v3(0.0f, 0.0f, 0.0f);
+    w->s.sun.direction = gr_sun_direction_from_angles(50.0f, 30.0f);
+    w->s.sun.radiance = gr_v3(10.0f, 20.0f, 30.0f);
+    w->s.sun.angular_radius = 0.0f;
+    w->s.water.sigma_a = gr_v3(0.2f, 0.05f, 0.01f);
+    w->s.water.sigma_s = gr_v3(0.03f, 0.06f, 0.1f);
+    w->s.water.g = 0.7f;
+    w->s.water.depth = 20.0f;
+    w->s.water.floor_albedo = gr_v3(0.0f, 0.0f, 0.0f);
+    w->s.render.floor_grid[0] = w->s.render.floor_grid[1] = 3;
+    w->s.render.volume_grid[0] = w->s.render.volume_grid[1] = 3;
+    w->s.render.volume_grid[2] = 5;
+    w->s.render.rays = 512;
+    w->mesh.verts = w->verts;
+    w->mesh.idx = w->idx;
+    assert_int_equal(gr_sky_init(&w->sky, &w->s.sky, &w->s.sun, NULL, &err), GR_OK);
+}
+
+static void setup(world *w)
+{
+    gr_error err;
+    size_t bytes = 0;
+    w->s.render.extent_auto = 0;
+    assert_int_equal(gr_sky_init(&w->sky, &w->s.sky, &w->s.sun, NULL, &err), GR_OK);
+    assert_int_equal(gr_transport_size(&w->s, &bytes, &err), GR_OK);
+    w->mem = NULL;
+    assert_int_equal(posix_memalign(&w->mem, 16, bytes), 0);
+    assert_int_equal(gr_transport_init(&w->tr, &w->s, &w->mesh, NULL, w->mem, bytes, &err), GR_OK);
+    gr_transport_precompute(&w->tr, 0, gr_transport_points(&w->tr));
+    gr_transport_set_sky(&w->tr, &w->sky);
+}
+
+static void teardown(world *w) { free(w->mem); }
+
+/* ---- the closed form (docs/transport.md, "A check with a closed form") ---- */
+
+static double fresnel(double cos_i, double n1, double n2)
+{
+    double sin_t = n1 / n2 * sqrt(1.0 - cos_i * cos_i), cos_t, rs, rp;
+    if (sin_t >= 1.0) {
+        return 1.0;
+    }
+    cos_t = sqrt(1.0 - sin_t * sin_t);
+    rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+/* Cosine of the refracted angle for incidence cosine c into index n. */
+static double snell_cos(double c, double n) { return sqrt(1.0 - (1.0 - c * c) / (n * n)); }
+
+/* Radiance reaching the eye along view direction d (down) from single
+ * scattering of the sun in a layer of depth D (physical form):
+ *   L = T_v / n^2 * sigma_s * E_w * p(cos) * (1 - exp(-k L)) / k,
+ *   E_w = E_sun T_s cos_s / cos_s', k = sigma_t (1 + mu_v / mu_s),
+ *   L = D / mu_v. */
+static double closed_form(const world *w, const double d[3], int c)
+{
+    const gr_scene *s = &w->s;
+    double n = (double)s->water.ior;
+    double sun[3] = {(double)s->sun.direction.x, (double)s->sun.direction.y, (double)s->sun.direction.z};
+    double cos_v = -d[1], cos_s = sun[1];
+    double mu_v = snell_cos(cos_v, n), mu_s = snell_cos(cos_s, n);
+    double tv = 1.0 - fresnel(cos_v, 1.0, n), ts = 1.0 - fresnel(cos_s, 1.0, n);
+    double sa = (c == 0) ? s->water.sigma_a.x : (c == 1) ? s->water.sigma_a.y : s->water.sigma_a.z;
+    double ss = (c == 0) ? s->water.sigma_s.x : (c == 1) ? s->water.sigma_s.y : s->water.sigma_s.z;
+    double es = (c == 0) ? s->sun.radiance.x : (c == 1) ? s->sun.radiance.y : s->sun.radiance.z;
+    double st = sa + ss, k = st * (1.0 + mu_v / mu_s), len = (double)s->water.depth / mu_v;
+    /* refracted directions: horizontal parts shrink by 1/n */
+    double wv[3] = {d[0] / n, -mu_v, d[2] / n};
+    double ws[3] = {sun[0] / n, mu_s, sun[2] / n};
+    double ct = wv[0] * ws[0] + wv[1] * ws[1] + wv[2] * ws[2];
+    double g = (double)s->water.g;
+    double ph = (1.0 - g * g) / (4.0 * PI * pow(1.0 + g * g - 2.0 * g * ct, 1.5));
+    double ew = es * ts * cos_s / mu_s;
+    return tv / (n * n) * ss * ew * ph * (1.0 - exp(-k * len)) / k;
+}
+
+static double chan(gr_vec3 v, int c) { return (double)((c == 0) ? v.x : (c == 1) ? v.y : v.z); }
+
+static const double views[4][3] = {
+    {0.0, -1.0, 0.0}, {0.3, -0.8, 0.2}, {-0.5, -0.4, 0.1}, {0.1, -0.3, -0.6}};
+
+static void unit(const double in[3], double out[3], gr_vec3 *f)
+{
+    double l = sqrt(in[0] * in[0] + in[1] * in[1] + in[2] * in[2]);
+    out[0] = in[0] / l;
+    out[1] = in[1] / l;
+    out[2] = in[2] / l;
+    *f = gr_v3((float)out[0], (float)out[1], (float)out[2]);
+}
+
+static void test_fast_matches_closed_form(void **state)
+{
+    world w;
+    int v = 0, c = 0;
+    (void)state;
+    open_sea(&w);
+    setup(&w);
+    for (v = 0; v < 4; v++) {
+        double d[3];
+        gr_vec3 df;
+        gr_tr_parts o;
+        unit(views[v], d, &df);
+        gr_transport_pixel(&w.tr, gr_v3(1.0f, 0.0f, 2.0f), df, NULL, NULL, &o);
+        for (c = 0; c < 3; c++) {
+            double want = closed_form(&w, d, c), got = chan(o.scat_sun, c);
+            assert_true(want > 1e-6);
+            /* The steps integrate the exponentials exactly, so only float
+             * rounding separates them. */
+            assert_true(fabs(got - want) <= 2e-4 * want);
+            assert_true(chan(o.scat_sky, c) == 0.0);
+            assert_true(chan(o.floor_sun, c) == 0.0 && chan(o.floor_sky, c) == 0.0);
+        }
+    }
+    teardown(&w);
+}
+
+static void test_reference_converges(void **state)
+{
+    world w;
+    static const int spp[4] = {4, 16, 64, 1024};
+    double err[4];
+    int k = 0, v = 0, c = 0;
+    (void)state;
+    open_sea(&w);
+    setup(&w);
+    for (k = 0; k < 4; k++) {
+        double e = 0.0;
+        for (v = 0; v < 4; v++) {
+            double d[3];
+            gr_vec3 df;
+            uint64_t key = 0;
+            for (key = 0; key < 8; key++) {
+                gr_tr_parts o;
+                unit(views[v], d, &df);
+                gr_transport_reference(&w.tr, &w.sky, gr_v3(1.0f, 0.0f, 2.0f), df, spp[k], key,
+                                       NULL, NULL, &o);
+                for (c = 0; c < 3; c++) {
+                    double want = closed_form(&w, d, c);
+                    double r = (chan(o.scat_sun, c) - want) / want;
+                    e += r * r;
+                }
+            }
+        }
+        err[k] = sqrt(e / (4.0 * 8.0 * 3.0));
+        print_message("reference, spp %4d: relative RMS error %.3g\n", spp[k], err[k]);
+    }
+    for (k = 1; k < 4; k++) {
+        assert_true(err[k] < err[k - 1]);
+    }
+    assert_true(err[3] < 1e-3);
+    teardown(&w);
+}
+
+static void test_no_scattering_without_sigma_s(void **state)
+{
+    world w;
+    gr_tr_parts o, r;
+    (void)state;
+    open_sea(&w);
+    w.s.water.sigma_s = gr_v3(0.0f, 0.0f, 0.0f);
+    w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+    w.s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
+    setup(&w);
+    gr_transport_pixel(&w.tr, gr_v3(0.0f, 0.0f, 0.0f), gr_v3_normalize(gr_v3(0.2f, -1.0f, 0.1f)),
+                       NULL, NULL, &o);
+    gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f),
+                           gr_v3_normalize(gr_v3(0.2f, -1.0f, 0.1f)), 64, 1, NULL, NULL, &r);
+    assert_true(o.scat_sun.x == 0.0f && o.scat_sun.y == 0.0f && o.scat_sun.z == 0.0f);
+    assert_true(o.scat_sky.x == 0.0f && o.scat_sky.y == 0.0f && o.scat_sky.z == 0.0f);
+    assert_true(r.scat_sun.x == 0.0f && r.scat_sun.y == 0.0f && r.scat_sun.z == 0.0f);
+    assert_true(r.scat_sky.x == 0.0f && r.scat_sky.y == 0.0f && r.scat_sky.z == 0.0f);
+    /* ... while the floor is lit, so the test could see light. */
+    assert_true(o.floor_sun.z > 0.0f && o.floor_sky.z > 0.0f);
+    assert_true(r.floor_sun.z > 0.0f && r.floor_sky.z > 0.0f);
+    teardown(&w);
+}
+
+/* Two triangles of the rectangle a, a + u, a + u + v, a + v. */
+static void quad(world *w, gr_vec3 a, gr_vec3 u, gr_vec3 v)
+{
+    uint32_t b = w->mesh.n_verts, t = w->mesh.n_tris;
+    w->verts[b] = a;
+    w->verts[b + 1] = gr_v3_add(a, u);
+    w->verts[b + 2] = gr_v3_add(gr_v3_add(a, u), v);
+    w->verts[b + 3] = gr_v3_add(a, v);
+    w->idx[3 * t] = b;
+    w->idx[3 * t + 1] = b + 1;
+    w->idx[3 * t + 2] = b + 2;
+    w->idx[3 * t + 3] = b;
+    w->idx[3 * t + 4] = b + 2;
+    w->idx[3 * t + 5] = b + 3;
+    w->mesh.n_verts += 4;
+    w->mesh.n_tris += 2;
+}
+
+/* A box x, z in [-10, 10], y in [-30, 10] round the water, the floor at
+ * y = -20 inside it; hole = 1 leaves an opening x in [-3, 3], y in
+ * [-8, -2] in its +z wall, all under the water. */
+static void box(world *w, int hole)
+{
+    const float X = 10.0f, Y0 = -30.0f, Y1 = 10.0f;
+    w->s.cave.none = 0;
+    w->s.water.depth = 20.0f;
+    w->mesh.n_verts = w->mesh.n_tris = 0;
+    quad(w, gr_v3(-X, Y0, -X), gr_v3(2 * X, 0, 0), gr_v3(0, 0, 2 * X));  /* bottom */
+    quad(w, gr_v3(-X, Y1, -X), gr_v3(2 * X, 0, 0), gr_v3(0, 0, 2 * X));  /* roof */
+    quad(w, gr_v3(-X, Y0, -X), gr_v3(0, 0, 2 * X), gr_v3(0, Y1 - Y0, 0)); /* -x */
+    quad(w, gr_v3(X, Y0, -X), gr_v3(0, 0, 2 * X), gr_v3(0, Y1 - Y0, 0));  /* +x */
+    quad(w, gr_v3(-X, Y0, -X), gr_v3(2 * X, 0, 0), gr_v3(0, Y1 - Y0, 0)); /* -z */
+    if (!hole) {
+        quad(w, gr_v3(-X, Y0, X), gr_v3(2 * X, 0, 0), gr_v3(0, Y1 - Y0, 0));
+    } else {
+        quad(w, gr_v3(-X, Y0, X), gr_v3(7.0f, 0, 0), gr_v3(0, Y1 - Y0, 0));
+        quad(w, gr_v3(3.0f, Y0, X), gr_v3(7.0f, 0, 0), gr_v3(0, Y1 - Y0, 0));
+        quad(w, gr_v3(-3.0f, Y0, X), gr_v3(6.0f, 0, 0), gr_v3(0, -8.0f - Y0, 0));
+        quad(w, gr_v3(-3.0f, -2.0f, X), gr_v3(6.0f, 0, 0), gr_v3(0, Y1 + 2.0f, 0));
+    }
+    /* grids over the inside, a node every metre at the floor */
+    w->s.render.extent_auto = 0;
+    w->s.render.extent[0] = w->s.render.extent[1] = -9.5f;
+    w->s.render.extent[2] = w->s.render.extent[3] = 9.5f;
+    w->s.render.floor_grid[0] = w->s.render.floor_grid[1] = 20;
+    w->s.render.volume_grid[0] = w->s.render.volume_grid[1] = 6;
+    w->s.render.volume_grid[2] = 4;
+    w->s.render.rays = 1024;
+}
+
+static double sum_parts(const gr_tr_parts *o)
+{
+    gr_vec3 t = gr_v3_add(gr_v3_add(o->floor_sun, o->floor_sky), gr_v3_add(o->scat_sun, o->scat_sky));
+    return (double)t.x + (double)t.y + (double)t.z;
+}
+
+static void lit_everything(world *w)
+{
+    w->s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+    w->s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
+    w->s.sun.direction = gr_sun_direction_from_angles(70.0f, 180.0f); /* from +z */
+}
+
+static void test_closed_box_is_dark(void **state)
+{
+    world w;
+    int i = 0;
+    (void)state;
+    open_sea(&w);
+    lit_everything(&w);
+    box(&w, 0);
+    setup(&w);
+    for (i = 0; i < 9; i++) {
+        gr_tr_parts o, r;
+        gr_vec3 x = gr_v3((float)(i % 3) * 4.0f - 4.0f, 0.0f, (float)(i / 3) * 4.0f - 4.0f);
+        gr_vec3 d = gr_v3_normalize(gr_v3(0.1f * (float)i - 0.4f, -1.0f, 0.2f));
+        gr_transport_pixel(&w.tr, x, d, NULL, NULL, &o);
+        gr_transport_reference(&w.tr, &w.sky, x, d, 64, (uint64_t)i, NULL, NULL, &r);
+        assert_true(sum_parts(&o) == 0.0);
+        assert_true(sum_parts(&r) == 0.0);
+    }
+    teardown(&w);
+}
+
+static void test_underwater_opening(void **state)
+{
+    world full, paper;
+    gr_tr_parts o, r, rp;
+    gr_vec3 x = gr_v3(0.0f, 0.0f, 7.0f), d = gr_v3(0.0f, -1.0f, 0.0f);
+    (void)state;
+    open_sea(&full);
+    lit_everything(&full);
+    box(&full, 1);
+    paper = full;
+    paper.mesh.verts = paper.verts;
+    paper.mesh.idx = paper.idx;
+    paper.s.render.above_water_only = 1;
+    setup(&full);
+    setup(&paper);
+    /* Straight down at z = 7, 3 m from the wall with the opening: the
+     * floor there sees the sky through the opening (directions 9.5 to 14
+     * degrees from the vertical toward +z), so it glows. */
+    gr_transport_pixel(&full.tr, x, d, NULL, NULL, &o);
+    gr_transport_reference(&full.tr, &full.sky, x, d, 4096, 7, NULL, NULL, &r);
+    gr_transport_reference(&paper.tr, &paper.sky, x, d, 4096, 7, NULL, NULL, &rp);
+    print_message("under the opening: fast floor-sky %.4g, reference %.4g, paper's test %.4g\n",
+                  (double)o.floor_sky.z, (double)r.floor_sky.z, (double)rp.floor_sky.z);
+    assert_true(r.floor_sky.z > 0.0f);
+    assert_true(o.floor_sky.z > 0.0f);
+    assert_true(r.scat_sky.z > 0.0f);
+    /* The paper tests only above the water, so every direction whose
+     * surface point lies outside the box counts as lit, the wall below
+     * the waterline notwithstanding: far more light than the opening
+     * lets in. */
+    assert_true(rp.floor_sky.z > 2.0f * r.floor_sky.z);
+    /* The sun at 70 degrees from +z: its refracted beam through the
+     * opening reaches the floor near the wall... */
+    {
+        gr_vec3 p = gr_v3(0.0f, -20.0f, 7.0f);
+        int vis_full = gr_transport_sun_visible(&full.tr, p);
+        int vis_paper = gr_transport_sun_visible(&paper.tr, p);
+        /* from (0,-20,7) toward the sun: tan(20.5 deg) * 20 = 7.5 m of
+         * horizontal travel; it meets the wall z = 10 at y = -12, below
+         * the opening: rock in the full test, ignored by the paper's. */
+        assert_int_equal(vis_full, 0);
+        assert_int_equal(vis_paper, 1);
+    }
+    teardown(&full);
+    teardown(&paper);
+}
+
+/* Open water under a constant sky: the fields are the same everywhere
+ * and smooth enough for 4 bands away from the Snell window's edge; the
+ * fast floor term must agree with the reference to a few per cent. */
+static void test_fast_sky_against_reference(void **state)
+{
+    world w;
+    gr_tr_parts o, r;
+    gr_vec3 d = gr_v3_normalize(gr_v3(0.2f, -1.0f, 0.1f));
+    double rel = 0;
+    (void)state;
+    open_sea(&w);
+    w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+    w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
+    w.s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
+    w.s.render.rays = 4096;
+    setup(&w);
+    gr_transport_pixel(&w.tr, gr_v3(0.0f, 0.0f, 0.0f), d, NULL, NULL, &o);
+    gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), d, 16384, 3, NULL, NULL, &r);
+    rel = fabs((double)o.floor_sky.z - (double)r.floor_sky.z) / (double)r.floor_sky.z;
+    print_message("open water, constant sky: floor-sky fast %.5g reference %.5g (%.2f%%)\n",
+                  (double)o.floor_sky.z, (double)r.floor_sky.z, 100.0 * rel);
+    assert_true(r.floor_sky.z > 0.0f);
+    assert_true(rel < 0.05);
+    teardown(&w);
+}
+
+static void test_precompute_split_independent(void **state)
+{
+    world a, b;
+    uint32_t n = 0, i = 0;
+    size_t bytes = 0;
+    gr_error err;
+    (void)state;
+    open_sea(&a);
+    lit_everything(&a);
+    box(&a, 1);
+    b = a;
+    b.mesh.verts = b.verts;
+    b.mesh.idx = b.idx;
+    setup(&a);
+    assert_int_equal(gr_transport_size(&b.s, &bytes, &err), GR_OK);
+    assert_int_equal(posix_memalign(&b.mem, 16, bytes), 0);
+    assert_int_equal(gr_transport_init(&b.tr, &b.s, &b.mesh, NULL, b.mem, bytes, &err), GR_OK);
+    n = gr_transport_points(&b.tr);
+    /* in reverse, one point at a time */
+    for (i = n; i-- > 0;) {
+        gr_transport_precompute(&b.tr, i, i + 1);
+    }
+    assert_memory_equal(a.tr.floor_e, b.tr.floor_e,
+                        sizeof(float) * 3u * 16u * (size_t)(a.tr.fnx * a.tr.fnz));
+    assert_memory_equal(a.tr.vol_e, b.tr.vol_e,
+                        sizeof(float) * 3u * 16u * (size_t)(a.tr.vnx * a.tr.vnz * a.tr.vny));
+    assert_true(gr_transport_key(&a.tr) == gr_transport_key(&b.tr));
+    b.s.water.depth = 19.0f;
+    {
+        gr_transport t2;
+        assert_int_equal(gr_transport_init(&t2, &b.s, &b.mesh, NULL, b.mem, bytes, &err), GR_OK);
+        assert_true(gr_transport_key(&a.tr) != gr_transport_key(&t2));
+    }
+    teardown(&a);
+    teardown(&b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fast_matches_closed_form),
+        cmocka_unit_test(test_reference_converges),
+        cmocka_unit_test(test_no_scattering_without_sigma_s),
+        cmocka_unit_test(test_closed_box_is_dark),
+        cmocka_unit_test(test_underwater_opening),
+        cmocka_unit_test(test_fast_sky_against_reference),
+        cmocka_unit_test(test_precompute_split_independent),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -23,6 +23,10 @@
 #   FFTW=1|0              default 1 when <fftw3.h> and -lfftw3f are present
 #                         (both anchors of `grotto bench raster` only, bench/)
 #   BUILD=build           where every object and binary goes
+#   SIMD=0|1              1: the BVH traversal with SSE intrinsics (x86-64;
+#                         src/geom/bvh_simd.h), same results; default 0.
+#                         `make check` also runs test_bvh with SIMD=1 on x86-64;
+#                         every test: make test SIMD=1 BUILD=build/simd
 
 ifneq ($(TOOLCHAIN),)
 include toolchains/$(TOOLCHAIN).mk
@@ -95,6 +99,11 @@ ALL_CFLAGS := $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -fno-math-errno
 ifeq ($(OPENMP),1)
 OMP_FLAGS := -fopenmp
 endif
+# SIMD=1: the BVH's SIMD traversal (no -mfma: results stay bit-identical).
+SIMD ?= 0
+ifeq ($(SIMD),1)
+ALL_CFLAGS += -DGR_SIMD=1 -mavx2
+endif
 LDFLAGS ?=
 
 # Library: every src/<module>/*.c except the CLI. The pure-computation
@@ -148,6 +157,9 @@ check:
 	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang
 	@$(MAKE) --no-print-directory test OPENMP=0 BUILD=$(BUILD)/serial
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
+	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
+	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
+	  ./$(BUILD)/simd/tests/geom/test_bvh; fi
 	@echo "check: every test passed with gcc, clang, without OpenMP, and on aarch64"
 
 # The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the

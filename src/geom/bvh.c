@@ -53,11 +53,14 @@
  *
  * Traversal: one loop per dominant axis of the ray (bvh_trav.h, included
  * three times), so the triangle test's vertex loads have fixed offsets. At
- * an inner node the four child boxes are tested at once (box4); the hit
- * children are sorted by entry distance, the nearest is visited next and
- * the others go on a fixed stack (farthest first). Closest hit pops only
- * boxes that start no later than the best hit so far; any hit stops at
- * the first hit. Why 4-wide: the traversal's cost is its chain of
+ * an inner node the four child boxes are tested at once (box4). Closest
+ * hit sorts the hit children by entry distance, visits the nearest next
+ * and pushes the others on a fixed stack (farthest first), and pops only
+ * boxes that start no later than the best hit so far; any hit takes them
+ * in slot order (no sort: bvh_trav.h says why) and stops at the first
+ * hit. With GR_SIMD the same loops test the boxes with SSE and up to four
+ * triangles of a leaf in one pass (bvh_simd.h); the visiting order, and
+ * so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
  * dependent, unpredictable steps (load a node, test, branch on which
  * child), not its arithmetic; a 4-wide tree has half the depth of the
  * binary one, and its four box tests are independent work for the vector
@@ -90,6 +93,14 @@
  * give the same bytes on every machine.
  */
 #include "geom_int.h"
+
+/* GR_SIMD=1 (make SIMD=1): the traversal loops test boxes and up to four
+ * triangles at a time with SSE intrinsics (bvh_simd.h), with the same
+ * results; 0, the default and the always-tested baseline, the portable
+ * C99 loops. */
+#ifndef GR_SIMD
+#define GR_SIMD 0
+#endif
 
 #define BVH_MAGIC 0x48565267u /* "gRVH" */
 #define HEADER_BYTES 64u
@@ -845,7 +856,7 @@ typedef struct bvh_ray {
 } bvh_ray;
 
 /* The direction part of the box setup. Returns 0 when the ray hits nothing. */
-static int setup_box_dir(bvh_ray *br, gr_vec3 d)
+static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 {
     gr_real dv[3];
     int a;
@@ -879,7 +890,7 @@ static int setup_box_dir(bvh_ray *br, gr_vec3 d)
 
 /* The origin part: the margin (see the file comment): 2^-16 of the
  * farthest scene corner's distance from the origin plus |o|. */
-static int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
+static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
 {
     gr_real ov[3], r = GR_R(0.0), om = GR_R(0.0), m;
     int a;
@@ -906,6 +917,7 @@ static int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
     return 1;
 }
 
+#if !GR_SIMD
 /* The conservative box test: the slab test (Kay and Kajiya 1986) on the
  * box grown by the margin, so that it accepts every box holding a triangle
  * the triangle test hits with t in [tmin, tmax] (gr__tri_test puts the
@@ -952,6 +964,7 @@ static GR__HOT_INLINE int box4(const bvh_ray *br, const node *nd, gr_real tmin, 
      * compilers from vectorising it). */
     return h[0] | (h[1] << 1) | (h[2] << 2) | (h[3] << 3);
 }
+#endif
 
 /* Each 4-wide node visited pushes at most 3 children; the wide tree is no
  * deeper than the binary one (< MAX_DEPTH). */
@@ -994,6 +1007,11 @@ static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
     }
     return found;
 }
+
+/* The SIMD build's box and triangle tests (GR_SIMD, above). */
+#if GR_SIMD
+#include "bvh_simd.h"
+#endif
 
 /* The traversal loops, one copy per dominant axis (bvh_trav.h says why). */
 #define TRAV_KZ 0

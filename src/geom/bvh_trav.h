@@ -9,7 +9,8 @@
  * purpose.
  *
  * Needs, from bvh.c: node, tri, bvh_ray, bvh_nodes, bvh_tris, box4,
- * CHILD_LEAF, TRI_LAST, STACK_SIZE.
+ * CHILD_LEAF, TRI_LAST, STACK_SIZE; with GR_SIMD, bvh_simd.h's simd_ray,
+ * simd_box4 and simd_tris instead of box4 and tri_k.
  */
 #if !defined(TRAV_KZ) || (TRAV_KZ != 0 && TRAV_KZ != 1 && TRAV_KZ != 2)
 #error "bvh_trav.h: define TRAV_KZ as 0, 1 or 2 before including it"
@@ -64,25 +65,57 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
     uint32_t st_ref[STACK_SIZE];
     gr_real tmin = br->rs.tmin, tmax = br->rs.tmax;
     int sp = 0;
+#if GR_SIMD
+    simd_ray sr;
+    simd_ray_init(&sr, br);
+    (void)tmin;
+#endif
     for (;;) {
         if ((ref & CHILD_LEAF) == 0) {
             const node *nd = &nodes[ref];
             gr_real tn[4];
+#if GR_SIMD
+            int m = simd_box4(&sr, nd->b, tn);
+#else
             int m = box4(br, nd, tmin, tmax, tn);
+#endif
             if (m != 0) {
-                /* Nearest first here too: near geometry occludes sooner;
-                 * the others are pushed farthest first. */
-                uint32_t id[4];
-                gr_real d[4];
-                int k = TRAV_NAME(order_k)(nd, m, tn, id, d);
-                while (k > 1) {
-                    st_ref[sp++] = id[--k];
+                /* The hit children in slot order: the first next, the
+                 * others on the stack (the second on top). No sort by
+                 * entry distance: any hit ends the query, a miss has to
+                 * visit every hit box anyway, and the slot order of the
+                 * collapsed SAH tree is already spatial (a binary node's
+                 * children, left then right); on the rough cave the sort
+                 * cost more than the earlier hits it found (measured:
+                 * about 1.2-1.3x faster any-hit without it, docs/bench.md).
+                 * Closest hit keeps the sort: it culls by the best t. */
+                int c, have = 0;
+                for (c = 3; c >= 0; c--) {
+                    if ((m >> c) & 1) {
+                        if (have) {
+                            st_ref[sp++] = ref;
+                        }
+                        ref = nd->child[c];
+                        have = 1;
+                    }
                 }
-                ref = id[0];
                 continue;
             }
         } else {
             const tri *tr = tris + (ref & ~CHILD_LEAF);
+#if GR_SIMD
+            for (;;) {
+                gr_real t4[4], u4[4], v4[4];
+                int n;
+                if (simd_tris(&sr, tr, TRAV_KX, TRAV_KY, TRAV_KZ, tmax, 0, &n, t4, u4, v4) != 0) {
+                    return 1;
+                }
+                if (tr[n - 1].prim & TRI_LAST) {
+                    break;
+                }
+                tr += n;
+            }
+#else
             for (;; tr++) {
                 gr_real t, u, v;
                 if (TRAV_NAME(tri_k)(&br->rs, tr, tmax, &t, &u, &v)) {
@@ -92,6 +125,7 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
                     break;
                 }
             }
+#endif
         }
         if (sp == 0) {
             return 0;
@@ -110,15 +144,25 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
     gr_real st_t[STACK_SIZE];
     gr_real tmin = br->rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
     int sp = 0, found = 0;
+#if GR_SIMD
+    simd_ray sr;
+    simd_ray_init(&sr, br);
+    (void)tmin;
+#endif
     for (;;) {
         if ((ref & CHILD_LEAF) == 0) {
             const node *nd = &nodes[ref];
             gr_real tn[4];
+#if GR_SIMD
+            int m = simd_box4(&sr, nd->b, tn);
+#else
             int m = box4(br, nd, tmin, best_t, tn);
+#endif
             if (m != 0) {
                 uint32_t id[4];
                 gr_real d[4];
-                int k = TRAV_NAME(order_k)(nd, m, tn, id, d);
+                int k;
+                k = TRAV_NAME(order_k)(nd, m, tn, id, d);
                 while (k > 1) {
                     k--;
                     st_ref[sp] = id[k];
@@ -130,6 +174,34 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
             }
         } else {
             const tri *tr = tris + (ref & ~CHILD_LEAF);
+#if GR_SIMD
+            /* Up to 4 triangles against the best t so far, then their
+             * lanes in order as the portable loop takes them: a lane it
+             * would test against a best t shrunk by an earlier lane must
+             * still be within it (the computed t never depends on the
+             * bound, only the acceptance does). */
+            for (;;) {
+                gr_real t4[4], u4[4], v4[4];
+                int n, l;
+                int hm = simd_tris(&sr, tr, TRAV_KX, TRAV_KY, TRAV_KZ, best_t, 1, &n, t4, u4, v4);
+                for (l = 0; hm != 0; l++, hm >>= 1) {
+                    uint32_t p = tr[l].prim & ~TRI_LAST;
+                    gr_real t = t4[l];
+                    if ((hm & 1) != 0 && t <= best_t && (!found || t < best_t || p < best_p)) {
+                        found = 1;
+                        best_t = t;
+                        best_u = u4[l];
+                        best_v = v4[l];
+                        best_p = p;
+                    }
+                }
+                if (tr[n - 1].prim & TRI_LAST) {
+                    break;
+                }
+                tr += n;
+            }
+            simd_ray_tmax(&sr, best_t);
+#else
             for (;; tr++) {
                 gr_real t, u, v;
                 uint32_t p = tr->prim & ~TRI_LAST;
@@ -147,6 +219,7 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
                     break;
                 }
             }
+#endif
         }
         /* Pop the next box that can still hold a hit at t <= best_t. A box
          * is culled only when it starts strictly beyond best_t, so a tie

@@ -1,0 +1,210 @@
+/*
+ * bvh_simd.h - the SIMD build's box and triangle tests (GR_SIMD=1, make
+ * SIMD=1; x86-64 SSE2 intrinsics, compiled with -mavx2 for the VEX
+ * encoding). Included by bvh.c only, after its types; not a public header.
+ *
+ * Same results as the portable loops, bit for bit, because every lane runs
+ * exactly the float operations of the scalar code in the same order:
+ * _mm_add/sub/mul/div_ps are the IEEE operations of C's + - * / on floats
+ * (no reciprocal estimates, no fused multiply-add: the build has no -mfma
+ * and keeps -ffp-contract=off), _mm_min_ps(a, b) is (a < b) ? a : b and
+ * _mm_max_ps(a, b) is (a > b) ? a : b, gr_minr and gr_maxr exactly, NaN
+ * included (both give b), and the ordered compares are false on NaN like
+ * C's < <= > >=. The tests build with SIMD=1 and compare against the
+ * exhaustive loops, which are always scalar.
+ */
+#ifndef GROTTO_BVH_SIMD_H
+#define GROTTO_BVH_SIMD_H
+
+#if !defined(__SSE2__)
+#error "GR_SIMD=1 needs SSE2 (x86-64)"
+#endif
+#include <emmintrin.h>
+
+/* A ray's setup broadcast to 4 lanes, once per traversal. */
+typedef struct simd_ray {
+    __m128 ox, oy, oz, sx, sy, sz, dx, dy, dz; /* the triangle test's (permuted) */
+    __m128 tmin, tmax;
+    __m128 on[3], of[3], inv[3];  /* the box test's, per world axis */
+    int near_off[3], far_off[3];
+} simd_ray;
+
+static GR__HOT_INLINE void simd_ray_init(simd_ray *s, const bvh_ray *br)
+{
+    int a;
+    s->ox = _mm_set1_ps(br->rs.ox);
+    s->oy = _mm_set1_ps(br->rs.oy);
+    s->oz = _mm_set1_ps(br->rs.oz);
+    s->sx = _mm_set1_ps(br->rs.sx);
+    s->sy = _mm_set1_ps(br->rs.sy);
+    s->sz = _mm_set1_ps(br->rs.sz);
+    s->dx = _mm_set1_ps(br->rs.dx);
+    s->dy = _mm_set1_ps(br->rs.dy);
+    s->dz = _mm_set1_ps(br->rs.dz);
+    s->tmin = _mm_set1_ps(br->rs.tmin);
+    s->tmax = _mm_set1_ps(br->rs.tmax);
+    for (a = 0; a < 3; a++) {
+        s->on[a] = _mm_set1_ps(br->o_near[a]);
+        s->of[a] = _mm_set1_ps(br->o_far[a]);
+        s->inv[a] = _mm_set1_ps(br->inv[a]);
+        s->near_off[a] = br->near_off[a];
+        s->far_off[a] = br->far_off[a];
+    }
+}
+
+/* The closest hit's shrunk bound, for the box tests that follow. */
+static GR__HOT_INLINE void simd_ray_tmax(simd_ray *s, gr_real tmax) { s->tmax = _mm_set1_ps(tmax); }
+
+/* box4 of bvh.c on 4 lanes: the same slab test, the same operations per
+ * child, the mask by movemask instead of four flags. */
+static GR__HOT_INLINE int simd_box4(const simd_ray *s, const gr_real *b, gr_real *tn)
+{
+    __m128 a0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->near_off[0]), s->on[0]), s->inv[0]);
+    __m128 b0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->far_off[0]), s->of[0]), s->inv[0]);
+    __m128 a1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->near_off[1]), s->on[1]), s->inv[1]);
+    __m128 b1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->far_off[1]), s->of[1]), s->inv[1]);
+    __m128 a2 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->near_off[2]), s->on[2]), s->inv[2]);
+    __m128 b2 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b + s->far_off[2]), s->of[2]), s->inv[2]);
+    __m128 t0 = _mm_max_ps(a0, s->tmin);
+    __m128 t1 = _mm_min_ps(b0, s->tmax);
+    __m128 u = _mm_max_ps(a2, a1);
+    __m128 w = _mm_min_ps(b2, b1);
+    t0 = _mm_max_ps(u, t0);
+    t1 = _mm_min_ps(w, t1);
+    _mm_storeu_ps(tn, t0);
+    return _mm_movemask_ps(_mm_cmple_ps(t0, t1));
+}
+
+/* gr__tri_test on up to 4 triangles of a leaf at once, one per lane.
+ * tr: the first; *n_out: how many were tested (up to and including the
+ * leaf's last, at most 4; the lanes past it repeat it and are masked
+ * off). The stored triangles are 40-byte records (vertex floats, then the
+ * index), so each lane's nine floats are two 4-float loads and one
+ * scalar, turned into nine rows of 4 lanes by the usual 4x4 transposes;
+ * kx, ky, kz pick the rows (constants after inlining). Returns the mask
+ * of lanes hit with t in [tmin, tmax]; with want_tuv, their t, u, v in
+ * t4, u4, v4. The scalar test's early outs are left out: they only skip
+ * work (its first edge check implies its second), so the lanes accepted
+ * are the same. */
+static GR__HOT_INLINE int simd_tris(const simd_ray *s, const tri *tr, int kx, int ky, int kz,
+                                    gr_real tmax, int want_tuv, int *n_out, gr_real *t4,
+                                    gr_real *u4, gr_real *v4)
+{
+    const __m128 zero = _mm_setzero_ps();
+    const tri *t1, *t2, *t3;
+    __m128 rw[9], x0, x1, x2, x3;
+    __m128 pax, pay, paz, pbx, pby, pbz, pcx, pcy, pcz;
+    __m128 az, bz, cz, rax, ray, rbx, rby, rcx, rcy, ax, ay, bx, by, cx, cy, eu, ev, ew, neg, pos;
+    __m128 det, tt, inv, t, ok, sgn, hx, hy, hz, lx, ux, ly, uy, lz, uz, r, mg;
+    int n = 1, m;
+    /* The leaf's triangles in this pass; lanes past its last repeat it. */
+    t1 = t2 = t3 = tr;
+    if ((tr[0].prim & TRI_LAST) == 0) {
+        t1 = t2 = t3 = tr + 1;
+        n = 2;
+        if ((tr[1].prim & TRI_LAST) == 0) {
+            t2 = t3 = tr + 2;
+            n = 3;
+            if ((tr[2].prim & TRI_LAST) == 0) {
+                t3 = tr + 3;
+                n = 4;
+            }
+        }
+    }
+    *n_out = n;
+    x0 = _mm_unpacklo_ps(_mm_loadu_ps(tr->v), _mm_loadu_ps(t1->v));
+    x1 = _mm_unpacklo_ps(_mm_loadu_ps(t2->v), _mm_loadu_ps(t3->v));
+    x2 = _mm_unpackhi_ps(_mm_loadu_ps(tr->v), _mm_loadu_ps(t1->v));
+    x3 = _mm_unpackhi_ps(_mm_loadu_ps(t2->v), _mm_loadu_ps(t3->v));
+    rw[0] = _mm_movelh_ps(x0, x1);
+    rw[1] = _mm_movehl_ps(x1, x0);
+    rw[2] = _mm_movelh_ps(x2, x3);
+    rw[3] = _mm_movehl_ps(x3, x2);
+    x0 = _mm_unpacklo_ps(_mm_loadu_ps(tr->v + 4), _mm_loadu_ps(t1->v + 4));
+    x1 = _mm_unpacklo_ps(_mm_loadu_ps(t2->v + 4), _mm_loadu_ps(t3->v + 4));
+    x2 = _mm_unpackhi_ps(_mm_loadu_ps(tr->v + 4), _mm_loadu_ps(t1->v + 4));
+    x3 = _mm_unpackhi_ps(_mm_loadu_ps(t2->v + 4), _mm_loadu_ps(t3->v + 4));
+    rw[4] = _mm_movelh_ps(x0, x1);
+    rw[5] = _mm_movehl_ps(x1, x0);
+    rw[6] = _mm_movelh_ps(x2, x3);
+    rw[7] = _mm_movehl_ps(x3, x2);
+    rw[8] = _mm_movelh_ps(_mm_unpacklo_ps(_mm_load_ss(tr->v + 8), _mm_load_ss(t1->v + 8)),
+                          _mm_unpacklo_ps(_mm_load_ss(t2->v + 8), _mm_load_ss(t3->v + 8)));
+    pax = rw[kx];
+    pay = rw[ky];
+    paz = rw[kz];
+    pbx = rw[3 + kx];
+    pby = rw[3 + ky];
+    pbz = rw[3 + kz];
+    pcx = rw[6 + kx];
+    pcy = rw[6 + ky];
+    pcz = rw[6 + kz];
+    az = _mm_sub_ps(paz, s->oz);
+    bz = _mm_sub_ps(pbz, s->oz);
+    cz = _mm_sub_ps(pcz, s->oz);
+    rax = _mm_sub_ps(pax, s->ox);
+    ray = _mm_sub_ps(pay, s->oy);
+    rbx = _mm_sub_ps(pbx, s->ox);
+    rby = _mm_sub_ps(pby, s->oy);
+    rcx = _mm_sub_ps(pcx, s->ox);
+    rcy = _mm_sub_ps(pcy, s->oy);
+    ax = _mm_sub_ps(rax, _mm_mul_ps(s->sx, az));
+    ay = _mm_sub_ps(ray, _mm_mul_ps(s->sy, az));
+    bx = _mm_sub_ps(rbx, _mm_mul_ps(s->sx, bz));
+    by = _mm_sub_ps(rby, _mm_mul_ps(s->sy, bz));
+    cx = _mm_sub_ps(rcx, _mm_mul_ps(s->sx, cz));
+    cy = _mm_sub_ps(rcy, _mm_mul_ps(s->sy, cz));
+    eu = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
+    ev = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
+    ew = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
+    neg = _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(eu, zero), _mm_cmplt_ps(ev, zero)),
+                    _mm_cmplt_ps(ew, zero));
+    pos = _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(eu, zero), _mm_cmpgt_ps(ev, zero)),
+                    _mm_cmpgt_ps(ew, zero));
+    m = (~_mm_movemask_ps(_mm_and_ps(neg, pos))) & ((1 << n) - 1);
+    if (m == 0) {
+        return 0; /* edges of both signs in every lane: the common miss */
+    }
+    det = _mm_add_ps(_mm_add_ps(eu, ev), ew);
+    tt = _mm_add_ps(_mm_add_ps(_mm_mul_ps(eu, _mm_mul_ps(s->sz, az)),
+                               _mm_mul_ps(ev, _mm_mul_ps(s->sz, bz))),
+                    _mm_mul_ps(ew, _mm_mul_ps(s->sz, cz)));
+    inv = _mm_div_ps(_mm_set1_ps(GR_R(1.0)), det);
+    t = _mm_mul_ps(tt, inv);
+    ok = _mm_andnot_ps(_mm_cmpeq_ps(det, zero),
+                       _mm_and_ps(_mm_cmpge_ps(t, s->tmin), _mm_cmple_ps(t, _mm_set1_ps(tmax))));
+    m &= _mm_movemask_ps(ok);
+    if (m == 0) {
+        return 0;
+    }
+    /* The hit point in the triangle's grown box (gr__tri_test says why). */
+    sgn = _mm_set1_ps(GR_R(-0.0));
+    hx = _mm_mul_ps(t, s->dx);
+    hy = _mm_mul_ps(t, s->dy);
+    hz = _mm_mul_ps(t, s->dz);
+    lx = _mm_min_ps(rax, _mm_min_ps(rbx, rcx));
+    ux = _mm_max_ps(rax, _mm_max_ps(rbx, rcx));
+    ly = _mm_min_ps(ray, _mm_min_ps(rby, rcy));
+    uy = _mm_max_ps(ray, _mm_max_ps(rby, rcy));
+    lz = _mm_min_ps(az, _mm_min_ps(bz, cz));
+    uz = _mm_max_ps(az, _mm_max_ps(bz, cz));
+    r = _mm_max_ps(_mm_max_ps(_mm_max_ps(_mm_xor_ps(lx, sgn), ux),
+                              _mm_max_ps(_mm_xor_ps(ly, sgn), uy)),
+                   _mm_max_ps(_mm_xor_ps(lz, sgn), uz));
+    mg = _mm_mul_ps(r, _mm_set1_ps(GR_R(3.814697265625e-6))); /* 2^-18 */
+    ok = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(hx, _mm_sub_ps(lx, mg)),
+                               _mm_cmple_ps(hx, _mm_add_ps(ux, mg))),
+                    _mm_and_ps(_mm_cmpge_ps(hy, _mm_sub_ps(ly, mg)),
+                               _mm_cmple_ps(hy, _mm_add_ps(uy, mg))));
+    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpge_ps(hz, _mm_sub_ps(lz, mg)),
+                                   _mm_cmple_ps(hz, _mm_add_ps(uz, mg))));
+    m &= _mm_movemask_ps(ok);
+    if (m != 0 && want_tuv) {
+        _mm_storeu_ps(t4, t);
+        _mm_storeu_ps(u4, _mm_mul_ps(ev, inv));
+        _mm_storeu_ps(v4, _mm_mul_ps(ew, inv));
+    }
+    return m;
+}
+
+#endif /* GROTTO_BVH_SIMD_H */

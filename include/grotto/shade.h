@@ -114,6 +114,18 @@ GR_API void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves);
  * camera ray as gr_fl_radiance does (the sea beyond the grid, the sky). */
 GR_API void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img);
 
+/* Everything one pixel shows, in parts (what the AOVs pick from). */
+typedef struct gr_fl_pixel {
+    gr_tr_parts w; /* water: R L_R and the transmitted parts (zero if none) */
+    gr_vec3 rock;  /* rock seen directly */
+    gr_vec3 other; /* sky and sun seen directly */
+    int water;     /* 1 if the pixel sees the water */
+} gr_fl_pixel;
+
+/* The parts of pixel (x, y) along the camera ray through its centre (the
+ * ray-cast path, as gr_fl_render_rows; for measurements). */
+GR_API void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out);
+
 /* Radiance along one camera ray (for tests and probes). */
 GR_API gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray);
 

@@ -995,7 +995,7 @@ int cli_bench(int argc, char **argv)
     o.height = 480;
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
-            return cli_usage("bench needs a benchmark name: bvh or raster%s", "");
+            return cli_usage("bench needs a benchmark name: bvh, raster or transport%s", "");
         }
         cli_help_bench();
         return 0;
@@ -1003,8 +1003,11 @@ int cli_bench(int argc, char **argv)
     if (strcmp(argv[1], "raster") == 0) {
         return cli_bench_raster(argc, argv);
     }
+    if (strcmp(argv[1], "transport") == 0) {
+        return cli_bench_transport(argc, argv);
+    }
     if (strcmp(argv[1], "bvh") != 0) {
-        return cli_usage("unknown benchmark '%s' (there are: bvh, raster)", argv[1]);
+        return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport)", argv[1]);
     }
     for (i = 2; i < argc; i++) {
         const char *a = argv[i];

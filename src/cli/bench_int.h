@@ -18,4 +18,8 @@ void bench_json_num(const char *key, double v, int last);
 int cli_bench_raster(int argc, char **argv);
 void cli_help_bench_raster(void);
 
+/* `grotto bench transport` (bench_transport.c): argv[1] is "transport". */
+int cli_bench_transport(int argc, char **argv);
+void cli_help_bench_transport(void);
+
 #endif /* GROTTO_CLI_BENCH_INT_H */

@@ -240,12 +240,7 @@ static gr_vec3 rock_below(const void *ctx, gr_vec3 p, const gr_hit *h, gr_vec3 d
 }
 
 /* What one pixel shows, in parts, before the AOV is chosen. */
-typedef struct px_parts {
-    gr_tr_parts w; /* the water's parts (refl and transmission) */
-    gr_vec3 rock;  /* rock seen directly */
-    gr_vec3 other; /* sky and sun seen directly */
-    int water;
-} px_parts;
+typedef gr_fl_pixel px_parts;
 
 static void px_zero(px_parts *o)
 {
@@ -417,6 +412,12 @@ void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_imag
             put_px(img, x, y, pick(fl, &o));
         }
     }
+}
+
+void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
+{
+    gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+    radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, out);
 }
 
 void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)

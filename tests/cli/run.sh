@@ -317,5 +317,18 @@ cmp -s "$T/c6.ppm" "$T/c7.ppm" && ok || bad "the stale-then-rewritten cache chan
 expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 --set sky.model=constant -o "$T/c8.ppm"
 [ -s "$T/err" ] && bad "a new sky invalidated the cache" || ok
 
+# bench transport: a smoke run (numbers never checked): one JSON object.
+expect 0 '' -- $G bench transport --help
+grep -q 'usage: grotto bench transport' "$T/out" && ok || bad "bench transport --help shows usage"
+expect 2 '^grotto: --spp' -- $G bench transport --spp 0
+expect 0 '' -- $G bench transport --quick --json
+for k in '"bench": "transport"' '"precompute_s_1"' '"frame_s_all"' '"rrmse_fast"' '"reference_noise"' \
+         '"scatter-sky"' '"floor-sun"'; do
+    grep -qF "$k" "$T/out" && ok || bad "bench transport --json lacks $k"
+done
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench transport --json is not valid JSON"
+fi
+
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

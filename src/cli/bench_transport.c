@@ -1,0 +1,437 @@
+/*
+ * bench_transport.c - `grotto bench transport`: what the paper's fast
+ * path costs and how far it is from the reference integrator.
+ *
+ *   precompute  the floor and volume fields at the scene's N, K, M (the
+ *               paper's by default), 1 thread and all threads, median of
+ *               --runs; and the paper's table 1 (K = 32 x 32 x {2, 4, 8,
+ *               16}) on all threads, one run each;
+ *   frame       a 640 x 480 render (ray-cast primary visibility, the fast
+ *               transmission), 1 thread and all threads, median of runs;
+ *   accuracy    at --size (default 160 x 120): every part of every water
+ *               pixel by the fast path and by the reference (--spp), the
+ *               relative RMSE over water pixels per part,
+ *               sqrt(sum |fast - ref|^2 / sum |ref|^2) over the pixels and
+ *               channels; the reference's own noise from a second run
+ *               with another seed (the same measure between the two,
+ *               divided by sqrt 2), so a figure near the noise means
+ *               "no error measurable at this spp"; the same for the sun's
+ *               visibility from the grid, for the paper's interface and
+ *               for the paper's occlusion test (each against the
+ *               reference of the default model).
+ * Numbers are medians of wall-clock times on a shared machine: compare
+ * ratios measured in the same run, never absolute figures across runs.
+ */
+#include "bench_int.h"
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#if GR_OPENMP
+#include <omp.h>
+#endif
+
+#define N_PARTS 7
+
+static const char *const part_names[N_PARTS] = {"reflection", "transmission", "floor-sun",
+                                                "floor-sky",  "scatter-sun",  "scatter-sky",
+                                                "rock-below"};
+
+static gr_vec3 part(const gr_fl_pixel *p, int k)
+{
+    const gr_tr_parts *w = &p->w;
+    switch (k) {
+    case 0:
+        return w->refl;
+    case 1:
+        return gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky),
+                                   gr_v3_add(w->scat_sun, w->scat_sky)),
+                         w->rock_below);
+    case 2:
+        return w->floor_sun;
+    case 3:
+        return w->floor_sky;
+    case 4:
+        return w->scat_sun;
+    case 5:
+        return w->scat_sky;
+    default:
+        return w->rock_below;
+    }
+}
+
+void cli_help_bench_transport(void)
+{
+    printf("usage: grotto bench transport [SCENE] [--size WxH] [--spp N] [--runs N] [--quick]\n"
+           "                              [--json] [--set section.key=value]...\n"
+           "\n"
+           "The paper's fast path against the reference integrator (docs/transport.md):\n"
+           "precompute and frame times (1 thread and all threads, medians of --runs,\n"
+           "default 3) and the relative RMSE over water pixels of every part of the\n"
+           "image, fast against reference (--spp samples, default 256) at --size\n"
+           "(default 160x120). --quick: small sizes for a smoke test (numbers\n"
+           "meaningless).\n");
+}
+
+typedef struct bt_ctx {
+    gr_scene s;
+    cli_world w;
+    cli_transport ct;
+    gr_first_light fl;
+    gr_vec3 *normals;
+    gr_real *skyvis;
+    int have_ct;
+} bt_ctx;
+
+static void bt_free(bt_ctx *c)
+{
+    if (c->have_ct) {
+        cli_transport_free(&c->ct);
+    }
+    free(c->normals);
+    free(c->skyvis);
+    c->have_ct = 0;
+    c->normals = NULL;
+    c->skyvis = NULL;
+}
+
+/* Sets up the shading context of c->s at w x h over the world c->w (which
+ * the caller loaded), with the fields precomputed (timed into *pre_s). */
+static gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error *err)
+{
+    gr_status st = GR_OK;
+    int n = (int)c->w.mesh.n_verts, v = 0;
+    c->normals = (gr_vec3 *)malloc(sizeof(gr_vec3) * ((size_t)n + 1u));
+    c->skyvis = (gr_real *)malloc(sizeof(gr_real) * 6u * ((size_t)n + 1u));
+    if (c->normals == NULL || c->skyvis == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory");
+    }
+    st = gr_fl_init(&c->fl, &c->s, &c->w.mesh, c->w.bvh, &c->w.sky, w, h, c->normals, c->skyvis,
+                    err);
+    if (st == GR_OK) {
+        st = cli_transport_setup(&c->ct, &c->s, &c->w, NULL, threads, 1, err);
+    }
+    if (st != GR_OK) {
+        return st;
+    }
+    c->have_ct = 1;
+    if (pre_s != NULL) {
+        *pre_s = c->ct.precompute_s;
+    }
+    gr_fl_set_transport(&c->fl, &c->ct.tr, c->s.render.method == GR_METHOD_REFERENCE,
+                        c->s.render.spp);
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
+#endif
+    for (v = 0; v < n; v++) {
+        gr_fl_prepare_range(&c->fl, (uint32_t)v, (uint32_t)v + 1u);
+    }
+    return GR_OK;
+}
+
+/* Every pixel's parts into px[w * h]. */
+static void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
+{
+    int y = 0;
+    (void)threads;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#endif
+    for (y = 0; y < h; y++) {
+        int x = 0;
+        for (x = 0; x < w; x++) {
+            gr_fl_pixel_parts(&c->fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
+        }
+    }
+}
+
+/* sqrt(sum |a - b|^2 / sum |b|^2) of part k over the water pixels. */
+static double rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int k)
+{
+    double num = 0.0, den = 0.0;
+    size_t i = 0;
+    for (i = 0; i < n; i++) {
+        gr_vec3 x, y;
+        if (!b[i].water) {
+            continue;
+        }
+        x = part(&a[i], k);
+        y = part(&b[i], k);
+        num += ((double)x.x - (double)y.x) * ((double)x.x - (double)y.x) +
+               ((double)x.y - (double)y.y) * ((double)x.y - (double)y.y) +
+               ((double)x.z - (double)y.z) * ((double)x.z - (double)y.z);
+        den += (double)y.x * (double)y.x + (double)y.y * (double)y.y + (double)y.z * (double)y.z;
+    }
+    return (den > 0.0) ? sqrt(num / den) : 0.0;
+}
+
+static double mean_part(const gr_fl_pixel *a, size_t n, int k)
+{
+    double s = 0.0;
+    size_t i = 0, m = 0;
+    for (i = 0; i < n; i++) {
+        if (a[i].water) {
+            gr_vec3 x = part(&a[i], k);
+            s += ((double)x.x + (double)x.y + (double)x.z) / 3.0;
+            m++;
+        }
+    }
+    return (m > 0) ? s / (double)m : 0.0;
+}
+
+/* The parts of scene s (with its method) at w x h into a fresh array. */
+static gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
+                              double *secs, gr_error *err)
+{
+    bt_ctx c;
+    gr_fl_pixel *px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)w * (size_t)h);
+    double t0 = 0;
+    memset(&c, 0, sizeof c);
+    c.s = *s;
+    c.w = *world;
+    if (px == NULL) {
+        gr_error_set(err, GR_ENOMEM, "out of memory for %dx%d pixels", w, h);
+        return NULL;
+    }
+    if (bt_setup(&c, w, h, threads, NULL, err) != GR_OK) {
+        bt_free(&c);
+        free(px);
+        return NULL;
+    }
+    t0 = cli_now();
+    bt_parts(&c, w, h, threads, px);
+    if (secs != NULL) {
+        *secs = cli_now() - t0;
+    }
+    bt_free(&c);
+    return px;
+}
+
+int cli_bench_transport(int argc, char **argv)
+{
+    cli_scene_opts o;
+    gr_scene s;
+    gr_error err;
+    cli_world world;
+    int i = 0, json = 0, quick = 0, runs = 3, spp = 256, aw = 160, ah = 120, r = 0, k = 0;
+    int all = 1, fw = 640, fh = 480;
+    double pre1[16], preA[16], fr1[16], frA[16], table[4];
+    double m_pre1 = 0, m_preA = 0, m_fr1 = 0, m_frA = 0, t_fast = 0, t_ref = 0, t_grid = 0;
+    double err_fast[N_PARTS], err_grid[N_PARTS], err_paper[N_PARTS], err_occl[N_PARTS];
+    double noise[N_PARTS], mean_ref[N_PARTS], mean_paper[N_PARTS], mean_fast[N_PARTS];
+    gr_fl_pixel *ref = NULL, *ref2 = NULL, *fast = NULL, *grid = NULL, *paper = NULL,
+                *occl = NULL;
+    gr_status st = GR_OK;
+
+    memset(&o, 0, sizeof o);
+    for (i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            cli_help_bench_transport();
+            return 0;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--quick") == 0) {
+            quick = 1;
+        } else if ((strcmp(a, "--runs") == 0 || strcmp(a, "--spp") == 0) && i + 1 < argc) {
+            int *dst = (strcmp(a, "--runs") == 0) ? &runs : &spp;
+            int hi = (dst == &runs) ? 16 : 1048576;
+            if (!cli_parse_int(argv[i + 1], 1, hi, dst)) {
+                return cli_usage("%s: expected an integer in range", a);
+            }
+            i++;
+        } else if (strcmp(a, "--size") == 0 && i + 1 < argc) {
+            if (sscanf(argv[i + 1], "%dx%d", &aw, &ah) != 2 || aw < 1 || ah < 1 || aw > 4096 ||
+                ah > 4096) {
+                return cli_usage("--size '%s': expected WIDTHxHEIGHT up to 4096x4096", argv[i + 1]);
+            }
+            i++;
+        } else if (strcmp(a, "--set") == 0 && i + 1 < argc) {
+            if (o.n_sets >= 256) {
+                return cli_usage("too many --set options%s", "");
+            }
+            o.sets[o.n_sets++] = argv[++i];
+        } else if (a[0] != '-' && o.path == NULL) {
+            o.path = a;
+        } else {
+            return cli_usage("unknown argument '%s' for bench transport", a);
+        }
+    }
+    if (quick) {
+        runs = 1;
+        spp = 8;
+        aw = 32;
+        ah = 24;
+        fw = 64;
+        fh = 48;
+        o.sets[o.n_sets++] = "render.rays=32";
+    }
+    st = cli_load_scene(&o, &s, &err);
+    if (st == GR_OK) {
+        st = cli_load_world(&s, &world, &err);
+    }
+    if (st != GR_OK) {
+        return cli_fail(st, err.msg);
+    }
+    s.render.method = GR_METHOD_FAST;
+#if GR_OPENMP
+    all = omp_get_max_threads();
+#endif
+
+    /* precompute and frame, 1 thread and all */
+    for (r = 0; r < runs && st == GR_OK; r++) {
+        int pass = 0;
+        for (pass = 0; pass < 2 && st == GR_OK; pass++) {
+            int th = (pass == 0) ? 1 : all;
+            bt_ctx c;
+            gr_fl_pixel *px = NULL;
+            double pre = 0, t0 = 0;
+            memset(&c, 0, sizeof c);
+            c.s = s;
+            c.w = world;
+            st = bt_setup(&c, fw, fh, th, &pre, &err);
+            px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)fw * (size_t)fh);
+            if (st == GR_OK && px == NULL) {
+                st = gr_error_set(&err, GR_ENOMEM, "out of memory");
+            }
+            if (st == GR_OK) {
+                t0 = cli_now();
+                bt_parts(&c, fw, fh, th, px);
+                if (pass == 0) {
+                    pre1[r] = pre;
+                    fr1[r] = cli_now() - t0;
+                } else {
+                    preA[r] = pre;
+                    frA[r] = cli_now() - t0;
+                }
+            }
+            free(px);
+            bt_free(&c);
+        }
+    }
+    if (st == GR_OK) {
+        m_pre1 = bench_median(pre1, runs);
+        m_preA = bench_median(preA, runs);
+        m_fr1 = bench_median(fr1, runs);
+        m_frA = bench_median(frA, runs);
+    }
+    /* the paper's table 1: K = 32 x 32 x layers, the precompute only */
+    for (k = 0; k < 4 && st == GR_OK && !quick; k++) {
+        static const int layers[4] = {2, 4, 8, 16};
+        bt_ctx c;
+        memset(&c, 0, sizeof c);
+        c.s = s;
+        c.s.render.volume_grid[0] = c.s.render.volume_grid[1] = 32;
+        c.s.render.volume_grid[2] = layers[k];
+        c.w = world;
+        st = bt_setup(&c, 8, 8, all, &table[k], &err);
+        bt_free(&c);
+    }
+
+    /* accuracy */
+    if (st == GR_OK) {
+        gr_scene t = s;
+        t.render.method = GR_METHOD_REFERENCE;
+        t.render.spp = spp;
+        ref = bt_render(&t, &world, aw, ah, all, &t_ref, &err);
+        t.render.seed = s.render.seed + 7919u;
+        ref2 = (ref != NULL) ? bt_render(&t, &world, aw, ah, all, NULL, &err) : NULL;
+        fast = (ref2 != NULL) ? bt_render(&s, &world, aw, ah, all, &t_fast, &err) : NULL;
+        t = s;
+        t.render.sun_grid = 1;
+        grid = (fast != NULL) ? bt_render(&t, &world, aw, ah, all, &t_grid, &err) : NULL;
+        t = s;
+        t.render.paper_interface = 1;
+        paper = (grid != NULL) ? bt_render(&t, &world, aw, ah, all, NULL, &err) : NULL;
+        t = s;
+        t.render.above_water_only = 1;
+        occl = (paper != NULL) ? bt_render(&t, &world, aw, ah, all, NULL, &err) : NULL;
+        if (occl == NULL) {
+            st = (err.code != GR_OK) ? err.code : GR_ENOMEM;
+        }
+    }
+    if (st == GR_OK) {
+        size_t n = (size_t)aw * (size_t)ah;
+        for (k = 0; k < N_PARTS; k++) {
+            err_fast[k] = rel_rmse(fast, ref, n, k);
+            err_grid[k] = rel_rmse(grid, ref, n, k);
+            err_paper[k] = rel_rmse(paper, ref, n, k);
+            err_occl[k] = rel_rmse(occl, ref, n, k);
+            noise[k] = rel_rmse(ref2, ref, n, k) / sqrt(2.0);
+            mean_ref[k] = mean_part(ref, n, k);
+            mean_paper[k] = mean_part(paper, n, k);
+            mean_fast[k] = mean_part(fast, n, k);
+        }
+    }
+    free(ref);
+    free(ref2);
+    free(fast);
+    free(grid);
+    free(paper);
+    free(occl);
+    cli_free_world(&world);
+    if (st != GR_OK) {
+        return cli_fail(st, err.msg);
+    }
+
+    if (json) {
+        printf("{\"bench\": \"transport\", ");
+        printf("\"N\": [%d, %d], \"K\": [%d, %d, %d], \"M\": %d, \"bands\": %d, \"threads\": %d, ",
+               s.render.floor_grid[0], s.render.floor_grid[1], s.render.volume_grid[0],
+               s.render.volume_grid[1], s.render.volume_grid[2], s.render.rays,
+               s.render.sh_bands, all);
+        bench_json_num("precompute_s_1", m_pre1, 0);
+        bench_json_num("precompute_s_all", m_preA, 0);
+        bench_json_num("frame_s_1", m_fr1, 0);
+        bench_json_num("frame_s_all", m_frA, 0);
+        if (!quick) {
+            printf("\"table1_s\": [%.6g, %.6g, %.6g, %.6g], ", table[0], table[1], table[2],
+                   table[3]);
+        }
+        printf("\"size\": [%d, %d], \"spp\": %d, ", aw, ah, spp);
+        bench_json_num("reference_s", t_ref, 0);
+        bench_json_num("fast_s", t_fast, 0);
+        bench_json_num("fast_sun_grid_s", t_grid, 0);
+        printf("\"parts\": {");
+        for (k = 0; k < N_PARTS; k++) {
+            printf("\"%s\": {\"rrmse_fast\": %.6g, \"rrmse_sun_grid\": %.6g, "
+                   "\"rrmse_paper_interface\": %.6g, \"rrmse_paper_occlusion\": %.6g, "
+                   "\"reference_noise\": %.6g, \"mean_reference\": %.6g, "
+                   "\"mean_fast\": %.6g, \"mean_paper_interface\": %.6g}%s",
+                   part_names[k], err_fast[k], err_grid[k], err_paper[k], err_occl[k], noise[k],
+                   mean_ref[k], mean_fast[k], mean_paper[k], (k + 1 < N_PARTS) ? ", " : "");
+        }
+        printf("}}\n");
+        return 0;
+    }
+    printf("grotto bench transport: N %dx%d, K %dx%dx%d, M %d, %d SH bands, %d threads\n",
+           s.render.floor_grid[0], s.render.floor_grid[1], s.render.volume_grid[0],
+           s.render.volume_grid[1], s.render.volume_grid[2], s.render.rays, s.render.sh_bands,
+           all);
+    printf("  precompute   %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 11.42 s\n", m_pre1,
+           m_preA, all);
+    printf("  frame %dx%d %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 1.484 s\n", fw, fh,
+           m_fr1, m_frA, all);
+    if (!quick) {
+        printf("  table 1, K = 32x32x{2,4,8,16}: %.3f %.3f %.3f %.3f s  paper: 2.266 4.547 "
+               "11.42 53.31 s\n",
+               table[0], table[1], table[2], table[3]);
+    }
+    printf("accuracy at %dx%d, reference %d spp (%.2f s; fast %.3f s, sun grid %.3f s):\n", aw,
+           ah, spp, t_ref, t_fast, t_grid);
+    printf("  %-13s %10s %10s %10s %10s %10s %12s\n", "part", "fast", "sun grid", "paper n^2",
+           "paper occl", "ref noise", "mean (ref)");
+    for (k = 0; k < N_PARTS; k++) {
+        printf("  %-13s %10.4f %10.4f %10.4f %10.4f %10.4f %12.4g\n", part_names[k], err_fast[k],
+               err_grid[k], err_paper[k], err_occl[k], noise[k], mean_ref[k]);
+    }
+    printf("  (relative RMSE over water pixels against the reference of the default model)\n");
+    printf("  mean over water pixels, paper's interface / physical (both fast):\n");
+    for (k = 1; k < N_PARTS; k++) {
+        printf("    %-13s %.3f\n", part_names[k],
+               (mean_fast[k] > 0.0) ? mean_paper[k] / mean_fast[k] : 0.0);
+    }
+    return 0;
+}

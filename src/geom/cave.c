@@ -312,7 +312,8 @@ static void build(builder *b)
                           GR__CAVE_N_INNER_Y, gr__cave_holes[0]);
     gr__cave_build_tunnel(&b->m, gr__cave_inner_x, GR__CAVE_N_INNER_X, gr__cave_inner_y,
                           GR__CAVE_N_INNER_Y, gr__cave_holes[1]);
-    gr__cave_build_plateau(&b->m, gr__cave_outer_x, GR__CAVE_N_OUTER_X);
+    gr__cave_build_plateau(&b->m, gr__cave_outer_x, GR__CAVE_N_OUTER_X, gr__cave_outer_y,
+                           GR__CAVE_N_OUTER_Y);
 }
 
 void gr_cave_builtin_counts(uint32_t *n_verts, uint32_t *n_tris)

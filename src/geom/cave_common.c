@@ -191,9 +191,10 @@ void gr__cave_build_tunnel(gr__cave_mesh *m, const float *xs, uint32_t nx, const
     }
 }
 
-void gr__cave_build_plateau(gr__cave_mesh *m, const float *xs, uint32_t nx)
+void gr__cave_build_plateau(gr__cave_mesh *m, const float *xs, uint32_t nx, const float *ys,
+                            uint32_t ny)
 {
-    uint32_t first = m->nv, i;
+    uint32_t first = m->nv, i, j, back = 0, side = 0, k = 0;
     for (i = 0; i < nx; i++) {
         gr__cave_add_vert(m, gr_v3(xs[i], GR__CAVE_CLIFF_TOP, GR__CAVE_SLAB_OUT_Z));
         gr__cave_add_vert(m, gr_v3(xs[i], GR__CAVE_CLIFF_TOP, GR__CAVE_PLATEAU_BACK_Z));
@@ -203,5 +204,44 @@ void gr__cave_build_plateau(gr__cave_mesh *m, const float *xs, uint32_t nx)
         /* front i, front i+1, back i+1, back i: counter-clockwise from
          * above. */
         gr__cave_add_quad(m, f0, f1, f1 + 1u, f0 + 1u);
+    }
+    /* The massif: the rock round the chamber is solid, so its sides and
+     * back are closed, from the cliff top down to the tube's wall bottom.
+     * Without them the water beside and behind the chamber would see the
+     * sky under the cliff top, which the real headland does not allow,
+     * and the transport's grids would carry that light across the
+     * chamber's thin walls. The walls are grids on the cliff's lines (xs
+     * across the back, ys up every wall), so each edge meets its
+     * neighbour's exactly: no T-junctions, no cracks. They have their own
+     * vertices, so the cliff top's normals stay vertical. Each faces out. */
+    back = m->nv;
+    for (j = 0; j < ny; j++) {
+        for (i = 0; i < nx; i++) {
+            gr__cave_add_vert(m, gr_v3(xs[i], ys[j], GR__CAVE_PLATEAU_BACK_Z));
+        }
+    }
+    for (j = 0; j + 1 < ny; j++) {
+        for (i = 0; i + 1 < nx; i++) {
+            uint32_t v00 = back + (j * nx) + i, v01 = v00 + nx;
+            /* counter-clockwise seen from -z */
+            gr__cave_add_quad(m, v00, v01, v01 + 1u, v00 + 1u);
+        }
+    }
+    for (k = 0; k < 2; k++) {
+        float x = (k == 0) ? xs[0] : xs[nx - 1u];
+        side = m->nv;
+        for (j = 0; j < ny; j++) {
+            gr__cave_add_vert(m, gr_v3(x, ys[j], GR__CAVE_SLAB_OUT_Z));
+            gr__cave_add_vert(m, gr_v3(x, ys[j], GR__CAVE_PLATEAU_BACK_Z));
+        }
+        for (j = 0; j + 1 < ny; j++) {
+            uint32_t f0 = side + (2u * j), f1 = f0 + 2u; /* front j, front j+1 */
+            if (k == 0) {
+                /* seen from -x: back j, front j, front j+1, back j+1 */
+                gr__cave_add_quad(m, f0 + 1u, f0, f1, f1 + 1u);
+            } else {
+                gr__cave_add_quad(m, f0, f0 + 1u, f1 + 1u, f1);
+            }
+        }
     }
 }

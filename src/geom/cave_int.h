@@ -133,7 +133,10 @@ GR_INTERNAL void gr__cave_build_tunnel(gr__cave_mesh *m, const float *xs, uint32
 
 /* The cliff top at y = 25 from the cliff face back to z = -70, cut at the
  * cliff's x lines xs[0..nx) so its front edge matches the cliff's top
- * edge; faces +y. */
-GR_INTERNAL void gr__cave_build_plateau(gr__cave_mesh *m, const float *xs, uint32_t nx);
+ * edge; faces +y. Then the massif's sides (x = xs[0], xs[nx-1]) and back
+ * (z = -70) down to the wall bottom, on the cliff's lines xs and
+ * ys[0..ny), facing out. */
+GR_INTERNAL void gr__cave_build_plateau(gr__cave_mesh *m, const float *xs, uint32_t nx,
+                                        const float *ys, uint32_t ny);
 
 #endif /* GROTTO_CAVE_INT_H */

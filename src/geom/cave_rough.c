@@ -335,7 +335,7 @@ static void build(builder *b)
     build_grid(b, &b->ox, &b->oy, GR__CAVE_SLAB_OUT_Z, 1, 1);
     gr__cave_build_tunnel(&b->m, b->ix.v, b->ix.n, b->iy.v, b->iy.n, gr__cave_holes[0]);
     gr__cave_build_tunnel(&b->m, b->ix.v, b->ix.n, b->iy.v, b->iy.n, gr__cave_holes[1]);
-    gr__cave_build_plateau(&b->m, b->ox.v, b->ox.n);
+    gr__cave_build_plateau(&b->m, b->ox.v, b->ox.n, b->oy.v, b->oy.n);
 }
 
 static void builder_init(builder *b, gr_vec3 *verts, uint32_t *idx)

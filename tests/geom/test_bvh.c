@@ -35,7 +35,7 @@
  * default config. Changes only with the build algorithm, the tree layout
  * or the cave (re-pinned for the 4-wide layout; the same with gcc and
  * clang on x86-64 and with gcc on aarch64 under qemu). */
-#define CAVE_TREE_CHECKSUM 0x1238b77b3116fbf9ULL
+#define CAVE_TREE_CHECKSUM 0x5da0fbb61cf4c9a1ULL
 
 /* ---- helpers --------------------------------------------------------------- */
 

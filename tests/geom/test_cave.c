@@ -27,9 +27,9 @@
 #include "gr_test.h"
 
 /* Pinned: change them only with the cave, and say so in docs/cave.md. */
-#define CAVE_VERTS 709u
-#define CAVE_TRIS 1258u
-#define CAVE_CHECKSUM 0xbfa042fc155a80e9ULL
+#define CAVE_VERTS 869u
+#define CAVE_TRIS 1492u
+#define CAVE_CHECKSUM 0x2fc383ac4bf8eff0ULL
 
 /* The openings, as documented: x0, x1, y0, y1 in the slab 0 <= z <= 2.5. */
 static const float upper_hole[4] = {-1.0f, 1.0f, -0.3f, 1.0f};
@@ -613,11 +613,11 @@ static int same_point(gr_vec3 a, gr_vec3 b) { return a.x == b.x && a.y == b.y &&
  * foot, the cliff top's sides and back? */
 static int on_outline(gr_vec3 a, gr_vec3 b)
 {
-    int side = (a.x == b.x) && (fabsf(a.x) == 60.0f);
-    if (a.z >= 2.1f && b.z >= 2.1f) {
-        return side || (a.y == -40.0f && b.y == -40.0f);
-    }
-    return a.y == 25.0f && b.y == 25.0f && (side || (a.z == -70.0f && b.z == -70.0f));
+    /* The massif is closed on its sides, back and top: the only open
+     * edges are its foot, y = -40 (below any sea floor), round the cliff,
+     * the side walls and the back wall. */
+    return a.y == -40.0f && b.y == -40.0f && (a.z >= 2.1f || b.z >= 2.1f || fabsf(a.x) == 60.0f ||
+                                              a.z == -70.0f);
 }
 
 /* No cracks and no T-junctions anywhere: every edge off the outline is

@@ -24,9 +24,9 @@
 #include "gr_test.h"
 
 /* Pinned: change them only with the cave, and say so in docs/bench.md. */
-#define ROUGH_VERTS 67472u
-#define ROUGH_TRIS 133976u
-#define ROUGH_CHECKSUM 0x2feb82dbe6d44048ULL
+#define ROUGH_VERTS 74576u
+#define ROUGH_TRIS 147584u
+#define ROUGH_CHECKSUM 0xc07df9df4efb4f45ULL
 
 static const float upper_hole[4] = {-1.0f, 1.0f, -0.3f, 1.0f};
 static const float lower_hole[4] = {-2.25f, 2.25f, -6.3f, -1.8f};
@@ -84,7 +84,7 @@ static void test_counts(void **state)
     gr_cave_rough_counts(&nv, &nt);
     assert_int_equal(nv, ROUGH_VERTS);
     assert_int_equal(nt, ROUGH_TRIS);
-    assert_true(nt >= 120000u && nt <= 140000u); /* "about 130 k" */
+    assert_true(nt >= 120000u && nt <= 150000u); /* "about 130 k": 134 k of cave, 13.6 k of closed massif */
     assert_int_equal(c->m.n_verts, nv);
     assert_int_equal(c->m.n_tris, nt);
     /* Build writes exactly that much: guard cells past the end stay. */
@@ -290,15 +290,13 @@ static int cmp_edge(const void *a, const void *b)
     return 0;
 }
 
-/* On the mesh's open outline: the cliff's sides and foot, the cliff top's
- * sides and back. */
+/* On the mesh's open outline: the massif's foot at y = -40 (round the
+ * cliff, the side walls and the back wall); its sides, back and top are
+ * closed. */
 static int on_outline(const float *p)
 {
-    int side = (p[0] == p[3]) && (fabsf(p[0]) == 60.0f);
-    if (p[2] >= 2.0f && p[5] >= 2.0f) {
-        return side || (p[1] == -40.0f && p[4] == -40.0f);
-    }
-    return p[1] == 25.0f && p[4] == 25.0f && (side || (p[2] == -70.0f && p[5] == -70.0f));
+    return p[1] == -40.0f && p[4] == -40.0f &&
+           (p[2] >= 2.0f || p[5] >= 2.0f || fabsf(p[0]) == 60.0f || p[2] == -70.0f);
 }
 
 /* No cracks, no T-junctions: each edge off the outline is met, by

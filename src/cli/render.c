@@ -50,7 +50,8 @@ void cli_help_render(void)
            "  --spp N         reference: samples per integral (render.spp, default 64)\n"
            "  --aov NAME      write one part instead of the image: reflection,\n"
            "                  transmission, floor-sun, floor-sky, scatter-sun,\n"
-           "                  scatter-sky, rock or water-mask (use .pfm for linear values)\n"
+           "                  scatter-sky, transmission-sun, transmission-sky, rock or\n"
+           "                  water-mask (use .pfm for linear values)\n"
            "  --cache FILE    keep the precomputed fields in FILE: reused when every input\n"
            "                  they depend on is unchanged, else recomputed and rewritten\n");
 }
@@ -311,7 +312,8 @@ int cli_render(int argc, char **argv)
         aov_i = gr_aov_from_name(aov);
         if (aov_i < 0) {
             return cli_usage("--aov '%s': expected beauty, reflection, transmission, floor-sun, "
-                             "floor-sky, scatter-sun, scatter-sky, rock or water-mask",
+                             "floor-sky, scatter-sun, scatter-sky, transmission-sun, "
+                             "transmission-sky, rock or water-mask",
                              aov);
         }
     }

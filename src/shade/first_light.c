@@ -368,6 +368,10 @@ static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
         return o->rock;
     case GR_AOV_WATER_MASK:
         return o->water ? gr_v3(1.0f, 1.0f, 1.0f) : gr_v3(0.0f, 0.0f, 0.0f);
+    case GR_AOV_TRANS_SUN:
+        return gr_v3_add(w->floor_sun, w->scat_sun);
+    case GR_AOV_TRANS_SKY:
+        return gr_v3_add(w->floor_sky, w->scat_sky);
     default:
         return gr_v3_add(gr_v3_add(gr_v3_add(w->refl, tr), o->rock), o->other);
     }
@@ -435,7 +439,8 @@ void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
 
 static const char *const aov_names[GR_AOV_COUNT] = {
     "beauty",      "reflection",  "transmission", "floor-sun", "floor-sky",
-    "scatter-sun", "scatter-sky", "rock",         "water-mask"};
+    "scatter-sun", "scatter-sky", "rock",         "water-mask", "transmission-sun",
+    "transmission-sky"};
 
 const char *gr_aov_name(gr_aov a)
 {

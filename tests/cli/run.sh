@@ -270,7 +270,8 @@ expect 0 '' -- $G render $Q --set render.sun_visibility=grid -o "$T/qg.ppm"
 expect 0 '' -- $G render $Q --set render.interface=paper --set render.occlusion=above_water \
     --set render.occluded_reflection=black -o "$T/qp.ppm"
 cmp -s "$T/q.ppm" "$T/qp.ppm" && bad "the paper's options change nothing" || ok
-for a in beauty reflection transmission floor-sun floor-sky scatter-sun scatter-sky rock water-mask; do
+for a in beauty reflection transmission floor-sun floor-sky scatter-sun scatter-sky \
+         transmission-sun transmission-sky rock water-mask; do
     expect 0 '' -- $G render $Q --aov $a -o "$T/aov-$a.pfm"
 done
 expect 0 '' -- $G render $Q --aov beauty -o "$T/qb.ppm"

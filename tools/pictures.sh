@@ -1,0 +1,43 @@
+#!/bin/sh
+# The pictures of README and docs/transport.md, rendered by grotto itself:
+#   sh tools/pictures.sh            (after make; BUILD=build by default)
+# Every picture is one `grotto render` command below, so each can be
+# re-made and checked by hand. The grotto's pictures share one cache of
+# the precomputed fields (they differ only in camera, sun and AOV, which
+# the fields do not depend on), so only the first one pays for it.
+set -eu
+BUILD=${BUILD:-build}
+G=$BUILD/grotto
+OUT=docs/img
+CACHE=${TMPDIR:-/tmp}/grotto-pictures.cache
+mkdir -p "$OUT"
+R="$G render --quiet --cache $CACHE"
+# The light through the tunnel reaches the floor when the sun is low
+# enough for its refracted beam (47 degrees from the vertical at 12
+# degrees of elevation) to pass the 2.5 m of rock under the water.
+SUN="--set sun.elevation=20"
+# Inside, 1.2 m above the water, looking back at the entrance (the
+# default view): the bright slit above the water, the sunlit floor seen
+# through the water near the entrance, dark water under the vault.
+$R $SUN --set image.exposure=4 -o $OUT/grotto.png
+# The paper's figure 10: a low and a high viewpoint.
+$R $SUN --set image.exposure=4 --set 'camera.position=2 0.4 -30' --set 'camera.look_at=0 0.2 0' \
+    -o $OUT/grotto-low.png
+$R $SUN --set image.exposure=4 --set 'camera.position=2 9 -34' --set 'camera.look_at=0 -3 -4' \
+    -o $OUT/grotto-high.png
+# The paper's figure 9: the transmitted light by the sun and by the sky.
+$R $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' --set 'camera.look_at=0 -3 -4' \
+    --aov transmission-sun -o $OUT/grotto-fig9-sun.png
+$R $SUN --set image.exposure=9 --set 'camera.position=2 9 -34' --set 'camera.look_at=0 -3 -4' \
+    --aov transmission-sky -o $OUT/grotto-fig9-sky.png
+# The rock under the water casts its shadow (full occlusion, default) or
+# not (the paper's test above the water only): transmitted light.
+$G render --quiet $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
+    --set 'camera.look_at=0 -3 -4' --aov transmission -o $OUT/occlusion-full.png
+$G render --quiet $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
+    --set 'camera.look_at=0 -3 -4' --set render.occlusion=above_water --aov transmission \
+    -o $OUT/occlusion-paper.png
+# The open sea (no occluder).
+$G render --quiet demos/open-sea.ini --set image.exposure=0 -o $OUT/open-sea.png
+rm -f "$CACHE"
+echo "pictures: written to $OUT"

@@ -38,7 +38,7 @@ builtin|--method first_light
 paper|demos/paper.ini --method first_light
 open-sea|demos/open-sea.ini --method first_light
 fast-grotto|tests/golden/quick.ini
-fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black
+fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black --set render.scatter_sky=triple
 fast-grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid
 reference-grotto|tests/golden/quick.ini --method reference --spp 8
 fast-open-sea|demos/open-sea.ini --set render.rays=48 --set render.steps=8

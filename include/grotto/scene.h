@@ -157,6 +157,10 @@ typedef struct gr_render_desc {
                              water only); 0: the underwater path too */
     int black_reflection; /* 1: an occluded reflection is black (the
                              paper); 0: it shows the rock's radiance */
+    int scatter_triple;   /* 1: the sky's scattering by the paper's SH
+                             triple product (eq. 11, 14); 0: by a table of
+                             the sky times the exact phase function per
+                             view direction (docs/transport.md) */
     int sun_grid;         /* 1: the sun's visibility in the water from a
                              grid (the volume grid's points); 0: traced
                              at every sample */

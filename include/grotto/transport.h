@@ -36,6 +36,7 @@ extern "C" {
 #endif
 
 #define GR_TR_MAX_COEFFS 64 /* 8 bands, the scene's limit */
+#define GR_TR_TABLE 17      /* nodes per side of the scattering table */
 
 /* The parts of the radiance of a pixel (the --aov names), each as it
  * reaches the eye: water pixels are refl + the four transmitted parts +
@@ -75,6 +76,11 @@ typedef struct gr_transport {
      * water and its product matrix per channel */
     gr_real sky_w[3 * GR_TR_MAX_COEFFS];
     gr_real *sky_m;  /* 3 * nc * nc */
+    /* render.scatter_sky = table: per view direction w_v on a
+     * GR_TR_TABLE x GR_TR_TABLE grid over the refracted view cone,
+     * W_c,k(w_v) = integral S'_c(w) rho(w . w_v) y_k(w) dw, so eq. 11 is
+     * sigma_s E_v . W; 3 * nc floats a node (NULL with triple) */
+    gr_real *sky_wt;
     gr_sh_gaunt_entryf *gaunt;
     size_t n_gaunt;
     gr_real hg_zonal[8];

@@ -85,7 +85,8 @@ typedef enum special {
     SP_OCCLUSION,
     SP_OCC_REFL,
     SP_WATER_TYPE, /* water.type: a named preset of sigma_a, sigma_s, g */
-    SP_SUN_VIS
+    SP_SUN_VIS,
+    SP_SCATTER_SKY
 } special;
 
 typedef struct key_def {
@@ -174,6 +175,7 @@ static const key_def keys[] = {
     KENUM("render", "occlusion", SP_OCCLUSION, "full, above_water"),
     KENUM("render", "occluded_reflection", SP_OCC_REFL, "rock, black"),
     KENUM("render", "sun_visibility", SP_SUN_VIS, "traced, grid"),
+    KENUM("render", "scatter_sky", SP_SCATTER_SKY, "table, triple"),
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -520,6 +522,10 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
         }
         break;
     }
+    case SP_SCATTER_SKY:
+        ok = (strcmp(v, "table") == 0 || strcmp(v, "triple") == 0);
+        s->render.scatter_triple = (strcmp(v, "triple") == 0);
+        break;
     case SP_SUN_VIS:
         ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0);
         s->render.sun_grid = (strcmp(v, "grid") == 0);
@@ -1270,6 +1276,7 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "occlusion = %s\n", s->render.above_water_only ? "above_water" : "full");
     put(&b, "occluded_reflection = %s\n", s->render.black_reflection ? "black" : "rock");
     put(&b, "sun_visibility = %s\n", s->render.sun_grid ? "grid" : "traced");
+    put(&b, "scatter_sky = %s\n", s->render.scatter_triple ? "triple" : "table");
     return b.len;
 }
 

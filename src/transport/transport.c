@@ -25,8 +25,8 @@
 
 /* Floats and bytes of each part of the block. */
 typedef struct tr_layout {
-    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f;
-    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, total;
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f;
+    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, total;
 } tr_layout;
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
@@ -55,6 +55,7 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     }
     lo->skym_f = 3u * nc * nc;
     lo->sun_f = s->render.sun_grid ? nv : 0;
+    lo->wt_f = s->render.scatter_triple ? 0 : (uint64_t)GR_TR_TABLE * GR_TR_TABLE * 3u * nc;
     lo->n_gaunt = gr_sh_gaunt_count(s->render.sh_bands);
     lo->off_floor = off;
     off = align16(off + (size_t)lo->floor_f * sizeof(float));
@@ -68,6 +69,8 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     off = align16(off + (size_t)lo->n_gaunt * sizeof(gr_sh_gaunt_entry));
     lo->off_sun = off;
     off = align16(off + (size_t)lo->sun_f * sizeof(float));
+    lo->off_wt = off;
+    off = align16(off + (size_t)lo->wt_f * sizeof(gr_real));
     lo->total = off;
     return GR_OK;
 }
@@ -179,6 +182,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->sky_m = (gr_real *)(void *)(base + lo.off_skym);
     tr->gaunt = (gr_sh_gaunt_entryf *)(void *)(base + lo.off_gaunt);
     tr->sun_v = (lo.sun_f > 0) ? (float *)(void *)(base + lo.off_sun) : NULL;
+    tr->sky_wt = (lo.wt_f > 0) ? (gr_real *)(void *)(base + lo.off_wt) : NULL;
     for (n = 0; n < lo.off_gaunt; n++) {
         base[n] = 0;
     }
@@ -309,6 +313,103 @@ void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
     }
 }
 
+/* The view direction under the water of scattering-table node (i, j):
+ * its horizontal part on a square grid over the disc of refracted view
+ * directions (radius 1/n, the critical angle's sine), clamped to it. */
+static gr_vec3 table_dir(const gr_transport *tr, int i, int j)
+{
+    gr_real s = GR_R(1.0) / tr->ior, n1 = (gr_real)(GR_TR_TABLE - 1);
+    gr_real qx = GR_R(-1.0) + (GR_R(2.0) * (gr_real)i / n1);
+    gr_real qz = GR_R(-1.0) + (GR_R(2.0) * (gr_real)j / n1);
+    gr_real q2 = (qx * qx) + (qz * qz);
+    if (q2 > GR_R(1.0)) {
+        gr_real f = GR_R(1.0) / gr_sqrtf(q2);
+        qx *= f;
+        qz *= f;
+        q2 = GR_R(1.0);
+    }
+    return gr_v3(qx * s, -gr_sqrtf(GR_R(1.0) - (q2 * s * s)), qz * s);
+}
+
+/* W_c,k(w_v) = integral S'_c(w) rho(w . w_v) y_k(w) dw at every node: the
+ * sky and the exact phase function together, projected on the basis the
+ * volume field E_v is in. Eq. 11 is then exact up to E_v's own band limit
+ * (the paper's triple product also truncates rho, which for sea water's
+ * forward peak, g ~ 0.9, is far from band-limited). A midpoint rule of
+ * 64 x 128 cells over the air's hemisphere, each direction's sky, basis
+ * and weight computed once and spread over every node, summed in a fixed
+ * order. */
+static void scatter_table(gr_transport *tr, const gr_sky *sky)
+{
+    const int nt = 64, np = 128, nodes = GR_TR_TABLE * GR_TR_TABLE;
+    int a = 0, b = 0, k = 0, q = 0, nc = tr->nc;
+    gr_real da = (GR_R(1.0) / (gr_real)nt) * (GR_R(2.0) * GR_PIF / (gr_real)np);
+    gr_vec3 wvs[GR_TR_TABLE * GR_TR_TABLE];
+    for (q = 0; q < nodes; q++) {
+        wvs[q] = table_dir(tr, q % GR_TR_TABLE, q / GR_TR_TABLE);
+    }
+    for (k = 0; k < nodes * 3 * nc; k++) {
+        tr->sky_wt[k] = GR_R(0.0);
+    }
+    for (a = 0; a < nt; a++) {
+        gr_real ca = (GR_R(a) + GR_R(0.5)) / (gr_real)nt;
+        gr_real sa = gr_sqrtf(GR_R(1.0) - (ca * ca));
+        for (b = 0; b < np; b++) {
+            gr_real phi = GR_R(2.0) * GR_PIF * (GR_R(b) + GR_R(0.5)) / (gr_real)np;
+            gr_vec3 ad = gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
+            gr_vec3 w = gr__tr_water_dir(tr, ad);
+            gr_vec3 L = gr_sky_radiance(sky, ad);
+            gr_real base = da * ca / (tr->ior * tr->ior * w.y), y[GR_TR_MAX_COEFFS];
+            gr_real ly[3 * GR_TR_MAX_COEFFS];
+            gr_sh_eval_f(tr->bands, w, y);
+            for (k = 0; k < nc; k++) {
+                ly[k] = L.x * y[k] * base;
+                ly[nc + k] = L.y * y[k] * base;
+                ly[(2 * nc) + k] = L.z * y[k] * base;
+            }
+            for (q = 0; q < nodes; q++) {
+                gr_real f = gr_transport_phase(tr, gr_v3_dot(w, wvs[q]));
+                gr_real *out = &tr->sky_wt[(size_t)q * 3u * (size_t)nc];
+                for (k = 0; k < 3 * nc; k++) {
+                    out[k] += ly[k] * f;
+                }
+            }
+        }
+    }
+}
+
+/* The table's W at the view direction wv (bilinear between nodes). */
+static void table_at(const gr_transport *tr, gr_vec3 wv, gr_real *out)
+{
+    gr_real s = GR_R(1.0) / tr->ior, n1 = (gr_real)(GR_TR_TABLE - 1);
+    gr_real tx = ((wv.x / s) + GR_R(1.0)) * GR_R(0.5) * n1;
+    gr_real tz = ((wv.z / s) + GR_R(1.0)) * GR_R(0.5) * n1;
+    int ix = 0, iz = 0, k = 0, m = 3 * tr->nc;
+    gr_real fx = 0, fz = 0;
+    const gr_real *a, *b, *c, *d;
+    tx = gr_clampr(tx, GR_R(0.0), n1);
+    tz = gr_clampr(tz, GR_R(0.0), n1);
+    ix = (int)tx;
+    iz = (int)tz;
+    if (ix > GR_TR_TABLE - 2) {
+        ix = GR_TR_TABLE - 2;
+    }
+    if (iz > GR_TR_TABLE - 2) {
+        iz = GR_TR_TABLE - 2;
+    }
+    fx = tx - (gr_real)ix;
+    fz = tz - (gr_real)iz;
+    a = &tr->sky_wt[(size_t)((iz * GR_TR_TABLE) + ix) * (size_t)m];
+    b = a + m;
+    c = a + ((size_t)GR_TR_TABLE * (size_t)m);
+    d = c + m;
+    for (k = 0; k < m; k++) {
+        gr_real lo = a[k] + (fx * (b[k] - a[k]));
+        gr_real hi = c[k] + (fx * (d[k] - c[k]));
+        out[k] = lo + (fz * (hi - lo));
+    }
+}
+
 void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
 {
     /* A midpoint rule over the air's hemisphere in (cos theta, phi):
@@ -350,6 +451,9 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
     for (c = 0; c < 3; c++) {
         gr_sh_product_matrixf(tr->gaunt, tr->n_gaunt, tr->bands, &tr->sky_w[c * nc],
                               &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc]);
+    }
+    if (tr->sky_wt != NULL) {
+        scatter_table(tr, sky);
     }
 }
 
@@ -575,12 +679,19 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             }
         }
     }
+    if (tr->sky_wt != NULL) {
+        table_at(tr, wv, e);
+    }
     for (c = 0; c < 3; c++) {
-        const gr_real *m = &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc];
-        for (k = 0; k < nc; k++) {
-            wsk[k] = dot_n(&m[(size_t)k * (size_t)nc], rho, nc);
+        if (tr->sky_wt != NULL) {
+            scat_sky[c] = ch(tr->sigma_s, c) * dot_n(&acc[c * nc], &e[c * nc], nc);
+        } else {
+            const gr_real *m = &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc];
+            for (k = 0; k < nc; k++) {
+                wsk[k] = dot_n(&m[(size_t)k * (size_t)nc], rho, nc);
+            }
+            scat_sky[c] = ch(tr->sigma_s, c) * dot_n(&acc[c * nc], wsk, nc);
         }
-        scat_sky[c] = ch(tr->sigma_s, c) * dot_n(&acc[c * nc], wsk, nc);
         sun_acc[c] *= ch(tr->sigma_s, c) * ch(tr->sun_e, c) * ph_sun;
     }
     out->scat_sky = v3_pos(gr_v3_scale(gr_v3(scat_sky[0], scat_sky[1], scat_sky[2]), exit));

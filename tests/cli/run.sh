@@ -268,7 +268,7 @@ cmp -s "$T/qr.ppm" "$T/qr1.ppm" && ok || bad "reference: 1 thread and all thread
 cmp -s "$T/q.ppm" "$T/qr.ppm" && bad "reference and fast give the same bytes" || ok
 expect 0 '' -- $G render $Q --set render.sun_visibility=grid -o "$T/qg.ppm"
 expect 0 '' -- $G render $Q --set render.interface=paper --set render.occlusion=above_water \
-    --set render.occluded_reflection=black -o "$T/qp.ppm"
+    --set render.occluded_reflection=black --set render.scatter_sky=triple -o "$T/qp.ppm"
 cmp -s "$T/q.ppm" "$T/qp.ppm" && bad "the paper's options change nothing" || ok
 for a in beauty reflection transmission floor-sun floor-sky scatter-sun scatter-sky \
          transmission-sun transmission-sky rock water-mask; do

@@ -169,7 +169,7 @@ static void test_error_keys(void **state)
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
                  "floor_grid, volume_grid, rays, sh_bands, steps, spp, extent, interface, "
-                 "occlusion, occluded_reflection, sun_visibility)");
+                 "occlusion, occluded_reflection, sun_visibility, scatter_sky)");
     expect_error("[water]\nior = 1.3\ndepth = 3\nior = 1.3\n", GR_EFORMAT,
                  "scene.ini:4: duplicate key water.ior (first given on line 2)");
     /* The same key in two sections of the file is still a duplicate. */

@@ -65,14 +65,14 @@ static gr_vec3 part(const gr_fl_pixel *p, int k)
 void cli_help_bench_transport(void)
 {
     printf("usage: grotto bench transport [SCENE] [--size WxH] [--spp N] [--runs N] [--quick]\n"
-           "                              [--json] [--set section.key=value]...\n"
+           "                              [--accuracy] [--json] [--set section.key=value]...\n"
            "\n"
            "The paper's fast path against the reference integrator (docs/transport.md):\n"
            "precompute and frame times (1 thread and all threads, medians of --runs,\n"
            "default 3) and the relative RMSE over water pixels of every part of the\n"
            "image, fast against reference (--spp samples, default 256) at --size\n"
-           "(default 160x120). --quick: small sizes for a smoke test (numbers\n"
-           "meaningless).\n");
+           "(default 160x120). --accuracy: the errors only, no timings. --quick: small\n"
+           "sizes for a smoke test (numbers meaningless).\n");
 }
 
 typedef struct bt_ctx {
@@ -216,7 +216,7 @@ int cli_bench_transport(int argc, char **argv)
     gr_error err;
     cli_world world;
     int i = 0, json = 0, quick = 0, runs = 3, spp = 256, aw = 160, ah = 120, r = 0, k = 0;
-    int all = 1, fw = 640, fh = 480;
+    int all = 1, fw = 640, fh = 480, acc_only = 0;
     double pre1[16], preA[16], fr1[16], frA[16], table[4];
     double m_pre1 = 0, m_preA = 0, m_fr1 = 0, m_frA = 0, t_fast = 0, t_ref = 0, t_grid = 0;
     double err_fast[N_PARTS], err_grid[N_PARTS], err_paper[N_PARTS], err_occl[N_PARTS];
@@ -235,6 +235,8 @@ int cli_bench_transport(int argc, char **argv)
             json = 1;
         } else if (strcmp(a, "--quick") == 0) {
             quick = 1;
+        } else if (strcmp(a, "--accuracy") == 0) {
+            acc_only = 1;
         } else if ((strcmp(a, "--runs") == 0 || strcmp(a, "--spp") == 0) && i + 1 < argc) {
             int *dst = (strcmp(a, "--runs") == 0) ? &runs : &spp;
             int hi = (dst == &runs) ? 16 : 1048576;
@@ -281,7 +283,7 @@ int cli_bench_transport(int argc, char **argv)
 #endif
 
     /* precompute and frame, 1 thread and all */
-    for (r = 0; r < runs && st == GR_OK; r++) {
+    for (r = 0; r < runs && st == GR_OK && !acc_only; r++) {
         int pass = 0;
         for (pass = 0; pass < 2 && st == GR_OK; pass++) {
             int th = (pass == 0) ? 1 : all;
@@ -311,14 +313,14 @@ int cli_bench_transport(int argc, char **argv)
             bt_free(&c);
         }
     }
-    if (st == GR_OK) {
+    if (st == GR_OK && !acc_only) {
         m_pre1 = bench_median(pre1, runs);
         m_preA = bench_median(preA, runs);
         m_fr1 = bench_median(fr1, runs);
         m_frA = bench_median(frA, runs);
     }
     /* the paper's table 1: K = 32 x 32 x layers, the precompute only */
-    for (k = 0; k < 4 && st == GR_OK && !quick; k++) {
+    for (k = 0; k < 4 && st == GR_OK && !quick && !acc_only; k++) {
         static const int layers[4] = {2, 4, 8, 16};
         bt_ctx c;
         memset(&c, 0, sizeof c);
@@ -386,7 +388,7 @@ int cli_bench_transport(int argc, char **argv)
         bench_json_num("precompute_s_all", m_preA, 0);
         bench_json_num("frame_s_1", m_fr1, 0);
         bench_json_num("frame_s_all", m_frA, 0);
-        if (!quick) {
+        if (!quick && !acc_only) {
             printf("\"table1_s\": [%.6g, %.6g, %.6g, %.6g], ", table[0], table[1], table[2],
                    table[3]);
         }
@@ -410,11 +412,13 @@ int cli_bench_transport(int argc, char **argv)
            s.render.floor_grid[0], s.render.floor_grid[1], s.render.volume_grid[0],
            s.render.volume_grid[1], s.render.volume_grid[2], s.render.rays, s.render.sh_bands,
            all);
-    printf("  precompute   %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 11.42 s\n", m_pre1,
-           m_preA, all);
-    printf("  frame %dx%d %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 1.484 s\n", fw, fh,
-           m_fr1, m_frA, all);
-    if (!quick) {
+    if (!acc_only) {
+        printf("  precompute   %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 11.42 s\n",
+               m_pre1, m_preA, all);
+        printf("  frame %dx%d %8.3f s (1 thread)  %8.3f s (%d threads)  paper: 1.484 s\n", fw,
+               fh, m_fr1, m_frA, all);
+    }
+    if (!quick && !acc_only) {
         printf("  table 1, K = 32x32x{2,4,8,16}: %.3f %.3f %.3f %.3f s  paper: 2.266 4.547 "
                "11.42 53.31 s\n",
                table[0], table[1], table[2], table[3]);

@@ -68,8 +68,16 @@ gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error
  * 1 on success, 0 otherwise (*out untouched). */
 int cli_parse_int(const char *s, long lo, long hi, int *out);
 
-/* n bytes aligned to 16 (posix_memalign), NULL on failure; free with free(). */
+/* Every allocation of the program goes through these (or cli_allocator
+ * for io/ readers), so that a test can make the Nth one fail:
+ * GROTTO_FAIL_ALLOC=N (docs/robustness.md). NULL on failure; free with
+ * free(). cli_alloc16: aligned to 16 (posix_memalign). */
+void *cli_malloc(size_t n);
+void *cli_calloc(size_t n, size_t size);
 void *cli_alloc16(size_t n);
+const gr_allocator *cli_allocator(void);
+/* *out = a * b; 0 (and *out untouched) if it overflows size_t. */
+int cli_mul(size_t a, size_t b, size_t *out);
 
 /* One frame of `grotto render` (frame.c): waves, primary visibility by
  * ray casting or by the rasterizer, shading. */

@@ -62,8 +62,8 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
     if (s->cave.builtin) {
         uint32_t nv = 0, nt = 0;
         gr_cave_builtin_counts(&nv, &nt);
-        w->builtin_verts = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
-        w->builtin_idx = (uint32_t *)malloc(sizeof(uint32_t) * 3u * nt);
+        w->builtin_verts = (gr_vec3 *)cli_malloc(sizeof(gr_vec3) * nv);
+        w->builtin_idx = (uint32_t *)cli_malloc(sizeof(uint32_t) * 3u * nt);
         if (w->builtin_verts == NULL || w->builtin_idx == NULL) {
             cli_free_world(w);
             return gr_error_set(err, GR_ENOMEM, "out of memory building the built-in cave");
@@ -72,7 +72,7 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
     } else if (!s->cave.none) {
         st = gr_scene_resolve_path(s, s->cave.obj, path, sizeof path, err);
         if (st == GR_OK) {
-            st = gr_obj_load(path, NULL, &w->obj, err);
+            st = gr_obj_load(path, cli_allocator(), &w->obj, err);
             if (st == GR_EIO) {
                 blame_key(s, s->cave.obj_line, "cave.mesh", err);
             }
@@ -89,7 +89,7 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
     if (s->sky.kind == GR_SKY_ENVMAP) {
         st = gr_scene_resolve_path(s, s->sky.envmap, path, sizeof path, err);
         if (st == GR_OK) {
-            st = gr_envmap_load(path, NULL, &w->envmap, err);
+            st = gr_envmap_load(path, cli_allocator(), &w->envmap, err);
             if (st == GR_EIO) {
                 blame_key(s, s->sky.envmap_line, "sky.envmap", err);
             }
@@ -127,15 +127,71 @@ int cli_parse_int(const char *s, long lo, long hi, int *out)
     return 1;
 }
 
+/* The allocation-failure hook for tests (docs/robustness.md): with
+ * GROTTO_FAIL_ALLOC=N in the environment, the program's Nth allocation
+ * (counting every cli_malloc, cli_calloc, cli_alloc16 and allocation by
+ * an io/ reader through cli_allocator) fails as if memory had run out.
+ * Allocations happen on the main thread only. */
+static long alloc_calls = 0, alloc_fail_at = -1;
+
+static int alloc_fails(void)
+{
+    if (alloc_fail_at < 0) {
+        const char *e = getenv("GROTTO_FAIL_ALLOC");
+        alloc_fail_at = (e != NULL) ? strtol(e, NULL, 10) : 0;
+    }
+    alloc_calls++;
+    return alloc_fail_at > 0 && alloc_calls == alloc_fail_at;
+}
+
+void *cli_malloc(size_t n)
+{
+    return alloc_fails() ? NULL : malloc((n > 0) ? n : 1);
+}
+
+void *cli_calloc(size_t n, size_t size)
+{
+    return alloc_fails() ? NULL : calloc((n > 0) ? n : 1, (size > 0) ? size : 1);
+}
+
 void *cli_alloc16(size_t n)
 {
     void *p = NULL;
+    if (alloc_fails()) {
+        return NULL;
+    }
     /* malloc guarantees only alignof(max_align_t), which is 8 on 32-bit
      * ARM; the BVH wants 16. */
     if (posix_memalign(&p, 16, (n > 0) ? n : 1) != 0) {
         return NULL;
     }
     return p;
+}
+
+static void *cli_realloc_fn(void *ud, void *p, size_t old_size, size_t new_size)
+{
+    (void)ud;
+    (void)old_size;
+    if (new_size == 0) {
+        free(p);
+        return NULL;
+    }
+    return alloc_fails() ? NULL : realloc(p, new_size);
+}
+
+const gr_allocator *cli_allocator(void)
+{
+    static const gr_allocator a = {cli_realloc_fn, NULL};
+    return &a;
+}
+
+int cli_mul(size_t a, size_t b, size_t *out)
+{
+    if (a != 0 && b > (size_t)-1 / a) {
+        return 0;
+    }
+    *out = a * b;
+    return 1;
 }
 
 gr_status cli_build_bvh(const gr_mesh *mesh, void **tree, gr_bvh **bvh, gr_error *err)
@@ -178,7 +234,7 @@ void cli_free_world(cli_world *w)
         gr_mesh_data_free(&w->obj);
     }
     if (w->envmap.rgb != NULL) {
-        gr_envmap_free(&w->envmap, NULL);
+        gr_envmap_free(&w->envmap, cli_allocator());
     }
 }
 

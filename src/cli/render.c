@@ -405,9 +405,21 @@ int cli_render(int argc, char **argv)
 #endif
     img.width = scene.image.width;
     img.height = scene.image.height;
-    img.rgb = (float *)malloc(sizeof(float) * 3u * (size_t)img.width * (size_t)img.height);
-    normals = (gr_vec3 *)malloc(sizeof(gr_vec3) * ((size_t)w.mesh.n_verts + 1u));
-    skyvis = (gr_real *)malloc(sizeof(gr_real) * 6u * ((size_t)w.mesh.n_verts + 1u));
+    {
+        /* Checked products: 16384 x 16384 x 12 bytes overflows a 32-bit
+         * size_t. */
+        size_t px = 0, ib = 0, nb = 0, sb = 0, nv1 = (size_t)w.mesh.n_verts + 1u;
+        if (!cli_mul((size_t)img.width, (size_t)img.height, &px) ||
+            !cli_mul(px, 3u * sizeof(float), &ib) || !cli_mul(nv1, sizeof(gr_vec3), &nb) ||
+            !cli_mul(nv1, 6u * sizeof(gr_real), &sb)) {
+            cli_free_world(&w);
+            return cli_fail(GR_ERANGE, "the image or the mesh is too large for this machine's "
+                                       "address space");
+        }
+        img.rgb = (float *)cli_malloc(ib);
+        normals = (gr_vec3 *)cli_malloc(nb);
+        skyvis = (gr_real *)cli_malloc(sb);
+    }
     if (img.rgb == NULL || normals == NULL || skyvis == NULL) {
         free(img.rgb);
         free(normals);
@@ -507,7 +519,7 @@ int cli_scene(int argc, char **argv)
         return cli_fail(st, err.msg);
     }
     n = gr_scene_format(&scene, NULL, 0);
-    buf = (char *)malloc(n + 1);
+    buf = (char *)cli_malloc(n + 1);
     if (buf == NULL) {
         return cli_fail(GR_ENOMEM, "out of memory");
     }

@@ -139,3 +139,11 @@ gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1)
     }
     return (gr_expf(-k * l0) - gr_expf(-k * l1)) / k;
 }
+
+gr_vec3 gr__tr_stratum_dir(int j, int nt, int np, uint64_t h)
+{
+    gr_real ca = GR_R(1.0) - ((GR_R((j % nt)) + gr_hash_unit(h)) / (gr_real)nt);
+    gr_real phi = GR_R(2.0) * GR_PIF * (GR_R((j / nt)) + gr_hash_unit(gr_hash64(h))) / (gr_real)np;
+    gr_real sa = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - (ca * ca)));
+    return gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
+}

@@ -23,16 +23,6 @@
  */
 #include "transport_int.h"
 
-/* The air direction of stratum j of an n_theta x n_phi split of the upper
- * hemisphere (uniform in cos theta and phi), jittered by h. */
-static gr_vec3 stratum_dir(int j, int nt, int np, uint64_t h)
-{
-    gr_real ca = GR_R(1.0) - ((GR_R((j % nt)) + gr_hash_unit(h)) / (gr_real)nt);
-    gr_real phi = GR_R(2.0) * GR_PIF * (GR_R((j / nt)) + gr_hash_unit(gr_hash64(h))) / (gr_real)np;
-    gr_real sa = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - (ca * ca)));
-    return gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
-}
-
 void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 d,
                             int spp, uint64_t key, gr_tr_rock_fn rock_fn, const void *rock_ctx,
                             gr_tr_parts *out)
@@ -80,7 +70,7 @@ void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x
         }
         {
             int j = (int)(((uint64_t)s + shift) % (uint64_t)spp);
-            gr_vec3 a = stratum_dir(j, nt, np, gr_hash64(base + (uint64_t)(2 * s) + 1u));
+            gr_vec3 a = gr__tr_stratum_dir(j, nt, np, gr_hash64(base + (uint64_t)(2 * s) + 1u));
             gr_vec3 w = gr__tr_water_dir(tr, a);
             gr_vec3 e = gr_transport_path(tr, p, w, NULL);
             if (e.x > GR_R(0.0) || e.y > GR_R(0.0) || e.z > GR_R(0.0)) {
@@ -112,7 +102,7 @@ void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x
         gr_vec3 e_sky = gr_v3(0.0f, 0.0f, 0.0f);
         int j = 0;
         for (j = 0; j < spp; j++) {
-            gr_vec3 a = stratum_dir(j, nt, np, gr_hash64(base ^ (0x666c6f6full + (uint64_t)j)));
+            gr_vec3 a = gr__tr_stratum_dir(j, nt, np, gr_hash64(base ^ (0x666c6f6full + (uint64_t)j)));
             gr_vec3 w = gr__tr_water_dir(tr, a);
             gr_vec3 e = gr_transport_path(tr, bottom, w, NULL);
             if (e.x > GR_R(0.0) || e.y > GR_R(0.0) || e.z > GR_R(0.0)) {

@@ -266,11 +266,8 @@ void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
         }
         for (j = 0; j < M; j++) {
             uint64_t h = gr_hash64(gr_hash64(key + i) + (uint64_t)j);
-            gr_real ca = GR_R(1.0) - ((GR_R((j % nt)) + gr_hash_unit(h)) / (gr_real)nt);
-            gr_real phi = GR_R(2.0) * GR_PIF * (GR_R((j / nt)) + gr_hash_unit(gr_hash64(h))) /
-                          (gr_real)np;
-            gr_real sa = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - (ca * ca)));
-            gr_vec3 a = gr_v3(sa * gr_cosf(phi), ca, sa * gr_sinf(phi));
+            gr_vec3 a = gr__tr_stratum_dir(j, nt, np, h);
+            gr_real ca = a.y;
             gr_vec3 w = gr__tr_water_dir(tr, a);
             gr_vec3 e = gr_transport_path(tr, p, w, NULL);
             /* Uniform in the air's solid angle: each ray weighs 2 pi / M

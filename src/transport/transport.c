@@ -47,11 +47,12 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     lo->floor_f = nf * 3u * nc;
     lo->vol_f = nv * 3u * nc;
     if (lo->floor_f + lo->vol_f > TR_FIELD_LIMIT) {
+        /* (The core's formatter has no 64-bit conversion; millions fit.) */
         return gr_error_set(err, GR_ERANGE,
-                            "render.floor_grid and render.volume_grid: %llu floats of "
-                            "precomputed fields, more than the limit of %llu (docs/transport.md)",
-                            (unsigned long long)(lo->floor_f + lo->vol_f),
-                            (unsigned long long)TR_FIELD_LIMIT);
+                            "render.floor_grid and render.volume_grid: %lu million floats of "
+                            "precomputed fields, more than the limit of 268 million (2^28; "
+                            "docs/transport.md)",
+                            (unsigned long)((lo->floor_f + lo->vol_f) / 1000000u));
     }
     lo->skym_f = 3u * nc * nc;
     lo->sun_f = s->render.sun_grid ? nv : 0;

@@ -280,6 +280,8 @@ expect 2 '^grotto: --aov .glow.: expected' -- $G render $Q --aov glow -o "$T/x.p
 expect 2 '^grotto: --method magic: unknown value' -- $G render $Q --method magic -o "$T/x.ppm"
 expect 2 '^grotto: --spp 0: out of range' -- $G render $Q --spp 0 -o "$T/x.ppm"
 expect 2 'render.extent' -- $G render $Q --set 'render.extent=1 2 1 3' -o "$T/x.ppm"
+expect 2 'volume_grid: .* floats .* more than the limit' -- $G render $Q \
+    --set 'render.volume_grid=1024 1024 1024' -o "$T/x.ppm"
 absent "$T/x.ppm"
 # The cache: written, reused (no precompute shown on a terminal), and a
 # damaged, truncated, foreign or stale one recomputed with a notice; the

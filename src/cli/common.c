@@ -27,6 +27,18 @@ gr_status cli_load_scene(const cli_scene_opts *o, gr_scene *s, gr_error *err)
     }
     if (st == GR_OK) {
         st = gr_scene_validate(s, err);
+        /* The checks across keys have no line; name the file at least. */
+        if (st != GR_OK && o->path != NULL && err != NULL) {
+            char tmp[GR_PATH_MAX + sizeof err->msg + 4];
+            size_t n = 0;
+            snprintf(tmp, sizeof tmp, "%.*s: %s", GR_PATH_MAX, o->path, err->msg);
+            n = strlen(tmp);
+            if (n >= sizeof err->msg) {
+                n = sizeof err->msg - 1;
+            }
+            memcpy(err->msg, tmp, n);
+            err->msg[n] = '\0';
+        }
     }
     return st;
 }

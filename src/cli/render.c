@@ -7,9 +7,12 @@
  * count), then write the image atomically: an interrupted or failed render
  * leaves no partial file.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 #include "grotto/shade.h"
 
+#include <errno.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -220,6 +223,35 @@ static int frame_name(const char *pattern, long frame, char *out, size_t cap)
     return n >= 0 && (size_t)n < cap;
 }
 
+/* The directory of the output must exist before the render starts, not only
+ * when the image is written at its end (a '%' in it: not checked). Reports
+ * as the write would, "FILE: cannot write into 'DIR': why" (exit 1). */
+static int out_dir_ok(const char *out)
+{
+    char dir[GR_PATH_MAX];
+    const char *sl = strrchr(out, '/');
+    size_t n = 0;
+    struct stat sb;
+    if (sl == NULL) {
+        return 1;
+    }
+    n = (sl == out) ? 1 : (size_t)(sl - out);
+    if (n >= sizeof dir) {
+        return 1;
+    }
+    memcpy(dir, out, n);
+    dir[n] = '\0';
+    if (strchr(dir, '%') != NULL) {
+        return 1;
+    }
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        int e = (stat(dir, &sb) != 0) ? errno : ENOTDIR;
+        fprintf(stderr, "grotto: %s: cannot write into '%s': %s\n", out, dir, strerror(e));
+        return 0;
+    }
+    return 1;
+}
+
 int cli_render(int argc, char **argv)
 {
     cli_scene_opts o;
@@ -332,8 +364,11 @@ int cli_render(int argc, char **argv)
         {
             const char *b = end + 1;
             f_last = strtol(b, &end, 10);
-            if (end == b || *end != '\0' || f_last < f_first || f_last > 999999) {
+            if (end == b || *end != '\0' || f_last > 999999) {
                 return cli_usage("--frames '%s': expected FIRST:LAST, e.g. 0:99", frames_s);
+            }
+            if (f_last < f_first) {
+                return cli_usage("--frames '%s': the last frame is before the first", frames_s);
             }
         }
     } else if (fps_s != NULL) {
@@ -352,6 +387,10 @@ int cli_render(int argc, char **argv)
             return cli_usage("%s: with --frames, a '%%' in -o must be one %%d (e.g. sea-%%04d.png)",
                              out);
         }
+    }
+
+    if (!out_dir_ok(out)) {
+        return EXIT_RUNTIME;
     }
 
     st = cli_load_scene(&o, &scene, &err);

@@ -4,7 +4,8 @@
  * their reuse from a cache file (--cache FILE), keyed by a hash of every
  * input that changes them (gr_transport_key) and checked in full by
  * gr_cache_read; anything but a perfect match is recomputed and the file
- * rewritten (atomically), never trusted.
+ * rewritten (atomically), never trusted. A file that is not a grotto cache
+ * (FOREIGN) or cannot be read is not overwritten.
  */
 #include "cli.h"
 
@@ -58,6 +59,12 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
         gr_error e;
         if (gr_cache_read(cache, key, sec, 2, &why, &e) == GR_OK) {
             ct->loaded = 1;
+        } else if (why == GR_CACHE_FOREIGN || why == GR_CACHE_ERROR) {
+            /* Not a grotto cache (perhaps the scene or an image, named by
+             * mistake), or not readable (a directory, no permission): it
+             * is left as it is, never overwritten. */
+            fprintf(stderr, "grotto: %s; recomputing, without writing the cache\n", e.msg);
+            cache = NULL;
         } else if (why != GR_CACHE_MISSING) {
             /* Even with --quiet: a cache that cannot be used is news. */
             fprintf(stderr, "grotto: %s; recomputing\n", e.msg);

@@ -6,12 +6,21 @@
  * fsync'ed and renamed over the target. rename() within a directory is
  * atomic on POSIX: a reader sees the old file or the new one, never a
  * truncated one. On any failure the temporary file is removed.
+ *
+ * A process killed while writing (SIGKILL, or SIGINT/SIGTERM, which grotto
+ * does not catch) leaves its temporary file behind. So that these do not
+ * pile up, every write first removes the "<path>.tmp-<pid>-<n>" files next
+ * to path whose pid is not a running process (kill(pid, 0) fails with
+ * ESRCH): exactly that name pattern, never anything else, and never the
+ * file of a live process (a reused pid only delays the removal).
  */
 #define _POSIX_C_SOURCE 200809L
 #include "grotto/io.h"
 #include "io_int.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,9 +115,10 @@ gr_status gr_read_file(const char *path, const gr_allocator *a, char **out, size
         }
     }
     if (ferror(f)) {
+        int e = errno;
         gr__free(a, buf, cap);
         fclose(f);
-        return gr_error_set(err, GR_EIO, "%s: read error", path);
+        return gr_error_set(err, GR_EIO, "%s: read error: %s", path, strerror(e));
     }
     fclose(f);
     if (len > READ_LIMIT) {
@@ -130,6 +140,64 @@ gr_status gr_read_file(const char *path, const gr_allocator *a, char **out, size
     return GR_OK;
 }
 
+/* Removes the temporary files of dead writers of path (see the top of the
+ * file). Best effort: any error just leaves the files. */
+static void remove_stale_temps(const char *path)
+{
+    char dir[GR_PATH_MAX], full[GR_PATH_MAX + 256];
+    const char *slash = strrchr(path, '/');
+    const char *base = (slash != NULL) ? slash + 1 : path;
+    size_t bl = strlen(base);
+    DIR *d = NULL;
+    struct dirent *e = NULL;
+
+    if (bl == 0) {
+        return;
+    }
+    if (slash == NULL) {
+        memcpy(dir, ".", 2);
+    } else if (slash == path) {
+        memcpy(dir, "/", 2);
+    } else {
+        size_t n = (size_t)(slash - path);
+        if (n >= sizeof dir) {
+            return;
+        }
+        memcpy(dir, path, n);
+        dir[n] = '\0';
+    }
+    d = opendir(dir);
+    if (d == NULL) {
+        return;
+    }
+    while ((e = readdir(d)) != NULL) {
+        const char *p = e->d_name;
+        long pid = 0;
+        int digits = 0;
+        if (strncmp(p, base, bl) != 0 || strncmp(p + bl, ".tmp-", 5) != 0) {
+            continue;
+        }
+        for (p += bl + 5; *p >= '0' && *p <= '9' && digits < 9; p++, digits++) {
+            pid = pid * 10 + (*p - '0');
+        }
+        if (digits == 0 || *p != '-' || p[1] == '\0') {
+            continue;
+        }
+        for (p++; *p >= '0' && *p <= '9'; p++) {
+        }
+        if (*p != '\0' || pid <= 0 || pid == (long)getpid()) {
+            continue;
+        }
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) {
+            continue;
+        }
+        if (snprintf(full, sizeof full, "%s/%s", dir, e->d_name) < (int)sizeof full) {
+            (void)unlink(full);
+        }
+    }
+    closedir(d);
+}
+
 gr_status gr_write_file_atomic(const char *path, const void *data, size_t size, gr_error *err)
 {
     static unsigned counter = 0;
@@ -141,6 +209,7 @@ gr_status gr_write_file_atomic(const char *path, const void *data, size_t size, 
     if (n < 0 || (size_t)n >= sizeof tmp) {
         return gr_error_set(err, GR_ERANGE, "%s: path too long", path);
     }
+    remove_stale_temps(path);
     f = fopen(tmp, "wb");
     if (f == NULL) {
         return gr_error_set(err, GR_EIO, "%s: cannot write: %s", path, strerror(errno));

@@ -99,6 +99,8 @@ static double fresnel(double cos_i, double n1, double n2)
     return 0.5 * (rs * rs + rp * rp);
 }
 
+static double chan(gr_vec3 v, int c) { return (double)((c == 0) ? v.x : (c == 1) ? v.y : v.z); }
+
 /* Cosine of the refracted angle for incidence cosine c into index n. */
 static double snell_cos(double c, double n) { return sqrt(1.0 - (1.0 - c * c) / (n * n)); }
 
@@ -115,9 +117,8 @@ static double closed_form(const world *w, const double d[3], int c)
     double cos_v = -d[1], cos_s = sun[1];
     double mu_v = snell_cos(cos_v, n), mu_s = snell_cos(cos_s, n);
     double tv = 1.0 - fresnel(cos_v, 1.0, n), ts = 1.0 - fresnel(cos_s, 1.0, n);
-    double sa = (c == 0) ? s->water.sigma_a.x : (c == 1) ? s->water.sigma_a.y : s->water.sigma_a.z;
-    double ss = (c == 0) ? s->water.sigma_s.x : (c == 1) ? s->water.sigma_s.y : s->water.sigma_s.z;
-    double es = (c == 0) ? s->sun.radiance.x : (c == 1) ? s->sun.radiance.y : s->sun.radiance.z;
+    double sa = chan(s->water.sigma_a, c), ss = chan(s->water.sigma_s, c);
+    double es = chan(s->sun.radiance, c);
     double st = sa + ss, k = st * (1.0 + mu_v / mu_s), len = (double)s->water.depth / mu_v;
     /* refracted directions: horizontal parts shrink by 1/n */
     double wv[3] = {d[0] / n, -mu_v, d[2] / n};
@@ -129,7 +130,6 @@ static double closed_form(const world *w, const double d[3], int c)
     return tv / (n * n) * ss * ew * ph * (1.0 - exp(-k * len)) / k;
 }
 
-static double chan(gr_vec3 v, int c) { return (double)((c == 0) ? v.x : (c == 1) ? v.y : v.z); }
 
 static const double views[4][3] = {
     {0.0, -1.0, 0.0}, {0.3, -0.8, 0.2}, {-0.5, -0.4, 0.1}, {0.1, -0.3, -0.6}};

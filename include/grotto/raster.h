@@ -201,10 +201,11 @@ GR_API gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh 
  * transforms, sorts the triangles into the bands of band_rows rows their
  * pixel-centre rows touch; gr_raster_band_binned then draws a band from its
  * bin only, with exactly the bytes gr_raster_band gives for that band.
- * A triangle touching more than two bands, or one that needs clipping (its
- * screen extent is only known after clipping), goes to one shared "tall"
- * list that every band walks instead: so each triangle takes at most two
- * entries, and the memory bound depends on the triangle count only. */
+ * A triangle that needs clipping is clipped here, once a frame, and binned
+ * by its clipped polygon. A triangle touching more than two bands goes to
+ * one shared "tall" list that every band walks instead: so each triangle
+ * takes at most two entries, and the memory bound depends on the triangle
+ * count only. */
 typedef struct gr_raster_bins {
     int band_rows;   /* rows per band: band k is rows [k band_rows,
                       * min((k + 1) band_rows, height)) */
@@ -236,6 +237,24 @@ GR_API size_t gr_raster_bin_size(int height, int band_rows, int n_meshes, uint64
 GR_API gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
                                int band_rows, void *mem, size_t size, gr_raster_bins *bins,
                                gr_error *err);
+
+/* gr_raster_bin in two steps, so the classification (most of its time)
+ * can run on several threads: gr_raster_bin_classify of triangles
+ * [first, first + count) of the meshes taken one after another (mesh 0's,
+ * then mesh 1's, ...), for ranges covering every triangle once (in any
+ * order, concurrently: each triangle's code depends on the triangle and
+ * fr only, and ranges write disjoint memory), then one
+ * gr_raster_bin_finish, which counts, sorts and describes the bins in
+ * *bins: the very bytes of gr_raster_bin. The arguments must be the same
+ * in every call (otherwise the bins are unspecified, but nothing is read
+ * or written out of bounds). GR_OK, or GR_EINVAL for gr_raster_bin's
+ * argument errors or a range beyond the triangles. */
+GR_API gr_status gr_raster_bin_classify(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                        int n_meshes, int band_rows, void *mem, size_t size,
+                                        uint64_t first, uint64_t count, gr_error *err);
+GR_API gr_status gr_raster_bin_finish(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                      int n_meshes, int band_rows, void *mem, size_t size,
+                                      gr_raster_bins *bins, gr_error *err);
 
 /* gr_raster_band for band band_index of *bins (rows as gr_raster_bins
  * says), drawing only the triangles binned there: the same bytes as

@@ -156,6 +156,22 @@ GR_API gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_re
                                      gr_real z1, gr_vec3 *pos, gr_vec3 *nrm, uint32_t *idx,
                                      gr_error *err);
 
+/* Rows [j0, j1) of gr_water_grid_build's vertices (the same arguments;
+ * pos and nrm are the whole n * n arrays, only rows j0 .. j1 - 1 are
+ * written): the same bits. Each vertex depends on its rest position and
+ * the waves only, so row ranges may be built concurrently (after
+ * gr_waves_update), and a caller that keeps the indices (they depend on n
+ * only: gr_water_grid_indices) rebuilds just the vertices each frame. GR_OK;
+ * GR_EINVAL as gr_water_grid_build, or for rows outside
+ * 0 <= j0 <= j1 <= n. */
+GR_API gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z0,
+                                        gr_real x1, gr_real z1, int j0, int j1, gr_vec3 *pos,
+                                        gr_vec3 *nrm, gr_error *err);
+
+/* The 6 (n - 1)^2 indices gr_water_grid_build writes for an n x n grid.
+ * GR_OK; GR_EINVAL for a NULL idx or n outside [2, 4096]. */
+GR_API gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err);
+
 /* The rest rectangle of water a camera can see within max_dist metres
  * (horizontal distance from the camera): the bounding box of where the
  * frustum's corner and edge rays meet y = 0, each clipped to max_dist, and

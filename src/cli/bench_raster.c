@@ -13,12 +13,16 @@
  *   - gr_raster_band: one band of 480 rows (one thread), and bands of 32
  *     rows (one thread; all threads, OpenMP over bands, each thread its own
  *     G-buffer band);
- *   - the same bands drawn from per-frame bins (gr_raster_bin once, one
- *     thread, then gr_raster_band_binned per band), the bin step alone, and
- *     the frame that way (transform + bin + binned bands);
+ *   - the same bands drawn from per-frame bins (gr_raster_bin on one
+ *     thread, then gr_raster_band_binned per band), the bin step alone
+ *     (also as gr_raster_bin_classify of triangle ranges on the team and
+ *     gr_raster_bin_finish), and the frame that way (transform + bin +
+ *     binned bands);
  *   - the frame, transform plus bands of 32, and its triangles/s;
  *   - the ocean: gr_waves_update of the spectral patch and
- *     gr_water_grid_build (one thread);
+ *     gr_water_grid_build (one thread), and the grid's vertices alone
+ *     (gr_water_grid_vertices, row ranges on all threads: what `grotto
+ *     render` redoes each frame);
  *   - our gr_fft_2d forward on 256x256 complex.
  * In the same run, when the CLI was built with them (bench/raster_anchor.h):
  * Mesa's llvmpipe through OSMesa drawing the same triangles through the
@@ -31,7 +35,8 @@
  *
  * A benchmark, not a test: it never fails on a number. It does check that
  * bands of 32 rows, binned or not, give the same G-buffer bytes as one band
- * of 480 (the rasterizer's promise; a difference is a bug and exits 1).
+ * of 480, and bins made on all threads gr_raster_bin's bytes (the
+ * rasterizer's promises; a difference is a bug and exits 1).
  */
 #include "bench_int.h"
 #include "cli.h"
@@ -90,6 +95,7 @@ enum {
     M_FRAME_1,
     M_FRAME_N,
     M_BIN,
+    M_BIN_N,
     M_BB32_1,
     M_BB32_N,
     M_BFRAME_1,
@@ -97,6 +103,7 @@ enum {
     M_GL,
     M_WAVES,
     M_GRID,
+    M_GRID_N,
     M_FFT,
     M_FFTW,
     M_COUNT
@@ -165,6 +172,24 @@ static void do_transform(rb *b, int nthr)
     }
 }
 
+/* The grid's vertices for a new time, as `grotto render` moves them each
+ * frame (its indices, which depend on the size only, stay): RB_XF_CHUNKS
+ * row ranges on the team. */
+static void do_grid_rows(rb *b, int nthr)
+{
+    long c;
+    (void)nthr;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthr) if (nthr > 1)
+#endif
+    for (c = 0; c < RB_XF_CHUNKS; c++) {
+        int j0 = (int)(((long)b->grid_n * c) / RB_XF_CHUNKS);
+        int j1 = (int)(((long)b->grid_n * (c + 1)) / RB_XF_CHUNKS);
+        (void)gr_water_grid_vertices(b->waves, b->grid_n, b->x0, b->z0, b->x1, b->z1, j0, j1,
+                                     b->tb_pos, b->tb_nrm, NULL);
+    }
+}
+
 /* The image in bands of RB_BAND rows, each thread into its own G-buffer.
  * Returns the number of bands that failed (0: the inputs were checked
  * before any timing, so never). */
@@ -186,13 +211,39 @@ static int do_bands(rb *b, int nthr)
     return fails;
 }
 
-/* The frame's bins (one thread: it is one pass over the triangles), then
- * the bands from them as do_bands. */
+/* The frame's bins: gr_raster_bin on one thread; on more, the
+ * classification of RB_XF_CHUNKS triangle ranges on the team
+ * (gr_raster_bin_classify) and the sort on one (gr_raster_bin_finish): the
+ * same bins. 0 on success. */
+static int do_bin(rb *b, int nthr)
+{
+    const uint64_t total = (uint64_t)b->grid.n_tris + b->cave.n_tris;
+    long c;
+    int fails = 0;
+    if (nthr <= 1) {
+        return gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, NULL)
+               != GR_OK;
+    }
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthr) reduction(+ : fails)
+#endif
+    for (c = 0; c < RB_XF_CHUNKS; c++) {
+        uint64_t lo = (total * (uint64_t)c) / RB_XF_CHUNKS, hi = (total * (uint64_t)(c + 1)) / RB_XF_CHUNKS;
+        fails += gr_raster_bin_classify(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, lo, hi - lo,
+                                        NULL) != GR_OK;
+    }
+    return fails + (gr_raster_bin_finish(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins,
+                                         NULL) != GR_OK);
+}
+
+/* The frame's bins on one thread (gr_raster_bin, as `grotto render`:
+ * on the shared machine the classification's own parallel region cost more
+ * than it saved, see docs/bench.md), then the bands from them as do_bands. */
 static int do_bands_binned(rb *b, int nthr)
 {
     int nb = (RB_HEIGHT + RB_BAND - 1) / RB_BAND, k, fails = 0;
     (void)nthr;
-    if (gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, NULL) != GR_OK) {
+    if (do_bin(b, 1) != 0) {
         return nb;
     }
 #if GR_OPENMP
@@ -237,7 +288,10 @@ static double run_one(rb *b, int m)
         (void)do_bands(b, b->threads);
         break;
     case M_BIN:
-        (void)gr_raster_bin(&b->fr, b->rm, 2, RB_BAND, b->bin_mem, b->bin_size, &b->bins, NULL);
+        (void)do_bin(b, 1);
+        break;
+    case M_BIN_N:
+        (void)do_bin(b, b->threads);
         break;
     case M_BB32_1:
         (void)do_bands_binned(b, 1);
@@ -264,6 +318,9 @@ static double run_one(rb *b, int m)
     case M_GRID:
         (void)gr_water_grid_build(b->waves, b->grid_n, b->x0, b->z0, b->x1, b->z1, b->tb_pos,
                                   b->tb_nrm, b->tb_idx, NULL);
+        break;
+    case M_GRID_N:
+        do_grid_rows(b, b->threads);
         break;
     case M_FFT:
     case M_FFTW:
@@ -613,6 +670,21 @@ static gr_status check(rb *b, rb_checks *c, gr_error *err)
     if (st != GR_OK) {
         return st;
     }
+    {
+        /* The threaded bin (classify on the team, then finish) must give
+         * gr_raster_bin's bytes: the offsets and every entry. */
+        size_t used = (size_t)((const char *)(b->bins.tri__private + b->bins.n_entries)
+                               - (const char *)b->bins.off__private);
+        unsigned char *copy = (unsigned char *)malloc(used);
+        uint32_t n_entries = b->bins.n_entries;
+        if (copy == NULL) {
+            return gr_error_set(err, GR_ENOMEM, "out of memory for the bin check");
+        }
+        memcpy(copy, b->bins.off__private, used);
+        c->bands_match &= do_bin(b, b->threads) == 0 && b->bins.n_entries == n_entries
+                          && memcmp(copy, b->bins.off__private, used) == 0;
+        free(copy);
+    }
     c->gl_covered = -1;
     if (b->gl != NULL) {
         gl_anchor_draw(b->gl, b->both, 2);
@@ -684,7 +756,7 @@ static void print_table(const rb *b, const double *s, const rb_checks *c)
     printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "frame (transform + bands of 32)",
            s[M_FRAME_1] * 1e3, s[M_FRAME_N] * 1e3, mtris(b, s[M_FRAME_1]),
            mtris(b, s[M_FRAME_N]));
-    printf("%-34s %9.3f %9s\n", "bin (once per frame, bands of 32)", s[M_BIN] * 1e3, "-");
+    printf("%-34s %9.3f %9.3f\n", "bin (once per frame, bands of 32)", s[M_BIN] * 1e3, s[M_BIN_N] * 1e3);
     printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "raster, bands of 32, binned (+bin)",
            s[M_BB32_1] * 1e3, s[M_BB32_N] * 1e3, mtris(b, s[M_BB32_1]), mtris(b, s[M_BB32_N]));
     printf("%-34s %9.3f %9.3f %11.1f %11.1f\n", "frame (transform + bin + binned)",
@@ -698,10 +770,12 @@ static void print_table(const rb *b, const double *s, const rb_checks *c)
     } else {
         printf("%-34s %s\n", "llvmpipe", gl_anchor_name());
     }
-    printf("\n%-34s %9s\n", "the sea (1 thread)", "ms");
+    printf("\n%-34s %9s\n", "the sea (1 thread unless said)", "ms");
     printf("%-34s %9.3f   (target <= 1.5)\n", "waves update (spectrum, 256^2 FFT)",
            s[M_WAVES] * 1e3);
     printf("%-34s %9.3f\n", "grid build (256x256)", s[M_GRID] * 1e3);
+    printf("%-34s %9.3f   (%d thread%s: vertices only, as grotto render)\n",
+           "grid vertices, all threads", s[M_GRID_N] * 1e3, b->threads, (b->threads == 1) ? "" : "s");
     printf("\n%-34s %9s %9s %9s\n", "FFT 256x256 complex, forward", "ours us", "FFTW us",
            "x FFTW");
     if (b->fftw != NULL) {
@@ -715,7 +789,7 @@ static void print_table(const rb *b, const double *s, const rb_checks *c)
     if (c->gl_covered >= 0) {
         printf(", llvmpipe %ld", c->gl_covered);
     }
-    printf("; bands of 32 (binned or not) = one band of 480: %s",
+    printf("; bands of 32 (binned or not, bins on 1 or all threads) = one band of 480: %s",
            c->bands_match ? "yes" : "NO (a bug)");
     if (c->fft_rel_err >= 0.0) {
         printf("; FFT max |ours - FFTW| / max |FFTW| = %.2g (FFTW plan %.0f ms)",
@@ -754,6 +828,7 @@ static void print_json(const rb *b, const double *s, const rb_checks *c)
     bench_json_num("frame_ms_1", s[M_FRAME_1] * 1e3, 0);
     bench_json_num("frame_ms_all", s[M_FRAME_N] * 1e3, 0);
     bench_json_num("bin_ms", s[M_BIN] * 1e3, 0);
+    bench_json_num("bin_ms_all", s[M_BIN_N] * 1e3, 0);
     bench_json_num("raster_binned_ms_1", s[M_BB32_1] * 1e3, 0);
     bench_json_num("raster_binned_ms_all", s[M_BB32_N] * 1e3, 0);
     bench_json_num("frame_binned_ms_1", s[M_BFRAME_1] * 1e3, 0);
@@ -772,6 +847,7 @@ static void print_json(const rb *b, const double *s, const rb_checks *c)
     }
     bench_json_num("waves_update_ms", s[M_WAVES] * 1e3, 0);
     bench_json_num("grid_build_ms", s[M_GRID] * 1e3, 0);
+    bench_json_num("grid_vertices_ms_all", s[M_GRID_N] * 1e3, 0);
     bench_json_num("fft_us", s[M_FFT] * 1e6, 0);
     if (b->fftw != NULL) {
         bench_json_num("fftw_us", s[M_FFTW] * 1e6, 0);

@@ -52,7 +52,9 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
     f->waves_mem = cli_alloc16(wb);
     if (wb == 0 || f->waves_mem == NULL) {
         return gr_error_set(err, (wb == 0) ? GR_EINVAL : GR_ENOMEM,
-                            "cannot set up the waves of the scene");
+                            (wb == 0) ? "cannot set up the waves of the scene"
+                                      : "out of memory for the waves (%zu bytes)",
+                            wb);
     }
     st = gr_waves_init(&s->waves, s->render.seed, f->waves_mem, wb, &f->waves, err);
     if (st != GR_OK || !raster) {
@@ -62,11 +64,11 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
         size_t nv = 0, nt = 0;
         f->grid_n = s->waves.grid;
         gr_water_grid_counts(f->grid_n, &nv, &nt);
-        f->gpos = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
-        f->gnrm = (gr_vec3 *)malloc(sizeof(gr_vec3) * nv);
-        f->gidx = (uint32_t *)malloc(sizeof(uint32_t) * 3u * nt);
-        f->xf_grid = (gr_raster_vertex *)malloc(sizeof(gr_raster_vertex) * nv);
-        f->xf_cave = (gr_raster_vertex *)malloc(sizeof(gr_raster_vertex) *
+        f->gpos = (gr_vec3 *)cli_malloc(sizeof(gr_vec3) * nv);
+        f->gnrm = (gr_vec3 *)cli_malloc(sizeof(gr_vec3) * nv);
+        f->gidx = (uint32_t *)cli_malloc(sizeof(uint32_t) * 3u * nt);
+        f->xf_grid = (gr_raster_vertex *)cli_malloc(sizeof(gr_raster_vertex) * nv);
+        f->xf_cave = (gr_raster_vertex *)cli_malloc(sizeof(gr_raster_vertex) *
                                                 ((size_t)w->mesh.n_verts + 1u));
         f->grid.verts = f->gpos;
         f->grid.idx = f->gidx;
@@ -79,11 +81,17 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
                                          (uint64_t)w->mesh.n_tris + (uint64_t)nt);
         f->bin_mem = (f->bin_size > 0) ? cli_alloc16(f->bin_size) : NULL;
     }
-    f->gbs = (gr_gbuffer *)calloc((size_t)f->n_threads, sizeof(gr_gbuffer));
-    f->gb_mem = (void **)calloc((size_t)f->n_threads, sizeof(void *));
+    f->gbs = (gr_gbuffer *)cli_calloc((size_t)f->n_threads, sizeof(gr_gbuffer));
+    f->gb_mem = (void **)cli_calloc((size_t)f->n_threads, sizeof(void *));
     if (f->gpos == NULL || f->gnrm == NULL || f->gidx == NULL || f->xf_grid == NULL ||
         f->xf_cave == NULL || f->gbs == NULL || f->gb_mem == NULL || f->bin_mem == NULL) {
         return gr_error_set(err, GR_ENOMEM, "out of memory for the surface grid");
+    }
+    /* The grid's triangles depend on its size only: once; each frame
+     * moves the vertices (grid_rows). */
+    st = gr_water_grid_indices(f->grid_n, f->gidx, err);
+    if (st != GR_OK) {
+        return st;
     }
     for (i = 0; i < f->n_threads && st == GR_OK; i++) {
         size_t gbs = gr_gbuffer_size(s->image.width, BAND_ROWS);
@@ -114,6 +122,39 @@ void cli_frame_free(cli_frame *f)
     memset(f, 0, sizeof *f);
 }
 
+/* The surface grid's vertices for this frame, GRID_CHUNKS row ranges on
+ * the threads (every vertex is a pure function of its rest position and
+ * the waves, so the bits do not depend on the split). */
+#define GRID_CHUNKS 16
+static gr_status grid_rows(cli_frame *f, gr_real x0, gr_real z0, gr_real x1, gr_real z1,
+                           gr_error *err)
+{
+    gr_status st = GR_OK;
+    int c = 0;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(f->n_threads) if (f->n_threads > 1)
+#endif
+    for (c = 0; c < GRID_CHUNKS; c++) {
+        int j0 = (int)(((long)f->grid_n * c) / GRID_CHUNKS);
+        int j1 = (int)(((long)f->grid_n * (c + 1)) / GRID_CHUNKS);
+        gr_error e;
+        gr_status s = gr_water_grid_vertices(f->waves, f->grid_n, x0, z0, x1, z1, j0, j1, f->gpos,
+                                             f->gnrm, &e);
+        if (s != GR_OK) {
+#if GR_OPENMP
+#pragma omp critical(grotto_grid_error)
+#endif
+            if (st == GR_OK) {
+                st = s;
+                if (err != NULL) {
+                    *err = e;
+                }
+            }
+        }
+    }
+    return st;
+}
+
 gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *prog,
                            gr_error *err)
 {
@@ -129,8 +170,7 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
     if (f->raster) {
         gr_real x0 = 0, z0 = 0, x1 = 0, z1 = 0;
         gr_water_grid_extent(&f->fl->cam, GRID_REACH, &x0, &z0, &x1, &z1);
-        st = gr_water_grid_build(f->waves, f->grid_n, x0 - GRID_PAD, z0 - GRID_PAD, x1 + GRID_PAD,
-                                 z1 + GRID_PAD, f->gpos, f->gnrm, f->gidx, err);
+        st = grid_rows(f, x0 - GRID_PAD, z0 - GRID_PAD, x1 + GRID_PAD, z1 + GRID_PAD, err);
         if (st == GR_OK) {
             st = gr_raster_frame_init(&fr, &f->fl->cam, NULL, err);
         }

@@ -19,12 +19,15 @@
  *     for Polygon Rasterization", SIGGRAPH '88), exact in int64 on the
  *     fixed-point vertices, evaluated at pixel centres (256 i + 128,
  *     256 j + 128). Each row's span [lo, hi] is the exact solution of the
- *     three linear inequalities E_e(i) >= t_e: narrow triangles step the
- *     integer test from the box edges; wider ones start from a float
+ *     three linear inequalities E_e(i) >= t_e: narrow triangles test every
+ *     centre of the box row; wider ones start from a float
  *     estimate of the crossing and walk to the answer with the same
  *     integer test (first_in, last_in). Either way the integers alone
  *     decide, so the span is exact and the same everywhere; no float ever
- *     decides coverage, and there is no int64 division.
+ *     decides coverage, and there is no int64 division. The edges are
+ *     plain scalars (most triangles are far, sub-pixel tall grid triangles
+ *     whose whole cost is this setup), and narrow boxes test every centre
+ *     of the row without data-dependent branches.
  *     Fill rule: the top-left rule of Direct3D 10 and OpenGL (a centre
  *     exactly on an edge belongs to the triangle iff the edge is a top edge,
  *     horizontal with the inside below, or a left edge, inside to its
@@ -39,7 +42,8 @@
  *     N = (V1 - V0) x (V2 - V0) in view space. The z-buffer keeps per pixel
  *     the largest 1/z and, on an exact tie, the smallest 64-bit key
  *     (what << 48 | id << 16 | mesh index): a strict total order, so the
- *     result is independent of the order triangles arrive in.
+ *     result is independent of the order triangles arrive in. The plane
+ *     is computed on a triangle's first covered span only.
  *  5. Resolve: each covered pixel's triangle is intersected with the
  *     pixel's camera ray in closed form (Cramer's rule on
  *     V0 + u E1 + v E2 = z d): u = d.(E2 x V0) / d.N, v = d.(V0 x E1) / d.N,
@@ -47,7 +51,22 @@
  *     ratios of affine functions of the screen position, i.e. attribute/w
  *     over 1/w), computed in float from the unrounded vertices, so the
  *     position and normal agree with ray casting to float precision; only
- *     coverage uses the rounded vertices.
+ *     coverage uses the rounded vertices. The resolve walks runs of
+ *     pixels showing one triangle (set up once per run).
+ *  6. Binning (gr_raster_bin, optional, once per frame): a counting sort
+ *     of the triangles by the bands their centre rows touch; triangles
+ *     with an outcode are clipped there, once, and binned by the clipped
+ *     polygon (so a band never clips a triangle that misses it).
+ *
+ * Vector paths (GR_RASTER_SSE, on where the compiler targets SSE2, i.e.
+ * every x86-64): the transform, the depth test of spans and the resolve
+ * run four vertices or pixels at a time through SSE2 intrinsics. Every
+ * lane performs the scalar code's operations in its order, and SSE's +,
+ * -, *, /, sqrt, compares, min and max are the IEEE operations lane by
+ * lane, so the bits are those of the plain C path that every other target
+ * runs (the tests compare the transform lane against the scalar loop and
+ * the G-buffer against the closed form; the golden images are the same
+ * with -DGR_RASTER_SSE=0 and on aarch64).
  *
  * Invariants: fixed-point coordinates of drawn vertices lie in
  * (-2^26, 2^26) (the guard band is 2^17 px around a centre at most 2^13 px
@@ -65,6 +84,23 @@
  */
 #include "grotto/raster.h"
 
+/* GR_RASTER_SSE: 1 runs the transform, the span depth test, the resolve
+ * and parts of the binning four at a time with SSE2 (the x86-64 baseline),
+ * whose +, -, *, /, sqrt, compares, min and max are the IEEE operations
+ * lane by lane: the very bits of the scalar code, which is what every
+ * other target runs (and what -DGR_RASTER_SSE=0 forces, to compare).
+ * Needs the hardware square root. */
+#ifndef GR_RASTER_SSE
+#if defined(__SSE2__) && GR_HW_SQRT
+#define GR_RASTER_SSE 1
+#else
+#define GR_RASTER_SSE 0
+#endif
+#endif
+#if GR_RASTER_SSE
+#include <emmintrin.h>
+#endif
+
 #define SUB GR_RASTER_SUBPIXEL_BITS
 #define ONE (1 << SUB)   /* one pixel in fixed point */
 #define HALF (ONE >> 1)  /* a pixel centre's offset */
@@ -77,9 +113,10 @@
 #define CLIP_BOTTOM 16u
 #define CLIP_BAD 0x80u
 
-/* Boxes at most this many pixels wide find their spans by stepping the
- * edge functions from the box edges instead of estimating: cheaper for the
- * small triangles of a fine grid; the result is the same integers. */
+/* Boxes narrower than this many pixels find each row's span by testing
+ * every centre of the box row against the three edges instead of
+ * estimating the crossings: cheaper for the small triangles of a fine
+ * grid; the result is the same integers. */
 #define WALK_MAX 8
 
 /* A shift bias for floor division by 256 without shifting negative values
@@ -220,32 +257,158 @@ static uint32_t outcode(const gr_raster_frame *fr, gr_real x, gr_real y, gr_real
     return c;
 }
 
+#if GR_RASTER_SSE
+GR_STATIC_ASSERT(sizeof(gr_raster_vertex) == 24, raster_vertex_is_24_bytes);
+
+/* A signed 0 or bit, per lane, where mask is all ones. */
+static __m128i lane_bit(__m128 mask, uint32_t bit)
+{
+    return _mm_and_si128(_mm_castps_si128(mask), _mm_set1_epi32((int)bit));
+}
+
+/* round(256 p) half away from zero, per lane (to_fixed). */
+static __m128i to_fixed4(__m128 p)
+{
+    const __m128 v = _mm_mul_ps(p, _mm_set1_ps((gr_real)ONE));
+    const __m128 pos = _mm_cmpge_ps(v, _mm_setzero_ps());
+    const __m128 half = _mm_or_ps(_mm_and_ps(pos, _mm_set1_ps(GR_R(0.5))),
+                                  _mm_andnot_ps(pos, _mm_set1_ps(GR_R(-0.5))));
+    return _mm_cvttps_epi32(_mm_add_ps(v, half));
+}
+
+/* Vertices verts[0 .. 4 m) into out: gr_raster_transform's operations in
+ * its order, one lane a vertex (SSE's +, *, / and compares are the scalar
+ * IEEE operations per lane; max and min are clampg exactly, NaN
+ * included), so the bits are the scalar loop's. */
+static void transform4(const gr_raster_frame *fr, const gr_vec3 *verts, uint32_t m,
+                       gr_raster_vertex *out)
+{
+    const gr_real lim = GR_RASTER_MAX_COORD;
+    const __m128 cpx = _mm_set1_ps(fr->cam.pos.x), cpy = _mm_set1_ps(fr->cam.pos.y);
+    const __m128 cpz = _mm_set1_ps(fr->cam.pos.z);
+    const __m128 rx = _mm_set1_ps(fr->cam.right.x), ry = _mm_set1_ps(fr->cam.right.y);
+    const __m128 rz = _mm_set1_ps(fr->cam.right.z);
+    const __m128 ux = _mm_set1_ps(fr->cam.up.x), uy = _mm_set1_ps(fr->cam.up.y);
+    const __m128 uz = _mm_set1_ps(fr->cam.up.z);
+    const __m128 fx = _mm_set1_ps(fr->cam.fwd.x), fy = _mm_set1_ps(fr->cam.fwd.y);
+    const __m128 fz = _mm_set1_ps(fr->cam.fwd.z);
+    const __m128 lo = _mm_set1_ps(-lim), hi = _mm_set1_ps(lim), zero = _mm_setzero_ps();
+    const __m128 g = _mm_set1_ps((gr_real)GR_RASTER_GUARD), nr = _mm_set1_ps(fr->near);
+    const __m128 kx = _mm_set1_ps(fr->kx), ky = _mm_set1_ps(fr->ky);
+    const __m128 cx = _mm_set1_ps(fr->cx), cy = _mm_set1_ps(fr->cy);
+    const __m128 xlo = _mm_set1_ps(fr->xlo), xhi = _mm_set1_ps(fr->xhi);
+    const __m128 ylo = _mm_set1_ps(fr->ylo), yhi = _mm_set1_ps(fr->yhi);
+    const __m128 one = _mm_set1_ps(GR_R(1.0));
+    uint32_t c;
+    for (c = 0; c < m; c++, verts += 4, out += 4) {
+        const __m128 dx = _mm_sub_ps(_mm_setr_ps(verts[0].x, verts[1].x, verts[2].x, verts[3].x), cpx);
+        const __m128 dy = _mm_sub_ps(_mm_setr_ps(verts[0].y, verts[1].y, verts[2].y, verts[3].y), cpy);
+        const __m128 dz = _mm_sub_ps(_mm_setr_ps(verts[0].z, verts[1].z, verts[2].z, verts[3].z), cpz);
+        const __m128 x = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, rx), _mm_mul_ps(dy, ry)), _mm_mul_ps(dz, rz));
+        const __m128 y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, ux), _mm_mul_ps(dy, uy)), _mm_mul_ps(dz, uz));
+        const __m128 z = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, fx), _mm_mul_ps(dy, fy)), _mm_mul_ps(dz, fz));
+        /* In range (NaN fails every compare). */
+        const __m128 ok = _mm_and_ps(
+            _mm_and_ps(_mm_and_ps(_mm_cmple_ps(x, hi), _mm_cmpge_ps(x, lo)),
+                       _mm_and_ps(_mm_cmple_ps(y, hi), _mm_cmpge_ps(y, lo))),
+            _mm_and_ps(_mm_cmple_ps(z, hi), _mm_cmpge_ps(z, lo)));
+        const __m128 gz = _mm_mul_ps(g, z), kxx = _mm_mul_ps(kx, x), kyy = _mm_mul_ps(ky, y);
+        __m128i code = lane_bit(_mm_cmplt_ps(_mm_sub_ps(z, nr), zero), CLIP_NEAR);
+        __m128i fxi, fyi, in;
+        __m128 inv, a, b, e, ci, fxs, fys;
+        unsigned char *ob = (unsigned char *)(void *)out;
+        code = _mm_or_si128(code, lane_bit(_mm_cmplt_ps(_mm_add_ps(kxx, gz), zero), CLIP_LEFT));
+        code = _mm_or_si128(code, lane_bit(_mm_cmplt_ps(_mm_sub_ps(gz, kxx), zero), CLIP_RIGHT));
+        code = _mm_or_si128(code, lane_bit(_mm_cmplt_ps(_mm_sub_ps(gz, kyy), zero), CLIP_TOP));
+        code = _mm_or_si128(code, lane_bit(_mm_cmplt_ps(_mm_add_ps(kyy, gz), zero), CLIP_BOTTOM));
+        /* Out of range: CLIP_BAD alone. */
+        code = _mm_or_si128(_mm_and_si128(_mm_castps_si128(ok), code),
+                            _mm_andnot_si128(_mm_castps_si128(ok), _mm_set1_epi32((int)CLIP_BAD)));
+        /* project(): computed for every lane, kept where the code is 0. */
+        inv = _mm_div_ps(one, z);
+        fxi = to_fixed4(_mm_min_ps(_mm_max_ps(_mm_add_ps(cx, _mm_mul_ps(kxx, inv)), xlo), xhi));
+        fyi = to_fixed4(_mm_min_ps(_mm_max_ps(_mm_sub_ps(cy, _mm_mul_ps(kyy, inv)), ylo), yhi));
+        in = _mm_cmpeq_epi32(code, _mm_setzero_si128());
+        fxs = _mm_castsi128_ps(_mm_and_si128(in, fxi));
+        fys = _mm_castsi128_ps(_mm_and_si128(in, fyi));
+        ci = _mm_castsi128_ps(code);
+        /* Four 24-byte records: x y z fx | fy clip x y | z fx fy clip. */
+        a = _mm_unpacklo_ps(x, y);
+        b = _mm_unpacklo_ps(z, fxs);
+        e = _mm_unpacklo_ps(fys, ci);
+        /* (Through the bytes of out: 16-byte stores across records.) */
+        _mm_storeu_ps((float *)(void *)ob, _mm_movelh_ps(a, b));
+        _mm_storeu_ps((float *)(void *)(ob + 16), _mm_shuffle_ps(e, a, _MM_SHUFFLE(3, 2, 1, 0)));
+        _mm_storeu_ps((float *)(void *)(ob + 32), _mm_movehl_ps(e, b));
+        a = _mm_unpackhi_ps(x, y);
+        b = _mm_unpackhi_ps(z, fxs);
+        e = _mm_unpackhi_ps(fys, ci);
+        _mm_storeu_ps((float *)(void *)(ob + 48), _mm_movelh_ps(a, b));
+        _mm_storeu_ps((float *)(void *)(ob + 64), _mm_shuffle_ps(e, a, _MM_SHUFFLE(3, 2, 1, 0)));
+        _mm_storeu_ps((float *)(void *)(ob + 80), _mm_movehl_ps(e, b));
+    }
+}
+#endif
+
 void gr_raster_transform(const gr_raster_frame *fr, const gr_vec3 *verts, uint32_t n,
                          gr_raster_vertex *out)
 {
-    uint32_t k;
+    uint32_t k = 0;
     const gr_real lim = GR_RASTER_MAX_COORD;
+    gr_vec3 cp, r, u, f;
+    gr_real cx, cy, kx, ky, xlo, xhi, ylo, yhi;
     if (fr == NULL || verts == NULL || out == NULL) {
         return;
     }
-    for (k = 0; k < n; k++) {
-        gr_vec3 d = gr_v3_sub(verts[k], fr->cam.pos);
+    /* The frame's constants in locals: the stores through out could
+     * otherwise alias *fr for the compiler, which then reloads them per
+     * vertex. The arithmetic is gr_v3_sub and gr_v3_dot's, in their
+     * order. */
+    cx = fr->cx;
+    cy = fr->cy;
+    kx = fr->kx;
+    ky = fr->ky;
+    xlo = fr->xlo;
+    xhi = fr->xhi;
+    ylo = fr->ylo;
+    yhi = fr->yhi;
+    cp = fr->cam.pos;
+    r = fr->cam.right;
+    u = fr->cam.up;
+    f = fr->cam.fwd;
+#if GR_RASTER_SSE
+    if (n >= 4) {
+        transform4(fr, verts, n >> 2, out);
+        k = n & ~3u;
+    }
+#endif
+    for (; k < n; k++) {
+        const gr_real dx = verts[k].x - cp.x, dy = verts[k].y - cp.y, dz = verts[k].z - cp.z;
+        const gr_real x = ((dx * r.x) + (dy * r.y)) + (dz * r.z);
+        const gr_real y = ((dx * u.x) + (dy * u.y)) + (dz * u.z);
+        const gr_real z = ((dx * f.x) + (dy * f.y)) + (dz * f.z);
         gr_raster_vertex *o = &out[k];
-        o->x = gr_v3_dot(d, fr->cam.right);
-        o->y = gr_v3_dot(d, fr->cam.up);
-        o->z = gr_v3_dot(d, fr->cam.fwd);
+        uint32_t clip;
+        o->x = x;
+        o->y = y;
+        o->z = z;
         o->fx = 0;
         o->fy = 0;
         /* Negated tests: NaN fails them. Infinite or huge coordinates would
          * overflow the clip arithmetic, so such vertices drop their
          * triangles. */
-        if (!(gr_absr(o->x) <= lim) || !(gr_absr(o->y) <= lim) || !(gr_absr(o->z) <= lim)) {
+        if (!((x <= lim) & (x >= -lim) & (y <= lim) & (y >= -lim) & (z <= lim) & (z >= -lim))) {
             o->clip = CLIP_BAD;
             continue;
         }
-        o->clip = outcode(fr, o->x, o->y, o->z);
-        if (o->clip == 0) {
-            project(fr, o->x, o->y, o->z, &o->fx, &o->fy);
+        clip = outcode(fr, x, y, z);
+        o->clip = clip;
+        if (clip == 0) {
+            /* project(), written out with the frame's constants in
+             * registers. */
+            const gr_real inv = GR_R(1.0) / z;
+            o->fx = to_fixed(clampg(cx + ((kx * x) * inv), xlo, xhi));
+            o->fy = to_fixed(clampg(cy - ((ky * y) * inv), ylo, yhi));
         }
     }
 }
@@ -263,10 +426,19 @@ typedef struct band {
     uint32_t *cnt;          /* overdraw mode when not NULL (zb, kb unused) */
 } band;
 
-/* 1/z at a pixel = qx sx + (qy sy + qz). */
+/* 1/z at a pixel = qx sx + (qy sy + qz), of the view-space triangle
+ * (v0, v1, v2). Computed on the triangle's first covered span (state 0
+ * until then, 1 valid, -1 edge-on or not finite: draws nothing), because
+ * many far grid triangles that reach scan conversion cover no centre and
+ * never need it; the value is a function of the triangle alone, so when it
+ * is computed changes nothing. */
 typedef struct dplane {
     gr_real qx, qy, qz;
+    int state;
+    const gr_raster_vertex *v0, *v1, *v2;
 } dplane;
+
+static int depth_plane(dplane *q);
 
 /* floor((v - 128) / 256): the last pixel whose centre is <= v. */
 static int floor_centre(int32_t v)
@@ -351,121 +523,211 @@ static int last_in(int64_t k, int64_t a, int64_t t, gr_real ra, int lo, int hi)
     return i;
 }
 
-/* Scan-converts one fixed-point triangle inside box (from centre_box) into
- * the band with depth plane q and key. */
-static void raster_tri(const band *b, const int32_t *Xin, const int32_t *Yin, const int *box,
-                       const dplane *q, uint64_t key)
+#if GR_RASTER_SSE
+/* The depth test of draw_span on pixels lo, lo + 1, ... four at a time
+ * while no lane ties (an exact tie needs the key order: the scalar loop
+ * takes it, and the rest): the same w per lane (one product, one sum), and
+ * the nearer depth is the larger, which is max. Returns the first pixel
+ * not done. */
+static int depth_test4(gr_real *zr, uint64_t *kr, const gr_real *sx, gr_real qx, gr_real rq,
+                       uint64_t key, int lo, int hi)
 {
-    int32_t X[3], Y[3];
-    int64_t area, ek[3], ea[3], es[3], et[3];
-    gr_real ra[3];
-    int e, j;
-    const int bx0 = box[0], bx1 = box[1];
-    const int walk = (bx1 - bx0) < WALK_MAX;
+    const __m128 qx4 = _mm_set1_ps(qx), rq4 = _mm_set1_ps(rq);
+    const __m128i key2 = _mm_set1_epi64x((long long)key);
+    int i;
+    for (i = lo; i + 3 <= hi; i += 4) {
+        const __m128 w = _mm_add_ps(_mm_mul_ps(qx4, _mm_loadu_ps(sx + i)), rq4);
+        const __m128 z = _mm_loadu_ps(zr + i);
+        const __m128 tie = _mm_and_ps(_mm_cmpeq_ps(w, z), _mm_cmpgt_ps(w, _mm_setzero_ps()));
+        const __m128 gt = _mm_cmpgt_ps(w, z);
+        if (_mm_movemask_ps(tie) != 0) {
+            break;
+        }
+        if (_mm_movemask_ps(gt) != 0) {
+            const __m128i m = _mm_castps_si128(gt);
+            const __m128i m0 = _mm_unpacklo_epi32(m, m), m1 = _mm_unpackhi_epi32(m, m);
+            __m128i *k0 = (__m128i *)(void *)(kr + i), *k1 = (__m128i *)(void *)(kr + i + 2);
+            const __m128i o0 = _mm_loadu_si128(k0), o1 = _mm_loadu_si128(k1);
+            _mm_storeu_ps(zr + i, _mm_max_ps(w, z));
+            _mm_storeu_si128(k0, _mm_or_si128(_mm_and_si128(m0, key2), _mm_andnot_si128(m0, o0)));
+            _mm_storeu_si128(k1, _mm_or_si128(_mm_and_si128(m1, key2), _mm_andnot_si128(m1, o1)));
+        }
+    }
+    return i;
+}
+#endif
 
-    X[0] = Xin[0];
-    Y[0] = Yin[0];
-    area = ((int64_t)(Xin[1] - Xin[0]) * (Yin[2] - Yin[0]))
-           - ((int64_t)(Yin[1] - Yin[0]) * (Xin[2] - Xin[0]));
+/* Draws the covered span [lo, hi] of band row j: the depth test (or the
+ * overdraw count). Returns 0 when the triangle's depth plane turns out
+ * unusable (it then draws nothing at all: this is its first span). */
+static int draw_span(const band *b, dplane *q, uint64_t key, int j, int lo, int hi)
+{
+    const size_t row = (size_t)(j - b->y0) * (size_t)b->width;
+    int i;
+    if (q->state <= 0) {
+        if (q->state == 0) {
+            q->state = depth_plane(q) ? 1 : -1;
+        }
+        if (q->state < 0) {
+            return 0;
+        }
+    }
+    if (b->cnt != NULL) {
+        uint32_t *c = b->cnt + row;
+        for (i = lo; i <= hi; i++) {
+            c[i]++;
+        }
+    } else {
+        gr_real *zr = b->zb + row;
+        uint64_t *kr = b->kb + row;
+        const gr_real *sx = b->sx;
+        const gr_real rq = (q->qy * b->sy[j - b->y0]) + q->qz;
+        const gr_real qx = q->qx;
+#if GR_RASTER_SSE
+        i = (hi - lo >= 3) ? depth_test4(zr, kr, sx, qx, rq, key, lo, hi) : lo;
+        for (; i <= hi; i++) {
+#else
+        for (i = lo; i <= hi; i++) {
+#endif
+            const gr_real w = (qx * sx[i]) + rq;
+            /* Nearer (larger 1/z), or an exact tie and a smaller key; NaN
+             * or non-positive w never enters. The outcome is coherent
+             * along a span (a triangle in front wins all of it), so the
+             * branch predicts well, and the key is read only on a tie. */
+            if (w > zr[i] || (w == zr[i] && w > GR_R(0.0) && key < kr[i])) {
+                zr[i] = w;
+                kr[i] = key;
+            }
+        }
+    }
+    return 1;
+}
+
+/* Narrows [*lo, *hi] to the centres of a row where the edge function
+ * E(i) = k + a i is >= t (a wide box: see first_in, last_in). */
+static GR_INLINE void clip_span(int64_t k, int64_t a, int64_t t, gr_real ra, int *lo, int *hi)
+{
+    if (*lo > *hi) {
+        return;
+    }
+    if (a > 0) {
+        /* Lower bound: the first i with k + a i >= t. */
+        if (k + (a * *lo) < t) {
+            *lo = first_in(k, a, t, ra, *lo, *hi);
+        }
+    } else if (a < 0) {
+        /* Upper bound: the last i with k + a i >= t. */
+        if (k + (a * *hi) < t) {
+            *hi = last_in(k, a, t, ra, *lo, *hi);
+        }
+    } else if (k < t) {
+        *hi = *lo - 1; /* horizontal edge with the row outside */
+    }
+}
+
+/* Scan-converts one fixed-point triangle inside box (from centre_box) into
+ * the band with depth plane q and key. The three edges are plain scalars
+ * (not arrays indexed by a loop), which the compiler keeps in registers:
+ * this runs for every small far triangle. */
+static void raster_tri(const band *b, const int32_t *Xin, const int32_t *Yin, const int *box,
+                       dplane *q, uint64_t key)
+{
+    const int bx0 = box[0], bx1 = box[1];
+    const int32_t X0 = Xin[0], Y0 = Yin[0];
+    int32_t X1, Y1, X2, Y2;
+    int64_t dx0, dy0, dx1, dy1, dx2, dy2, t0, t1, t2, pyc;
+    const int64_t area = ((int64_t)(Xin[1] - X0) * (Yin[2] - Y0))
+                         - ((int64_t)(Yin[1] - Y0) * (Xin[2] - X0));
+    int j;
     if (area == 0) {
         return; /* covers no centre under the top-left rule */
     }
     /* Make the screen winding positive (inside: every E > 0). Swapping two
      * vertices only reverses edges, which negates their functions exactly. */
     if (area > 0) {
-        X[1] = Xin[1]; Y[1] = Yin[1];
-        X[2] = Xin[2]; Y[2] = Yin[2];
+        X1 = Xin[1]; Y1 = Yin[1];
+        X2 = Xin[2]; Y2 = Yin[2];
     } else {
-        X[1] = Xin[2]; Y[1] = Yin[2];
-        X[2] = Xin[1]; Y[2] = Yin[1];
+        X1 = Xin[2]; Y1 = Yin[2];
+        X2 = Xin[1]; Y2 = Yin[1];
     }
-    for (e = 0; e < 3; e++) {
-        int n = (e == 2) ? 0 : e + 1;
-        int64_t dx = (int64_t)X[n] - X[e], dy = (int64_t)Y[n] - Y[e];
-        /* E(X, Y) = dx (Y - Ye) - dy (X - Xe), at column 0 of row box[2];
-         * then E(i) = ek + ea i along a row and ek += es per row. */
-        ek[e] = (dx * (((int64_t)box[2] << SUB) + HALF - Y[e])) - (dy * ((int64_t)HALF - X[e]));
-        ea[e] = -dy * ONE;
-        es[e] = dx * ONE;
-        /* Top-left: the inside is to the right (dy < 0 in y-down screen
-         * space) or, horizontal, below (dx > 0): E == 0 counts. */
-        et[e] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1;
-        /* For the span estimate only (see first_in): never decides. */
-        ra[e] = (walk || dy == 0) ? GR_R(0.0) : GR_R(1.0) / (gr_real)ea[e];
-    }
-
-    for (j = box[2]; j <= box[3]; j++) {
-        int lo = bx0, hi = bx1, i;
-        for (e = 0; e < 3; e++) {
-            const int64_t k = ek[e], a = ea[e], t = et[e];
-            ek[e] = k + es[e];
-            if (lo > hi) {
-                continue;
+    /* Edge e runs from vertex e to vertex e + 1 (mod 3):
+     * E(X, Y) = dx (Y - Ye) - dy (X - Xe). Along a row E(i) = k + a i with
+     * a = -256 dy; from row to row k grows by 256 dx. */
+    dx0 = (int64_t)X1 - X0; dy0 = (int64_t)Y1 - Y0;
+    dx1 = (int64_t)X2 - X1; dy1 = (int64_t)Y2 - Y1;
+    dx2 = (int64_t)X0 - X2; dy2 = (int64_t)Y0 - Y2;
+    /* Top-left: the inside is to the right (dy < 0 in y-down screen
+     * space) or, horizontal, below (dx > 0): E == 0 counts (t = 0), else
+     * E must be >= 1. No branch: which edge is which is random. */
+    t0 = (int64_t)!((dy0 < 0) | ((dy0 == 0) & (dx0 > 0)));
+    t1 = (int64_t)!((dy1 < 0) | ((dy1 == 0) & (dx1 > 0)));
+    t2 = (int64_t)!((dy2 < 0) | ((dy2 == 0) & (dx2 > 0)));
+    pyc = ((int64_t)box[2] << SUB) + HALF; /* the first row's centre */
+    if (bx1 - bx0 < WALK_MAX) {
+        /* A narrow box: test every centre of the row against all three
+         * edges and keep the first and last inside (the row's inside is
+         * one interval: three monotone half-rows). Without branches but
+         * the loop's own: for the many tiny far triangles the
+         * data-dependent branches of a search mispredicted more than this
+         * costs. r = E - t at the row's first column, so inside is r >= 0. */
+        const int64_t pxc = ((int64_t)bx0 << SUB) + HALF;
+        const int64_t a0 = -dy0 * ONE, a1 = -dy1 * ONE, a2 = -dy2 * ONE;
+        const int64_t s0 = dx0 * ONE, s1 = dx1 * ONE, s2 = dx2 * ONE;
+        int64_t r0 = ((dx0 * (pyc - Y0)) - (dy0 * (pxc - X0))) - t0;
+        int64_t r1 = ((dx1 * (pyc - Y1)) - (dy1 * (pxc - X1))) - t1;
+        int64_t r2 = ((dx2 * (pyc - Y2)) - (dy2 * (pxc - X2))) - t2;
+        for (j = box[2]; j <= box[3]; j++, r0 += s0, r1 += s1, r2 += s2) {
+            int64_t e0 = r0, e1 = r1, e2 = r2;
+            int lo = bx1 + 1, hi = bx0 - 1, i;
+            for (i = bx0; i <= bx1; i++, e0 += a0, e1 += a1, e2 += a2) {
+                const int in = (e0 | e1 | e2) >= 0; /* every E - t >= 0 */
+                const int first = in ? i : bx1 + 1;
+                lo = (first < lo) ? first : lo;
+                hi = in ? i : hi;
             }
-            if (a > 0) {
-                /* Lower bound: the first i with k + a i >= t. */
-                if (k + (a * lo) < t) {
-                    if (walk) {
-                        do {
-                            lo++;
-                        } while (lo <= hi && k + (a * lo) < t);
-                    } else {
-                        lo = first_in(k, a, t, ra[e], lo, hi);
-                    }
-                }
-            } else if (a < 0) {
-                /* Upper bound: the last i with k + a i >= t. */
-                if (k + (a * hi) < t) {
-                    if (walk) {
-                        do {
-                            hi--;
-                        } while (hi >= lo && k + (a * hi) < t);
-                    } else {
-                        hi = last_in(k, a, t, ra[e], lo, hi);
-                    }
-                }
-            } else if (k < t) {
-                hi = lo - 1; /* horizontal edge with the row outside */
+            if (lo <= hi && !draw_span(b, q, key, j, lo, hi)) {
+                return;
             }
         }
-        if (lo > hi) {
-            continue;
-        }
-        {
-            const size_t row = (size_t)(j - b->y0) * (size_t)b->width;
-            if (b->cnt != NULL) {
-                uint32_t *c = b->cnt + row;
-                for (i = lo; i <= hi; i++) {
-                    c[i]++;
-                }
-            } else {
-                gr_real *zr = b->zb + row;
-                uint64_t *kr = b->kb + row;
-                const gr_real *sx = b->sx;
-                const gr_real rq = (q->qy * b->sy[j - b->y0]) + q->qz;
-                const gr_real qx = q->qx;
-                for (i = lo; i <= hi; i++) {
-                    const gr_real w = (qx * sx[i]) + rq;
-                    /* Nearer (larger 1/z), or an exact tie and a smaller
-                     * key; NaN or non-positive w never enters. The outcome
-                     * is coherent along a span (a triangle in front wins
-                     * all of it), so the branch predicts well, and the key
-                     * is read only on a tie. */
-                    if (w > zr[i] || (w == zr[i] && w > GR_R(0.0) && key < kr[i])) {
-                        zr[i] = w;
-                        kr[i] = key;
-                    }
-                }
+    } else {
+        /* A wide box: each row's bounds from a float estimate of the
+         * crossings, corrected by the exact integer test (first_in,
+         * last_in); k is E at column 0 of the row. */
+        const int64_t a0 = -dy0 * ONE, a1 = -dy1 * ONE, a2 = -dy2 * ONE;
+        const int64_t s0 = dx0 * ONE, s1 = dx1 * ONE, s2 = dx2 * ONE;
+        /* For the estimate only: never decides. */
+        const gr_real ra0 = (dy0 == 0) ? GR_R(0.0) : GR_R(1.0) / (gr_real)a0;
+        const gr_real ra1 = (dy1 == 0) ? GR_R(0.0) : GR_R(1.0) / (gr_real)a1;
+        const gr_real ra2 = (dy2 == 0) ? GR_R(0.0) : GR_R(1.0) / (gr_real)a2;
+        int64_t k0 = (dx0 * (pyc - Y0)) - (dy0 * ((int64_t)HALF - X0));
+        int64_t k1 = (dx1 * (pyc - Y1)) - (dy1 * ((int64_t)HALF - X1));
+        int64_t k2 = (dx2 * (pyc - Y2)) - (dy2 * ((int64_t)HALF - X2));
+        for (j = box[2]; j <= box[3]; j++, k0 += s0, k1 += s1, k2 += s2) {
+            int lo = bx0, hi = bx1;
+            clip_span(k0, a0, t0, ra0, &lo, &hi);
+            clip_span(k1, a1, t1, ra1, &lo, &hi);
+            clip_span(k2, a2, t2, ra2, &lo, &hi);
+            if (lo <= hi && !draw_span(b, q, key, j, lo, hi)) {
+                return;
             }
         }
     }
 }
 
-/* The depth plane of view-space triangle (v0, v1, v2): 0 when the camera
- * lies in its plane (seen edge-on, it covers nothing) or it is not finite. */
-static int depth_plane(const gr_raster_vertex *v0, const gr_raster_vertex *v1,
-                       const gr_raster_vertex *v2, dplane *q)
+/* x - x is 0 exactly when x is finite (inf - inf and NaN give NaN):
+ * inline, for three values at once. */
+static int finite3(gr_real a, gr_real b, gr_real c)
 {
+    return ((a - a) + (b - b)) + (c - c) == GR_R(0.0);
+}
+
+/* The depth plane of q's view-space triangle (v0, v1, v2) into q: 0 when
+ * the camera lies in its plane (seen edge-on, it covers nothing) or it is
+ * not finite. */
+static int depth_plane(dplane *q)
+{
+    const gr_raster_vertex *v0 = q->v0, *v1 = q->v1, *v2 = q->v2;
     gr_vec3 p0 = gr_v3(v0->x, v0->y, v0->z);
     gr_vec3 e1 = gr_v3(v1->x - v0->x, v1->y - v0->y, v1->z - v0->z);
     gr_vec3 e2 = gr_v3(v2->x - v0->x, v2->y - v0->y, v2->z - v0->z);
@@ -482,7 +744,7 @@ static int depth_plane(const gr_raster_vertex *v0, const gr_raster_vertex *v1,
     q->qx = n.x * inv;
     q->qy = n.y * inv;
     q->qz = n.z * inv;
-    return gr_isfinitef(q->qx) && gr_isfinitef(q->qy) && gr_isfinitef(q->qz);
+    return finite3(q->qx, q->qy, q->qz);
 }
 
 /* A clip-space polygon vertex (view space). */
@@ -522,13 +784,15 @@ static int clip_poly(const gr_raster_frame *fr, uint32_t bit, const cvert *in, i
     return m;
 }
 
-/* A triangle with an outcode: clip, project, draw the fan. */
-static void raster_clipped(const gr_raster_frame *fr, const band *b, const gr_raster_vertex *v0,
-                           const gr_raster_vertex *v1, const gr_raster_vertex *v2, uint32_t mask,
-                           const dplane *q, uint64_t key)
+/* A triangle with outcode bits mask clipped against those planes and
+ * projected: the convex polygon's vertices X, Y [0 .. n) in fixed point;
+ * returns n (below 3: nothing left). One function for the bands and the
+ * bins, so both see the same polygon. */
+static int clip_project(const gr_raster_frame *fr, const gr_raster_vertex *v0,
+                        const gr_raster_vertex *v1, const gr_raster_vertex *v2, uint32_t mask,
+                        int32_t *X, int32_t *Y)
 {
     cvert p[2][9];
-    int32_t X[9], Y[9];
     int n = 3, cur = 0, k;
     uint32_t bit;
     p[0][0].x = v0->x; p[0][0].y = v0->y; p[0][0].z = v0->z;
@@ -541,13 +805,24 @@ static void raster_clipped(const gr_raster_frame *fr, const band *b, const gr_ra
             n = clip_poly(fr, bit, p[cur], n, p[cur ^ 1]);
             cur ^= 1;
             if (n < 3) {
-                return;
+                return n;
             }
         }
     }
     for (k = 0; k < n; k++) {
         project(fr, p[cur][k].x, p[cur][k].y, p[cur][k].z, &X[k], &Y[k]);
     }
+    return n;
+}
+
+/* A triangle with an outcode: clip, project, draw the fan. */
+static void raster_clipped(const gr_raster_frame *fr, const band *b, const gr_raster_vertex *v0,
+                           const gr_raster_vertex *v1, const gr_raster_vertex *v2, uint32_t mask,
+                           dplane *q, uint64_t key)
+{
+    int32_t X[9], Y[9];
+    const int n = clip_project(fr, v0, v1, v2, mask, X, Y);
+    int k;
     for (k = 1; k + 1 < n; k++) {
         int32_t tx[3], ty[3];
         int box[4];
@@ -572,13 +847,18 @@ static void raster_one(const gr_raster_frame *fr, const band *b, const gr_raster
     const uint32_t i0 = ix[0], i1 = ix[1], i2 = ix[2];
     const gr_raster_vertex *v0, *v1, *v2;
     uint64_t key;
-    dplane q = { GR_R(0.0), GR_R(0.0), GR_R(0.0) };
+    dplane q;
     if (i0 >= nv || i1 >= nv || i2 >= nv) {
         return;
     }
     v0 = &xf[i0];
     v1 = &xf[i1];
     v2 = &xf[i2];
+    q.qx = q.qy = q.qz = GR_R(0.0);
+    q.state = 0;
+    q.v0 = v0;
+    q.v1 = v1;
+    q.v2 = v2;
     key = kbase | ((uint64_t)(rm->id_offset + t) << 16);
     if ((v0->clip | v1->clip | v2->clip) == 0) {
         int32_t X[3], Y[3];
@@ -595,20 +875,14 @@ static void raster_one(const gr_raster_frame *fr, const band *b, const gr_raster
         if (!centre_box(b, X, Y, box)) {
             return;
         }
-        /* Overdraw mode checks the plane too: it counts exactly what a
-         * band draws. */
-        if (!depth_plane(v0, v1, v2, &q)) {
-            return;
-        }
+        /* Overdraw mode checks the plane too (in raster_tri): it counts
+         * exactly what a band draws. */
         raster_tri(b, X, Y, box, &q, key);
     } else {
         uint32_t all = v0->clip & v1->clip & v2->clip;
         uint32_t any = v0->clip | v1->clip | v2->clip;
         if (all != 0 || (any & CLIP_BAD) != 0) {
             return; /* wholly outside one plane, or not finite */
-        }
-        if (!depth_plane(v0, v1, v2, &q)) {
-            return;
         }
         raster_clipped(fr, b, v0, v1, v2, any, &q, key);
     }
@@ -747,72 +1021,264 @@ static void setup_tri(const gr_raster_mesh *meshes, uint64_t key, tri_setup *s)
     }
 }
 
-/* Turns the z-buffer's keys into the G-buffer's attributes. */
+/* The G-buffer's arrays as separate restrict pointers: gr_gbuffer_init
+ * carves them apart, and without that the byte stores (what, flags), which
+ * may alias anything, made the compiler reload every pointer per pixel. */
+typedef struct gb_out {
+    gr_real *GR_RESTRICT pos; /* as floats: x, y, z per pixel */
+    gr_real *GR_RESTRICT nrm;
+    gr_real *GR_RESTRICT depth;
+    gr_real *GR_RESTRICT u;
+    gr_real *GR_RESTRICT v;
+    uint32_t *GR_RESTRICT id;
+    uint8_t *GR_RESTRICT what;
+    uint8_t *GR_RESTRICT flags;
+    uint16_t *GR_RESTRICT mesh;
+} gb_out;
+
+/* What a run of pixels on one row showing one triangle shares: the
+ * triangle's setup and the products with the row's slope sy (each the
+ * same single product the per-pixel sum would form). */
+typedef struct run_const {
+    gr_vec3 cp, cf, cr;     /* camera position, fwd, right */
+    gr_real ux, uy, uz;     /* up sy: added last to the ray direction, as
+                             * gr_camera_ray: (fwd + right sx) + up sy */
+    gr_real ny, ay, by;     /* N.y sy, A.y sy, B.y sy */
+} run_const;
+
+/* Resolves pixel p (column slope sx) of a run: the reference arithmetic;
+ * the vector path below computes exactly this, four pixels at a time. */
+static void resolve_px(const gr_raster_mesh *meshes, const tri_setup *s, const run_const *rc,
+                       gr_real sx, const gb_out *o, size_t p)
+{
+    /* Cramer's rule on V0 + u E1 + v E2 = z d, d = (sx, sy, 1). */
+    const gr_real inv = GR_R(1.0) / (((s->n.x * sx) + rc->ny) + s->n.z);
+    const gr_real u = (((s->a.x * sx) + rc->ay) + s->a.z) * inv;
+    const gr_real v = (((s->b.x * sx) + rc->by) + s->b.z) * inv;
+    const gr_real z = s->c0 * inv;
+    gr_vec3 nv;
+    o->depth[p] = z;
+    o->u[p] = u;
+    o->v[p] = v;
+    /* The point of the pixel's camera ray (gr_camera_ray's sum, not
+     * normalised) at depth z: in exact arithmetic the perspective-correct
+     * mix P0 + u (P1 - P0) + v (P2 - P0), but without its cancellation
+     * when the vertices are far from the point (huge or clipped
+     * triangles), and on the ray the ray caster casts. */
+    o->pos[3u * p] = rc->cp.x + (((rc->cf.x + (rc->cr.x * sx)) + rc->ux) * z);
+    o->pos[(3u * p) + 1u] = rc->cp.y + (((rc->cf.y + (rc->cr.y * sx)) + rc->uy) * z);
+    o->pos[(3u * p) + 2u] = rc->cp.z + (((rc->cf.z + (rc->cr.z * sx)) + rc->uz) * z);
+    if (s->smooth) {
+        gr_real l2;
+        nv = gr_v3_madd(gr_v3_madd(s->n0, s->dn1, u), s->dn2, v);
+        l2 = gr_v3_dot(nv, nv);
+        /* gr_v3_normalize's arithmetic, with the root inline. */
+        nv = (l2 > GR_R(0.0)) ? gr_v3_scale(nv, GR_R(1.0) / SQRTF(l2)) : flat_normal(meshes, s);
+    } else {
+        nv = s->flat;
+    }
+    o->nrm[3u * p] = nv.x;
+    o->nrm[(3u * p) + 1u] = nv.y;
+    o->nrm[(3u * p) + 2u] = nv.z;
+    o->id[p] = s->id;
+    o->what[p] = s->what;
+    o->flags[p] = s->flags;
+    o->mesh[p] = s->mesh;
+}
+
+#if GR_RASTER_SSE
+/* x, y, z of four pixels (one register each) to the AoS floats
+ * out[0 .. 12): x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3. */
+static void store_xyz4(gr_real *out, __m128 x, __m128 y, __m128 z)
+{
+    const __m128 a = _mm_unpacklo_ps(x, y); /* x0 y0 x1 y1 */
+    const __m128 b = _mm_unpackhi_ps(x, y); /* x2 y2 x3 y3 */
+    const __m128 t0 = _mm_shuffle_ps(z, a, _MM_SHUFFLE(2, 2, 0, 0)); /* z0 z0 x1 x1 */
+    const __m128 t1 = _mm_shuffle_ps(a, z, _MM_SHUFFLE(1, 1, 3, 3)); /* y1 y1 z1 z1 */
+    const __m128 t2 = _mm_shuffle_ps(z, b, _MM_SHUFFLE(3, 2, 3, 2)); /* z2 z3 x3 y3 */
+    _mm_storeu_ps(out, _mm_shuffle_ps(a, t0, _MM_SHUFFLE(2, 0, 1, 0)));
+    _mm_storeu_ps(out + 4, _mm_shuffle_ps(t1, b, _MM_SHUFFLE(1, 0, 2, 0)));
+    _mm_storeu_ps(out + 8, _mm_shuffle_ps(t2, t2, _MM_SHUFFLE(1, 3, 2, 0)));
+}
+
+/* The pixels p .. p + 4 m - 1 of a run, column slopes sxs[0 .. 4 m), four
+ * at a time: resolve_px's operations in its order, one lane a pixel (SSE's
+ * +, *, / and sqrt are the correctly rounded scalar operations per lane,
+ * so the bits are the same). */
+static void resolve_px4(const gr_raster_mesh *meshes, const tri_setup *s, const run_const *rc,
+                        const gr_real *sxs, int m, const gb_out *o, size_t p)
+{
+    const __m128 one = _mm_set1_ps(GR_R(1.0));
+    const __m128 nx_ = _mm_set1_ps(s->n.x), ny_ = _mm_set1_ps(rc->ny), nz_ = _mm_set1_ps(s->n.z);
+    const __m128 ax_ = _mm_set1_ps(s->a.x), ay_ = _mm_set1_ps(rc->ay), az_ = _mm_set1_ps(s->a.z);
+    const __m128 bx_ = _mm_set1_ps(s->b.x), by_ = _mm_set1_ps(rc->by), bz_ = _mm_set1_ps(s->b.z);
+    const __m128 c0 = _mm_set1_ps(s->c0);
+    const __m128 fx = _mm_set1_ps(rc->cf.x), fy = _mm_set1_ps(rc->cf.y), fz = _mm_set1_ps(rc->cf.z);
+    const __m128 rx = _mm_set1_ps(rc->cr.x), ry = _mm_set1_ps(rc->cr.y), rz = _mm_set1_ps(rc->cr.z);
+    const __m128 ux = _mm_set1_ps(rc->ux), uy = _mm_set1_ps(rc->uy), uz = _mm_set1_ps(rc->uz);
+    const __m128 cx = _mm_set1_ps(rc->cp.x), cy = _mm_set1_ps(rc->cp.y), cz = _mm_set1_ps(rc->cp.z);
+    const __m128 n0x = _mm_set1_ps(s->n0.x), n0y = _mm_set1_ps(s->n0.y), n0z = _mm_set1_ps(s->n0.z);
+    const __m128 d1x = _mm_set1_ps(s->dn1.x), d1y = _mm_set1_ps(s->dn1.y), d1z = _mm_set1_ps(s->dn1.z);
+    const __m128 d2x = _mm_set1_ps(s->dn2.x), d2y = _mm_set1_ps(s->dn2.y), d2z = _mm_set1_ps(s->dn2.z);
+    const __m128 flx = _mm_set1_ps(s->flat.x), fly = _mm_set1_ps(s->flat.y);
+    const __m128 flz = _mm_set1_ps(s->flat.z);
+    const __m128i id4 = _mm_set1_epi32((int)s->id);
+    const __m128i mesh4 = _mm_set1_epi16((short)s->mesh);
+    const __m128 what4 = _mm_castsi128_ps(_mm_set1_epi8((char)s->what));
+    const __m128 flags4 = _mm_castsi128_ps(_mm_set1_epi8((char)s->flags));
+    int c, k;
+    for (c = 0; c < m; c++, sxs += 4, p += 4) {
+        const __m128 sx = _mm_loadu_ps(sxs);
+        /* Cramer's rule, then the point of the pixel's camera ray at z. */
+        const __m128 inv = _mm_div_ps(one, _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx_, sx), ny_), nz_));
+        const __m128 u = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax_, sx), ay_), az_), inv);
+        const __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(bx_, sx), by_), bz_), inv);
+        const __m128 z = _mm_mul_ps(c0, inv);
+        _mm_storeu_ps(o->depth + p, z);
+        _mm_storeu_ps(o->u + p, u);
+        _mm_storeu_ps(o->v + p, v);
+        store_xyz4(o->pos + (3u * p),
+                   _mm_add_ps(cx, _mm_mul_ps(_mm_add_ps(_mm_add_ps(fx, _mm_mul_ps(rx, sx)), ux), z)),
+                   _mm_add_ps(cy, _mm_mul_ps(_mm_add_ps(_mm_add_ps(fy, _mm_mul_ps(ry, sx)), uy), z)),
+                   _mm_add_ps(cz, _mm_mul_ps(_mm_add_ps(_mm_add_ps(fz, _mm_mul_ps(rz, sx)), uz), z)));
+        if (s->smooth) {
+            const __m128 nx = _mm_add_ps(_mm_add_ps(n0x, _mm_mul_ps(d1x, u)), _mm_mul_ps(d2x, v));
+            const __m128 ny = _mm_add_ps(_mm_add_ps(n0y, _mm_mul_ps(d1y, u)), _mm_mul_ps(d2y, v));
+            const __m128 nz = _mm_add_ps(_mm_add_ps(n0z, _mm_mul_ps(d1z, u)), _mm_mul_ps(d2z, v));
+            const __m128 l2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)),
+                                         _mm_mul_ps(nz, nz));
+            const __m128 r = _mm_div_ps(one, _mm_sqrt_ps(l2));
+            const int ok = _mm_movemask_ps(_mm_cmpgt_ps(l2, _mm_setzero_ps()));
+            store_xyz4(o->nrm + (3u * p), _mm_mul_ps(nx, r), _mm_mul_ps(ny, r), _mm_mul_ps(nz, r));
+            for (k = 0; ok != 0xf && k < 4; k++) {
+                if ((ok & (1 << k)) == 0) {
+                    /* The vertex normals cancel: the winding's normal. */
+                    const gr_vec3 f = flat_normal(meshes, s);
+                    o->nrm[3u * (p + (size_t)k)] = f.x;
+                    o->nrm[(3u * (p + (size_t)k)) + 1u] = f.y;
+                    o->nrm[(3u * (p + (size_t)k)) + 2u] = f.z;
+                }
+            }
+        } else {
+            store_xyz4(o->nrm + (3u * p), flx, fly, flz);
+        }
+        _mm_storeu_si128((__m128i *)(void *)(o->id + p), id4);
+        _mm_storel_epi64((__m128i *)(void *)(o->mesh + p), mesh4);
+        /* Four bytes each, by a 32-bit store (movss needs no alignment). */
+        _mm_store_ss((float *)(void *)(o->what + p), what4);
+        _mm_store_ss((float *)(void *)(o->flags + p), flags4);
+    }
+}
+#endif
+
+/* Resolves the run of n >= 1 pixels p .. p + n - 1 of a band row that all
+ * show triangle s; sxs[0 .. n) are their column slopes. */
+static void resolve_run(const gr_raster_mesh *meshes, const tri_setup *s, const run_const *rc,
+                        const gr_real *sxs, int n, const gb_out *o, size_t p)
+{
+    int k = 0;
+#if GR_RASTER_SSE
+    if (n >= 4) {
+        resolve_px4(meshes, s, rc, sxs, n >> 2, o, p);
+        k = n & ~3;
+    }
+#endif
+    for (; k < n; k++) {
+        resolve_px(meshes, s, rc, sxs[k], o, p + (size_t)k);
+    }
+}
+
+/* The end of the run of key in keys[.. w) from e: the first index >= e
+ * whose key differs, or w. */
+static int run_end(const uint64_t *keys, uint64_t key, int e, int w)
+{
+#if GR_RASTER_SSE
+    /* Four keys a step: two 64-bit equalities are two pairs of 32-bit
+     * ones, both halves equal. */
+    const __m128i k2 = _mm_set1_epi64x((long long)key);
+    for (; e + 4 <= w; e += 4) {
+        const __m128i a = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)(keys + e)), k2);
+        const __m128i b = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)(keys + e + 2)), k2);
+        const __m128i a2 = _mm_and_si128(a, _mm_shuffle_epi32(a, _MM_SHUFFLE(2, 3, 0, 1)));
+        const __m128i b2 = _mm_and_si128(b, _mm_shuffle_epi32(b, _MM_SHUFFLE(2, 3, 0, 1)));
+        const int m = _mm_movemask_pd(_mm_castsi128_pd(a2)) | (_mm_movemask_pd(_mm_castsi128_pd(b2)) << 2);
+        if (m != 0xf) {
+            break;
+        }
+    }
+#endif
+    while (e < w && keys[e] == key) {
+        e++;
+    }
+    return e;
+}
+
+/* Turns the z-buffer's keys into the G-buffer's attributes, a run of
+ * pixels showing the same triangle at a time. */
 static void resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int y0, int y1,
                     gr_gbuffer *gb)
 {
     const int w = gb->width;
     const gr_real inf = gr_inff();
-    const gr_vec3 zero = gr_v3(GR_R(0.0), GR_R(0.0), GR_R(0.0));
+    const gr_vec3 cu = fr->cam.up;
+    const uint64_t *GR_RESTRICT keys = gb->key__private;
+    const gr_real *sxs = gb->sx__private;
+    gb_out o;
+    run_const rc;
     /* Zeroed (static storage) although the first covered pixel always runs
      * setup_tri: the compiler cannot see that. */
     static const tri_setup none;
     tri_setup s = none;
     int i, j;
+    o.pos = (gr_real *)(void *)gb->pos;
+    o.nrm = (gr_real *)(void *)gb->nrm;
+    o.depth = gb->depth;
+    o.u = gb->u;
+    o.v = gb->v;
+    o.id = gb->id;
+    o.what = gb->what;
+    o.flags = gb->flags;
+    o.mesh = gb->mesh;
+    rc.cp = fr->cam.pos;
+    rc.cf = fr->cam.fwd;
+    rc.cr = fr->cam.right;
     s.key = EMPTY_KEY;
     for (j = y0; j < y1; j++) {
         const size_t row = (size_t)(j - y0) * (size_t)w;
         const gr_real sy = gb->sy__private[j - y0];
-        for (i = 0; i < w; i++) {
-            const size_t p = row + (size_t)i;
-            const uint64_t key = gb->key__private[p];
-            gr_real sx, nd, inv, u, v, z;
-            gr_vec3 nrm;
+        rc.ux = cu.x * sy;
+        rc.uy = cu.y * sy;
+        rc.uz = cu.z * sy;
+        for (i = 0; i < w;) {
+            const uint64_t key = keys[row + (size_t)i];
+            int e = run_end(keys + row, key, i + 1, w), k;
             if (key == EMPTY_KEY) {
-                gb->pos[p] = zero;
-                gb->nrm[p] = zero;
-                gb->depth[p] = inf;
-                gb->u[p] = GR_R(0.0);
-                gb->v[p] = GR_R(0.0);
-                gb->id[p] = GR_GB_NO_ID;
-                gb->what[p] = GR_GB_NONE;
-                gb->flags[p] = 0;
-                gb->mesh[p] = 0;
-                continue;
-            }
-            if (key != s.key) {
-                setup_tri(meshes, key, &s);
-            }
-            sx = gb->sx__private[i];
-            /* Cramer's rule on V0 + u E1 + v E2 = z d, d = (sx, sy, 1). */
-            nd = ((s.n.x * sx) + (s.n.y * sy)) + s.n.z;
-            inv = GR_R(1.0) / nd;
-            u = (((s.a.x * sx) + (s.a.y * sy)) + s.a.z) * inv;
-            v = (((s.b.x * sx) + (s.b.y * sy)) + s.b.z) * inv;
-            z = s.c0 * inv;
-            gb->depth[p] = z;
-            gb->u[p] = u;
-            gb->v[p] = v;
-            /* The point of the pixel's camera ray (gr_camera_ray's sum, not
-             * normalised) at depth z: in exact arithmetic the perspective-
-             * correct mix P0 + u (P1 - P0) + v (P2 - P0), but without its
-             * cancellation when the vertices are far from the point (huge
-             * or clipped triangles), and on the ray the ray caster casts. */
-            gb->pos[p] = gr_v3_madd(fr->cam.pos, gr_v3_madd(gr_v3_madd(fr->cam.fwd, fr->cam.right, sx), fr->cam.up, sy), z);
-            if (s.smooth) {
-                gr_real l2;
-                nrm = gr_v3_madd(gr_v3_madd(s.n0, s.dn1, u), s.dn2, v);
-                l2 = gr_v3_dot(nrm, nrm);
-                /* gr_v3_normalize's arithmetic, with the root inline. */
-                nrm = (l2 > GR_R(0.0)) ? gr_v3_scale(nrm, GR_R(1.0) / SQRTF(l2)) : flat_normal(meshes, &s);
+                for (k = i; k < e; k++) {
+                    const size_t p = row + (size_t)k;
+                    o.pos[3u * p] = GR_R(0.0);
+                    o.pos[(3u * p) + 1u] = GR_R(0.0);
+                    o.pos[(3u * p) + 2u] = GR_R(0.0);
+                    o.nrm[3u * p] = GR_R(0.0);
+                    o.nrm[(3u * p) + 1u] = GR_R(0.0);
+                    o.nrm[(3u * p) + 2u] = GR_R(0.0);
+                    o.depth[p] = inf;
+                    o.u[p] = GR_R(0.0);
+                    o.v[p] = GR_R(0.0);
+                    o.id[p] = GR_GB_NO_ID;
+                    o.what[p] = GR_GB_NONE;
+                    o.flags[p] = 0;
+                    o.mesh[p] = 0;
+                }
             } else {
-                nrm = s.flat;
+                if (key != s.key) {
+                    setup_tri(meshes, key, &s);
+                }
+                rc.ny = s.n.y * sy;
+                rc.ay = s.a.y * sy;
+                rc.by = s.b.y * sy;
+                resolve_run(meshes, &s, &rc, sxs + i, e - i, &o, row + (size_t)i);
             }
-            gb->nrm[p] = nrm;
-            gb->id[p] = s.id;
-            gb->what[p] = s.what;
-            gb->flags[p] = s.flags;
-            gb->mesh[p] = s.mesh;
+            i = e;
         }
     }
 }
@@ -914,9 +1380,25 @@ static gr_status band_begin(const gr_raster_frame *fr, const gr_raster_mesh *mes
                             gb->width, gb->rows, fr->cam.width, y1 - y0);
     }
     n = (size_t)(y1 - y0) * (size_t)gb->width;
-    for (k = 0; k < n; k++) {
-        gb->depth[k] = GR_R(0.0);
-        gb->key__private[k] = EMPTY_KEY;
+    {
+        /* Fills, four a step (the compiler turns each step into vector
+         * stores; a plain loop stayed one store a pixel). */
+        gr_real *GR_RESTRICT d = gb->depth;
+        uint64_t *GR_RESTRICT kk = gb->key__private;
+        for (k = 0; k + 4 <= n; k += 4) {
+            d[k] = GR_R(0.0);
+            d[k + 1] = GR_R(0.0);
+            d[k + 2] = GR_R(0.0);
+            d[k + 3] = GR_R(0.0);
+            kk[k] = EMPTY_KEY;
+            kk[k + 1] = EMPTY_KEY;
+            kk[k + 2] = EMPTY_KEY;
+            kk[k + 3] = EMPTY_KEY;
+        }
+        for (; k < n; k++) {
+            d[k] = GR_R(0.0);
+            kk[k] = EMPTY_KEY;
+        }
     }
     for (i = 0; i < gb->width; i++) {
         gb->sx__private[i] = slope_x(&fr->cam, (gr_real)i + GR_R(0.5));
@@ -957,17 +1439,72 @@ gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes
 
 /* ---- per-frame binning ----------------------------------------------------- */
 
-/* Where triangle t of rm goes: 0 nowhere (it draws nothing in any band),
- * 1 bands [*ba, *bb] (at most two), 2 the tall list. The test for 1 is
- * centre_box's against the whole image, so a band gets the triangle exactly
- * when gr_raster_band's box test would pass it; clipped triangles get their
- * extent only after clipping, so they are tall (conservative: a band they
- * miss draws nothing of them). Skips only what raster_one skips. */
-static int bin_of(const gr_raster_frame *fr, const gr_raster_mesh *rm, uint32_t t, uint64_t recip,
-                  int *ba, int *bb)
+/* Where a triangle whose fixed-point vertices span the box [xmin, xmax] x
+ * [ymin, ymax] goes: 0 nowhere (no pixel centre of the image in the box),
+ * 1 bands [*ba, *bb] (at most two), 2 the tall list. The test is
+ * centre_box's against the whole image, so a band gets the triangle
+ * exactly when gr_raster_band's box test would pass it. */
+static int bin_box(const gr_raster_frame *fr, int32_t xmin, int32_t xmax, int32_t ymin,
+                   int32_t ymax, uint64_t recip, int *ba, int *bb)
 {
-    const uint32_t *ix = rm->mesh->idx + ((size_t)t * 3u);
-    const uint32_t nv = rm->mesh->n_verts;
+    int ya = floor_centre(ymin - 1) + 1, yb = floor_centre(ymax);
+    if (ya < 0) ya = 0;
+    if (yb > fr->cam.height - 1) yb = fr->cam.height - 1;
+    if (ya > yb || floor_centre(xmax) < 0 || floor_centre(xmin - 1) + 1 > fr->cam.width - 1) {
+        return 0;
+    }
+    /* row / band_rows by the rounded-up reciprocal: exact for rows and
+     * band_rows below 2^14 (the error term stays below 2^28 / 2^32), and
+     * no integer division in the loop. */
+    *ba = (int)(((uint64_t)(uint32_t)ya * recip) >> 32);
+    *bb = (int)(((uint64_t)(uint32_t)yb * recip) >> 32);
+    return (*bb - *ba > 1) ? 2 : 1;
+}
+
+/* bin_of for a triangle with an outcode (and not wholly outside a plane):
+ * clipped here, once a frame, and binned by its clipped polygon's box (the
+ * union of its fan's boxes). Nearly all of them cross the guard band or
+ * the near plane far from the image; when they all went to the tall list,
+ * every band re-clipped every one of them, for nothing. */
+static int bin_clipped(const gr_raster_frame *fr, const gr_raster_vertex *v0,
+                       const gr_raster_vertex *v1, const gr_raster_vertex *v2, uint32_t mask,
+                       uint64_t recip, int *ba, int *bb)
+{
+    int32_t X[9], Y[9], xmin, xmax, ymin, ymax;
+    const int n = clip_project(fr, v0, v1, v2, mask, X, Y);
+    int k;
+    if (n < 3) {
+        return 0;
+    }
+    xmin = xmax = X[0];
+    ymin = ymax = Y[0];
+    for (k = 1; k < n; k++) {
+        xmin = (X[k] < xmin) ? X[k] : xmin;
+        xmax = (X[k] > xmax) ? X[k] : xmax;
+        ymin = (Y[k] < ymin) ? Y[k] : ymin;
+        ymax = (Y[k] > ymax) ? Y[k] : ymax;
+    }
+    return bin_box(fr, xmin, xmax, ymin, ymax, recip, ba, bb);
+}
+
+/* What bin_of reads of a frame and a mesh, in locals: the stores of the
+ * counting sort (uint32) could alias the mesh's counts and the image
+ * size for the compiler, which then reloaded them for every triangle. */
+typedef struct bin_ctx {
+    const gr_raster_frame *fr;
+    const uint32_t *idx;
+    const gr_raster_vertex *xf;
+    uint32_t nv;
+    int wmax, hmax; /* the image's last column and row */
+    uint64_t recip;
+} bin_ctx;
+
+/* Where triangle t of the mesh goes (bin_box's answer); skips only what
+ * raster_one skips. */
+static int bin_of(const bin_ctx *bc, uint32_t t, int *ba, int *bb)
+{
+    const uint32_t *ix = bc->idx + ((size_t)t * 3u);
+    const uint32_t nv = bc->nv;
     const gr_raster_vertex *v0, *v1, *v2;
     int32_t xmin, xmax, ymin, ymax;
     int ya, yb;
@@ -975,18 +1512,17 @@ static int bin_of(const gr_raster_frame *fr, const gr_raster_mesh *rm, uint32_t 
     if (ix[0] >= nv || ix[1] >= nv || ix[2] >= nv) {
         return 0;
     }
-    v0 = &rm->xf[ix[0]];
-    v1 = &rm->xf[ix[1]];
-    v2 = &rm->xf[ix[2]];
+    v0 = &bc->xf[ix[0]];
+    v1 = &bc->xf[ix[1]];
+    v2 = &bc->xf[ix[2]];
     any = v0->clip | v1->clip | v2->clip;
     if (any != 0) {
         if ((v0->clip & v1->clip & v2->clip) != 0 || (any & CLIP_BAD) != 0) {
             return 0;
         }
-        return 2;
+        return bin_clipped(bc->fr, v0, v1, v2, any, bc->recip, ba, bb);
     }
-    /* centre_box against the whole image, written out: this runs for
-     * every triangle twice a frame. */
+    /* bin_box written out: this runs for every triangle twice a frame. */
     xmin = xmax = v0->fx;
     ymin = ymax = v0->fy;
     if (v1->fx < xmin) xmin = v1->fx;
@@ -1000,15 +1536,12 @@ static int bin_of(const gr_raster_frame *fr, const gr_raster_mesh *rm, uint32_t 
     ya = floor_centre(ymin - 1) + 1;
     yb = floor_centre(ymax);
     if (ya < 0) ya = 0;
-    if (yb > fr->cam.height - 1) yb = fr->cam.height - 1;
-    if (ya > yb || floor_centre(xmax) < 0 || floor_centre(xmin - 1) + 1 > fr->cam.width - 1) {
+    if (yb > bc->hmax) yb = bc->hmax;
+    if (ya > yb || floor_centre(xmax) < 0 || floor_centre(xmin - 1) + 1 > bc->wmax) {
         return 0;
     }
-    /* row / band_rows by the rounded-up reciprocal: exact for rows and
-     * band_rows below 2^14 (the error term stays below 2^28 / 2^32), and
-     * no integer division in the loop. */
-    *ba = (int)(((uint64_t)(uint32_t)ya * recip) >> 32);
-    *bb = (int)(((uint64_t)(uint32_t)yb * recip) >> 32);
+    *ba = (int)(((uint64_t)(uint32_t)ya * bc->recip) >> 32);
+    *bb = (int)(((uint64_t)(uint32_t)yb * bc->recip) >> 32);
     return (*bb - *ba > 1) ? 2 : 1;
 }
 
@@ -1034,17 +1567,25 @@ size_t gr_raster_bin_size(int height, int band_rows, int n_meshes, uint64_t n_tr
     return (size_t)n;
 }
 
-gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
-                        int band_rows, void *mem, size_t size, gr_raster_bins *bins, gr_error *err)
+/* gr_raster_bin's memory for (fr, meshes, band_rows), after its checks:
+ * per (band or tall list) x mesh cell an offset and one past the end,
+ * then two entries a triangle, then a code a triangle. */
+typedef struct bin_layout {
+    uint64_t total;  /* triangles of all meshes */
+    size_t cells;    /* (n_bands + 1) n_meshes */
+    int n_bands;
+    uint64_t recip;  /* ceil(2^32 / band_rows) */
+    uint32_t *off, *tri, *code;
+} bin_layout;
+
+static gr_status bin_setup(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                           int band_rows, void *mem, size_t size, bin_layout *L, gr_error *err)
 {
     gr_status st;
-    uint64_t total = 0;
-    size_t need, cells, c;
-    uint32_t *off, *tri, *code;
-    uint64_t recip, q;
-    int m, n_bands;
-    if (bins == NULL || mem == NULL) {
-        return gr_error_set(err, GR_EINVAL, "raster: no bins or memory given");
+    size_t need;
+    int m;
+    if (mem == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bin memory given");
     }
     if (((uintptr_t)mem & 3u) != 0) {
         return gr_error_set(err, GR_EINVAL, "raster: bin memory not aligned to 4 bytes");
@@ -1053,80 +1594,217 @@ gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
     if (st != GR_OK) {
         return st;
     }
+    L->total = 0;
     for (m = 0; m < n_meshes; m++) {
-        total += meshes[m].mesh->n_tris;
+        L->total += meshes[m].mesh->n_tris;
     }
-    need = gr_raster_bin_size(fr->cam.height, band_rows, n_meshes, total);
+    need = gr_raster_bin_size(fr->cam.height, band_rows, n_meshes, L->total);
     if (need == 0 || size < need) {
         return gr_error_set(err, GR_EINVAL, "raster: bins of %d rows for %d meshes: %zu bytes given, "
                             "%zu needed (0: out of range)", band_rows, n_meshes, size, need);
     }
-    n_bands = (fr->cam.height + band_rows - 1) / band_rows;
+    L->n_bands = (fr->cam.height + band_rows - 1) / band_rows;
     /* ceil(2^32 / band_rows), by a 32-bit division (no int64 division, as
      * everywhere here). */
-    recip = (uint64_t)(UINT32_MAX / (uint32_t)band_rows) + 1u;
-    cells = (size_t)(n_bands + 1) * (size_t)n_meshes;
-    off = (uint32_t *)mem;
-    tri = off + cells + 1u;
-    /* A counting sort: classify and count per cell into off[c + 1], prefix
-     * sums (off[c] is then where cell c starts), fill advancing off[c]
-     * (then the end of c) from the saved codes, and shift back by one.
-     * Each cell lists its triangles in increasing index order. */
-    for (c = 0; c <= cells; c++) {
-        off[c] = 0;
-    }
-    code = tri + (2u * (size_t)total);
-    for (m = 0, q = 0; m < n_meshes; m++) {
+    L->recip = (uint64_t)(UINT32_MAX / (uint32_t)band_rows) + 1u;
+    L->cells = (size_t)(L->n_bands + 1) * (size_t)n_meshes;
+    L->off = (uint32_t *)mem;
+    L->tri = L->off + L->cells + 1u;
+    L->code = L->tri + (2u * (size_t)L->total);
+    return GR_OK;
+}
+
+/* The codes of triangles [first, end) (the meshes' triangles one after
+ * another): the cell of the first band and one bit for a second band, the
+ * tall list's cell, or SKIP_CODE; the fill reads them instead of
+ * classifying again. With cnt, also counts each into cnt[cell + 1] (one
+ * pass, for gr_raster_bin on one thread). */
+static void bin_codes(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                      const bin_layout *L, uint64_t first, uint64_t end, uint32_t *cnt)
+{
+    uint64_t q = first, base = 0;
+    int m;
+    for (m = 0; m < n_meshes && q < end; m++) {
         const uint32_t nt = meshes[m].mesh->n_tris;
-        const size_t ct = ((size_t)n_bands * (size_t)n_meshes) + (size_t)m;
-        uint32_t t;
-        for (t = 0; t < nt; t++, q++) {
-            int ba = 0, bb = 0, k = bin_of(fr, &meshes[m], t, recip, &ba, &bb);
-            /* The cell of the first band, and one bit for a second band;
-             * the fill pass reads this instead of classifying again. */
-            if (k == 2) {
-                code[q] = (uint32_t)ct << 1;
-                off[ct + 1u]++;
-            } else if (k == 1) {
-                const size_t c0 = ((size_t)ba * (size_t)n_meshes) + (size_t)m;
-                code[q] = ((uint32_t)c0 << 1) | (uint32_t)(bb - ba);
-                off[c0 + 1u]++;
-                if (bb > ba) {
-                    off[c0 + (size_t)n_meshes + 1u]++;
-                }
-            } else {
-                code[q] = SKIP_CODE;
-            }
+        const size_t ct = ((size_t)L->n_bands * (size_t)n_meshes) + (size_t)m;
+        bin_ctx bc;
+        if (q >= base + nt) {
+            base += nt;
+            continue;
         }
+        bc.fr = fr;
+        bc.idx = meshes[m].mesh->idx;
+        bc.xf = meshes[m].xf;
+        bc.nv = meshes[m].mesh->n_verts;
+        bc.wmax = fr->cam.width - 1;
+        bc.hmax = fr->cam.height - 1;
+        bc.recip = L->recip;
+        {
+            /* This mesh's share of [q, end), by its own indices. */
+            uint32_t *cm = L->code + base;
+            const uint32_t t1 = (end - base < (uint64_t)nt) ? (uint32_t)(end - base) : nt;
+            uint32_t t;
+            for (t = (uint32_t)(q - base); t < t1; t++) {
+                int ba = 0, bb = 0, k = bin_of(&bc, t, &ba, &bb);
+                if (k == 2) {
+                    cm[t] = (uint32_t)ct << 1;
+                    if (cnt != NULL) {
+                        cnt[ct + 1u]++;
+                    }
+                } else if (k == 1) {
+                    const size_t c0 = ((size_t)ba * (size_t)n_meshes) + (size_t)m;
+                    cm[t] = ((uint32_t)c0 << 1) | (uint32_t)(bb - ba);
+                    if (cnt != NULL) {
+                        cnt[c0 + 1u]++;
+                        if (bb > ba) {
+                            cnt[c0 + (size_t)n_meshes + 1u]++;
+                        }
+                    }
+                } else {
+                    cm[t] = SKIP_CODE;
+                }
+            }
+            q = base + t1;
+        }
+        base += nt;
     }
-    for (c = 0; c < cells; c++) {
+}
+
+#if GR_RASTER_SSE
+/* Whether the four codes from c all say SKIP_CODE: most triangles go
+ * nowhere, in long stretches (the grid beside and behind the view). */
+static int skip4(const uint32_t *c)
+{
+    const __m128i c4 = _mm_loadu_si128((const __m128i *)(const void *)c);
+    return _mm_movemask_epi8(_mm_cmpeq_epi32(c4, _mm_set1_epi32(-1))) == 0xffff;
+}
+#endif
+
+/* The rest of the counting sort, given the codes and the counts in
+ * off[c + 1]: prefix sums (off[c] is then where cell c starts), fill
+ * advancing off[c] (then the end of c), shift back by one; each cell lists
+ * its triangles in increasing index order. A code naming no cell (memory
+ * no classify step wrote) counts as SKIP_CODE here and in the counts:
+ * nothing is read or written out of bounds whatever the codes. */
+static void bin_fill(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                     int band_rows, const bin_layout *L, gr_raster_bins *bins)
+{
+    uint32_t *off = L->off;
+    size_t c;
+    uint64_t q;
+    int m;
+    for (c = 0; c < L->cells; c++) {
         off[c + 1u] += off[c];
     }
     for (m = 0, q = 0; m < n_meshes; m++) {
         const uint32_t nt = meshes[m].mesh->n_tris;
         uint32_t t;
         for (t = 0; t < nt; t++, q++) {
-            const uint32_t cd = code[q];
-            if (cd != SKIP_CODE) {
-                const size_t c0 = (size_t)(cd >> 1);
-                tri[off[c0]++] = t;
-                if ((cd & 1u) != 0) {
-                    tri[off[c0 + (size_t)n_meshes]++] = t;
+            const uint32_t cd = L->code[q];
+            const size_t c0 = (size_t)(cd >> 1);
+#if GR_RASTER_SSE
+            if ((t & 3u) == 0 && t + 4u <= nt && skip4(L->code + q)) {
+                t += 3u;
+                q += 3u;
+                continue;
+            }
+#endif
+            if (c0 < L->cells) {
+                L->tri[off[c0]++] = t;
+                if ((cd & 1u) != 0 && c0 + (size_t)n_meshes < L->cells) {
+                    L->tri[off[c0 + (size_t)n_meshes]++] = t;
                 }
             }
         }
     }
-    for (c = cells; c > 0; c--) {
+    for (c = L->cells; c > 0; c--) {
         off[c] = off[c - 1u];
     }
     off[0] = 0;
     bins->band_rows = band_rows;
-    bins->n_bands = n_bands;
+    bins->n_bands = L->n_bands;
     bins->n_meshes = n_meshes;
     bins->height = fr->cam.height;
-    bins->n_entries = off[cells];
+    bins->n_entries = off[L->cells];
     bins->off__private = off;
-    bins->tri__private = tri;
+    bins->tri__private = L->tri;
+}
+
+gr_status gr_raster_bin_classify(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                 int n_meshes, int band_rows, void *mem, size_t size,
+                                 uint64_t first, uint64_t count, gr_error *err)
+{
+    bin_layout L;
+    gr_status st = bin_setup(fr, meshes, n_meshes, band_rows, mem, size, &L, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (first > L.total || count > L.total - first) {
+        /* (The core's formatter has %lu, not %llu.) */
+        return gr_error_set(err, GR_EINVAL, "raster: triangles [%lu, +%lu) outside the %lu binned",
+                            (unsigned long)first, (unsigned long)count, (unsigned long)L.total);
+    }
+    bin_codes(fr, meshes, n_meshes, &L, first, first + count, NULL);
+    return GR_OK;
+}
+
+gr_status gr_raster_bin_finish(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                               int n_meshes, int band_rows, void *mem, size_t size,
+                               gr_raster_bins *bins, gr_error *err)
+{
+    bin_layout L;
+    size_t c;
+    uint64_t q;
+    gr_status st;
+    if (bins == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bins given");
+    }
+    st = bin_setup(fr, meshes, n_meshes, band_rows, mem, size, &L, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    for (c = 0; c <= L.cells; c++) {
+        L.off[c] = 0;
+    }
+    for (q = 0; q < L.total; q++) {
+        const uint32_t cd = L.code[q];
+        const size_t c0 = (size_t)(cd >> 1);
+#if GR_RASTER_SSE
+        if ((q & 3u) == 0 && q + 4u <= L.total && skip4(L.code + q)) {
+            q += 3u;
+            continue;
+        }
+#endif
+        if (c0 < L.cells) {
+            L.off[c0 + 1u]++;
+            if ((cd & 1u) != 0 && c0 + (size_t)n_meshes < L.cells) {
+                L.off[c0 + (size_t)n_meshes + 1u]++;
+            }
+        }
+    }
+    bin_fill(fr, meshes, n_meshes, band_rows, &L, bins);
+    return GR_OK;
+}
+
+gr_status gr_raster_bin(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,
+                        int band_rows, void *mem, size_t size, gr_raster_bins *bins, gr_error *err)
+{
+    gr_status st;
+    bin_layout L;
+    size_t c;
+    if (bins == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bins or memory given");
+    }
+    st = bin_setup(fr, meshes, n_meshes, band_rows, mem, size, &L, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    /* One thread: classify and count in one pass. */
+    for (c = 0; c <= L.cells; c++) {
+        L.off[c] = 0;
+    }
+    bin_codes(fr, meshes, n_meshes, &L, 0, L.total, L.off);
+    bin_fill(fr, meshes, n_meshes, band_rows, &L, bins);
     return GR_OK;
 }
 

@@ -42,14 +42,12 @@ static gr_real lattice(gr_real a, gr_real b, int i, int n)
     return a + (((b - a) * (gr_real)i) / (gr_real)(n - 1));
 }
 
-gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
-                              gr_real z1, gr_vec3 *pos, gr_vec3 *nrm, uint32_t *idx,
-                              gr_error *err)
+/* The checks shared by the builders. */
+static gr_status check_grid(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1, gr_real z1,
+                            gr_error *err)
 {
-    int i = 0, j = 0;
-    size_t t = 0;
-    if (w == NULL || pos == NULL || nrm == NULL || idx == NULL) {
-        return gr_error_set(err, GR_EINVAL, "gr_water_grid_build: no waves or no output arrays");
+    if (w == NULL) {
+        return gr_error_set(err, GR_EINVAL, "water grid: no waves");
     }
     if (n < 2 || n > 4096) {
         return gr_error_set(err, GR_EINVAL, "water grid of %d x %d vertices: out of [2, 4096]", n,
@@ -58,12 +56,45 @@ gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_real z0, 
     if (!(x0 < x1) || !(z0 < z1)) {
         return gr_error_set(err, GR_EINVAL, "water grid: empty rectangle (need x0 < x1, z0 < z1)");
     }
-    for (j = 0; j < n; j++) {
+    return GR_OK;
+}
+
+gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
+                                 gr_real z1, int j0, int j1, gr_vec3 *pos, gr_vec3 *nrm,
+                                 gr_error *err)
+{
+    int i = 0, j = 0;
+    gr_status st = check_grid(w, n, x0, z0, x1, z1, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (pos == NULL || nrm == NULL) {
+        return gr_error_set(err, GR_EINVAL, "water grid: no output arrays");
+    }
+    if (j0 < 0 || j1 < j0 || j1 > n) {
+        return gr_error_set(err, GR_EINVAL, "water grid: rows [%d, %d) outside [0, %d]", j0, j1, n);
+    }
+    for (j = j0; j < j1; j++) {
         gr_real z = lattice(z0, z1, j, n);
         for (i = 0; i < n; i++) {
             size_t v = ((size_t)j * (size_t)n) + (size_t)i;
             gr_waves_sample(w, lattice(x0, x1, i, n), z, &pos[v], &nrm[v]);
         }
+    }
+    gr_error_clear(err);
+    return GR_OK;
+}
+
+gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err)
+{
+    int i = 0, j = 0;
+    size_t t = 0;
+    if (idx == NULL) {
+        return gr_error_set(err, GR_EINVAL, "water grid: no index array");
+    }
+    if (n < 2 || n > 4096) {
+        return gr_error_set(err, GR_EINVAL, "water grid of %d x %d vertices: out of [2, 4096]", n,
+                            n);
     }
     for (j = 0; j + 1 < n; j++) {
         for (i = 0; i + 1 < n; i++) {
@@ -82,6 +113,21 @@ gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_real z0, 
     }
     gr_error_clear(err);
     return GR_OK;
+}
+
+gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
+                              gr_real z1, gr_vec3 *pos, gr_vec3 *nrm, uint32_t *idx,
+                              gr_error *err)
+{
+    gr_status st;
+    if (w == NULL || pos == NULL || nrm == NULL || idx == NULL) {
+        return gr_error_set(err, GR_EINVAL, "gr_water_grid_build: no waves or no output arrays");
+    }
+    st = gr_water_grid_vertices(w, n, x0, z0, x1, z1, 0, n, pos, nrm, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    return gr_water_grid_indices(n, idx, err);
 }
 
 /* Grows the box by where the ray from the camera along d meets y = 0,

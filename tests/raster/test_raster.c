@@ -12,10 +12,16 @@
  * independent of submission order; band independence (one band, bands of
  * 1, 7 and 64 rows: the same bytes); binned bands (gr_raster_bin,
  * gr_raster_band_binned) give gr_raster_band's bytes for bands of 1, 7, 16
- * and 64 rows, on the grid and cave and on random triangles through the
+ * and 64 rows (and binning in two steps, gr_raster_bin_classify of ranges
+ * then gr_raster_bin_finish, gives gr_raster_bin's bytes), on the grid and cave and on random triangles through the
  * near plane and off screen, within the size bound; determinism; degenerate, NaN,
  * off-screen and behind-the-camera triangles; normals and the back flag;
- * argument checks.
+ * argument checks. The fast paths must give the reference bits: the
+ * transform of a range equals the transform of each vertex alone (the
+ * SSE lanes against the scalar loop, on vertices near, behind and far
+ * off the camera, huge and not finite); every covered G-buffer pixel
+ * equals the documented closed form evaluated here pixel by pixel; the
+ * surface grid built by row ranges equals gr_water_grid_build.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -28,6 +34,7 @@
 #include <string.h>
 
 #include "grotto/raster.h"
+#include "grotto/water.h"
 #include "gr_test.h"
 
 /* ---- fixtures ---------------------------------------------------------- */
@@ -889,7 +896,38 @@ static void expect_binned_same(const gr_raster_frame *fr, const gr_raster_mesh *
     assert_non_null(mem);
     memset(mem, 0xa5, size);
     assert_int_equal(gr_raster_bin(fr, rm, n_meshes, rows, mem, size - 1u, &bins, NULL), GR_EINVAL);
-    assert_int_equal(gr_raster_bin(fr, rm, n_meshes, rows, mem, size, &bins, NULL), GR_OK);
+    {
+        /* In two steps (classify ranges in any order, then finish), as
+         * threads do: the same bytes as gr_raster_bin. */
+        uint32_t *mem2 = malloc(size);
+        gr_raster_bins bins2;
+        const uint64_t cut1 = n_tris / 3u, cut2 = (2u * n_tris) / 3u + 1u;
+        size_t used;
+        assert_non_null(mem2);
+        memset(mem2, 0x5a, size);
+        assert_int_equal(gr_raster_bin_classify(fr, rm, n_meshes, rows, mem2, size, cut2, n_tris - cut2, NULL),
+                         GR_OK);
+        assert_int_equal(gr_raster_bin_classify(fr, rm, n_meshes, rows, mem2, size, 0, cut1, NULL), GR_OK);
+        assert_int_equal(gr_raster_bin_classify(fr, rm, n_meshes, rows, mem2, size, cut1, cut2 - cut1, NULL),
+                         GR_OK);
+        assert_int_equal(gr_raster_bin_classify(fr, rm, n_meshes, rows, mem2, size, n_tris, 1, NULL),
+                         GR_EINVAL);
+        assert_int_equal(gr_raster_bin_classify(fr, rm, n_meshes, rows, mem2, size - 1u, 0, 1, NULL),
+                         GR_EINVAL);
+        assert_int_equal(gr_raster_bin_finish(fr, rm, n_meshes, rows, mem2, size, NULL, NULL), GR_EINVAL);
+        assert_int_equal(gr_raster_bin_finish(fr, rm, n_meshes, rows, mem2, size, &bins2, NULL), GR_OK);
+        assert_int_equal(gr_raster_bin(fr, rm, n_meshes, rows, mem, size, &bins, NULL), GR_OK);
+        assert_int_equal(bins2.n_entries, bins.n_entries);
+        assert_int_equal(bins2.n_bands, bins.n_bands);
+        used = (size_t)((const char *)(bins.tri__private + bins.n_entries) - (const char *)bins.off__private);
+        assert_memory_equal(bins2.off__private, bins.off__private, used);
+        /* Codes never written (garbage) give some bins, but nothing out of
+         * bounds: finish alone on fresh garbage. */
+        memset(mem2, 0x7b, size);
+        assert_int_equal(gr_raster_bin_finish(fr, rm, n_meshes, rows, mem2, size, &bins2, NULL), GR_OK);
+        assert_true((uint64_t)bins2.n_entries <= 2u * n_tris);
+        free(mem2);
+    }
     assert_int_equal(bins.n_bands, n_bands);
     assert_int_equal(bins.band_rows, rows);
     assert_true((uint64_t)bins.n_entries <= 2u * n_tris);
@@ -1235,6 +1273,197 @@ static void test_errors(void **state)
     tm_free(&t);
 }
 
+/* ---- the fast paths against the reference arithmetic ----------------------- */
+
+static void test_transform_ranges(void **state)
+{
+    gr_camera cam;
+    gr_raster_frame fr;
+    const uint32_t n = 1003; /* not a multiple of 4: a scalar tail */
+    gr_vec3 *v = calloc(n, sizeof *v);
+    gr_raster_vertex *all = calloc(n + 1, sizeof *all), *one = calloc(n + 1, sizeof *one);
+    uint32_t k;
+    (void)state;
+    assert_non_null(v);
+    assert_non_null(all);
+    assert_non_null(one);
+    make_camera(&cam, &fr, gr_v3(1.0f, 2.0f, 3.0f), gr_v3(0.0f, 0.5f, -5.0f), 60.0f, 160, 120);
+    gr_test_seed(777);
+    for (k = 0; k < n; k++) {
+        /* Ahead, behind, through the near plane, beyond the guard band,
+         * huge, and now and then not finite. One random number a
+         * statement. */
+        float sc = (k % 5 == 0) ? 1.0e6f : (k % 5 == 1) ? 0.02f : 30.0f;
+        float x = sc * gr_test_rnds();
+        float y = sc * gr_test_rnds();
+        float z = sc * gr_test_rnds();
+        v[k] = gr_v3_add(cam.pos, gr_v3(x, y, z));
+        if (k % 97 == 3) {
+            v[k].y = NAN;
+        } else if (k % 89 == 5) {
+            v[k].z = -INFINITY;
+        } else if (k % 83 == 7) {
+            v[k].x = 3.0e9f;
+        } else if (k % 79 == 11) {
+            v[k] = gr_v3_madd(cam.pos, cam.fwd, fr.near); /* on the near plane */
+        }
+    }
+    memset(all, 0xa5, (n + 1) * sizeof *all);
+    memset(one, 0x5a, (n + 1) * sizeof *one);
+    gr_raster_transform(&fr, v, n, all);
+    for (k = 0; k < n; k++) {
+        gr_raster_transform(&fr, v + k, 1, one + k);
+    }
+    assert_memory_equal(all, one, n * sizeof *all);
+    /* Nothing past the end is written. */
+    assert_int_equal(((unsigned char *)(all + n))[0], 0xa5);
+    /* From an odd start (the vector path on other groups of four). */
+    gr_raster_transform(&fr, v + 1, n - 1, all + 1);
+    assert_memory_equal(all, one, n * sizeof *all);
+    free(v);
+    free(all);
+    free(one);
+}
+
+/* Every covered pixel of a band against the closed form of docs/raster.md
+ * ("Depth and interpolation"), written out here in the documented order:
+ * the G-buffer must hold exactly these bits, whichever path (four pixels
+ * at a time or one) computed them. */
+static void expect_closed_form(const gr_raster_frame *fr, const gr_raster_mesh *rm, const gbuf *g,
+                               int y0, int y1)
+{
+    const gr_camera *c = &fr->cam;
+    int i, j;
+    for (j = y0; j < y1; j++) {
+        const float sy = (1.0f - (2.0f * ((float)j + 0.5f) / (float)c->height)) * c->tan_half_h;
+        for (i = 0; i < c->width; i++) {
+            const size_t p = (size_t)(j - y0) * (size_t)c->width + (size_t)i;
+            const float sx = ((2.0f * ((float)i + 0.5f) / (float)c->width) - 1.0f) * c->aspect * c->tan_half_h;
+            const gr_raster_mesh *m;
+            const uint32_t *ix;
+            const gr_raster_vertex *a, *b, *d;
+            gr_vec3 v0, e1, e2, nn, aa, bb, pos, nrm;
+            float c0, nd, inv, u, v, z;
+            if (g->gb.what[p] == GR_GB_NONE) {
+                continue;
+            }
+            m = &rm[g->gb.mesh[p]];
+            ix = m->mesh->idx + 3u * (size_t)(g->gb.id[p] - m->id_offset);
+            a = &m->xf[ix[0]];
+            b = &m->xf[ix[1]];
+            d = &m->xf[ix[2]];
+            v0 = gr_v3(a->x, a->y, a->z);
+            e1 = gr_v3(b->x - a->x, b->y - a->y, b->z - a->z);
+            e2 = gr_v3(d->x - a->x, d->y - a->y, d->z - a->z);
+            nn = gr_v3_cross(e1, e2);
+            aa = gr_v3_cross(e2, v0);
+            bb = gr_v3_cross(v0, e1);
+            c0 = gr_v3_dot(v0, nn);
+            nd = ((nn.x * sx) + (nn.y * sy)) + nn.z;
+            inv = 1.0f / nd;
+            u = (((aa.x * sx) + (aa.y * sy)) + aa.z) * inv;
+            v = (((bb.x * sx) + (bb.y * sy)) + bb.z) * inv;
+            z = c0 * inv;
+            pos = gr_v3_madd(c->pos, gr_v3_madd(gr_v3_madd(c->fwd, c->right, sx), c->up, sy), z);
+            assert_memory_equal(&g->gb.depth[p], &z, sizeof z);
+            assert_memory_equal(&g->gb.u[p], &u, sizeof u);
+            assert_memory_equal(&g->gb.v[p], &v, sizeof v);
+            assert_memory_equal(&g->gb.pos[p], &pos, sizeof pos);
+            if (m->normals != NULL) {
+                const gr_vec3 n0 = m->normals[ix[0]];
+                float l2;
+                nrm = gr_v3_madd(gr_v3_madd(n0, gr_v3_sub(m->normals[ix[1]], n0), u),
+                                 gr_v3_sub(m->normals[ix[2]], n0), v);
+                l2 = gr_v3_dot(nrm, nrm);
+                assert_true(l2 > 0.0f);
+                nrm = gr_v3_scale(nrm, 1.0f / sqrtf(l2));
+                assert_memory_equal(&g->gb.nrm[p], &nrm, sizeof nrm);
+            }
+        }
+    }
+}
+
+static void test_resolve_closed_form(void **state)
+{
+    scene s;
+    gbuf g;
+    const int W = 320, H = 240, rows = 40;
+    int y;
+    (void)state;
+    scene_build(&s, W, H, 256);
+    gb_alloc(&g, W, rows);
+    for (y = 0; y < H; y += rows) {
+        assert_int_equal(gr_raster_band(&s.fr, s.rm, 2, y, y + rows, &g.gb, NULL), GR_OK);
+        expect_closed_form(&s.fr, s.rm, &g, y, y + rows);
+    }
+    gb_free(&g);
+    scene_free(&s);
+}
+
+static void test_grid_rows(void **state)
+{
+    gr_scene sc;
+    gr_waves_desc d;
+    gr_waves *w = NULL;
+    void *mem;
+    size_t sz;
+    const int n = 37;
+    const size_t nv = (size_t)n * n, ni = 6u * (size_t)(n - 1) * (size_t)(n - 1);
+    gr_vec3 *p0 = calloc(nv, sizeof *p0), *n0 = calloc(nv, sizeof *n0);
+    gr_vec3 *p1 = calloc(nv, sizeof *p1), *n1 = calloc(nv, sizeof *n1);
+    uint32_t *i0 = calloc(ni, sizeof *i0), *i1 = calloc(ni, sizeof *i1);
+    gr_error err;
+    int j;
+    (void)state;
+    assert_true(p0 && n0 && p1 && n1 && i0 && i1);
+    /* The default scene's waves as a small spectral patch (choppy, and
+     * calmed in the cave's box). */
+    gr_scene_default(&sc);
+    d = sc.waves;
+    d.model = GR_WAVES_SPECTRUM;
+    d.resolution = 32;
+    sz = gr_waves_size_bytes(&d);
+    assert_true(sz > 0);
+    mem = malloc(sz + 16);
+    assert_non_null(mem);
+    assert_int_equal(gr_waves_init(&d, 7u, mem, sz, &w, &err), GR_OK);
+    gr_waves_update(w, 1.25);
+    assert_int_equal(gr_water_grid_build(w, n, -30.0f, -40.0f, 11.0f, 5.0f, p0, n0, i0, &err), GR_OK);
+    /* Row ranges in any order, the indices apart. */
+    for (j = n; j > 0; j -= 5) {
+        int lo = (j - 5 < 0) ? 0 : j - 5;
+        assert_int_equal(gr_water_grid_vertices(w, n, -30.0f, -40.0f, 11.0f, 5.0f, lo, j, p1, n1, &err),
+                         GR_OK);
+    }
+    assert_int_equal(gr_water_grid_indices(n, i1, &err), GR_OK);
+    assert_memory_equal(p0, p1, nv * sizeof *p0);
+    assert_memory_equal(n0, n1, nv * sizeof *n0);
+    assert_memory_equal(i0, i1, ni * sizeof *i0);
+    /* An empty range is fine; others are checked. */
+    assert_int_equal(gr_water_grid_vertices(w, n, -8.0f, -9.0f, 11.0f, 5.0f, 3, 3, p1, n1, &err), GR_OK);
+    assert_int_equal(gr_water_grid_vertices(w, n, -8.0f, -9.0f, 11.0f, 5.0f, -1, 3, p1, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_vertices(w, n, -8.0f, -9.0f, 11.0f, 5.0f, 4, 3, p1, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_vertices(w, n, -8.0f, -9.0f, 11.0f, 5.0f, 0, n + 1, p1, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_vertices(w, n, 1.0f, -9.0f, 1.0f, 5.0f, 0, n, p1, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_vertices(NULL, n, -8.0f, -9.0f, 11.0f, 5.0f, 0, n, p1, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_vertices(w, n, -8.0f, -9.0f, 11.0f, 5.0f, 0, n, NULL, n1, &err),
+                     GR_EINVAL);
+    assert_int_equal(gr_water_grid_indices(1, i1, &err), GR_EINVAL);
+    assert_int_equal(gr_water_grid_indices(n, NULL, &err), GR_EINVAL);
+    free(mem);
+    free(p0);
+    free(n0);
+    free(p1);
+    free(n1);
+    free(i0);
+    free(i1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1253,6 +1482,9 @@ int main(void)
         cmocka_unit_test(test_degenerate_and_nan),
         cmocka_unit_test(test_normals_and_back_flag),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_transform_ranges),
+        cmocka_unit_test(test_resolve_closed_form),
+        cmocka_unit_test(test_grid_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -23,6 +23,13 @@
 #   FFTW=1|0              default 1 when <fftw3.h> and -lfftw3f are present
 #                         (both anchors of `grotto bench raster` only, bench/)
 #   BUILD=build           where every object and binary goes
+#   CLI_ONCE=1            `make test` without the slow end-to-end scripts
+#                         (kill, bad inputs, out of memory), which test the
+#                         program, not the compiler: `make check` runs them
+#                         once, in its gcc pass
+#   RASTER_SSE=0          the rasterizer without its SSE2 path (x86-64); make
+#                         check's OPENMP=0 pass uses it, so the plain C path
+#                         is tested on x86-64 too (aarch64 always runs it)
 #   SIMD=0|1              1: the BVH traversal with SSE intrinsics (x86-64;
 #                         src/geom/bvh_simd.h), same results; default 0.
 #                         `make check` also runs test_bvh with SIMD=1 on x86-64;
@@ -104,6 +111,11 @@ SIMD ?= 0
 ifeq ($(SIMD),1)
 ALL_CFLAGS += -DGR_SIMD=1 -mavx2
 endif
+# RASTER_SSE=0: the rasterizer's plain C path on x86-64 too (its SSE2 path
+# is on by default where the compiler targets SSE2; same bits either way).
+ifeq ($(RASTER_SSE),0)
+ALL_CFLAGS += -DGR_RASTER_SSE=0
+endif
 LDFLAGS ?=
 
 # Library: every src/<module>/*.c except the CLI. The pure-computation
@@ -154,13 +166,13 @@ render: deps
 check:
 	@CC=$(CC) sh tools/deps.sh test
 	@$(MAKE) --no-print-directory test
-	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang
-	@$(MAKE) --no-print-directory test OPENMP=0 BUILD=$(BUILD)/serial
+	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang CLI_ONCE=1
+	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 BUILD=$(BUILD)/serial CLI_ONCE=1
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
 	  ./$(BUILD)/simd/tests/geom/test_bvh; fi
-	@echo "check: every test passed with gcc, clang, without OpenMP, and on aarch64"
+	@echo "check: every test passed with gcc, clang, without OpenMP and SSE, and on aarch64"
 
 # The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the
 # same bytes as the host: bit-exactness across architectures.
@@ -219,6 +231,9 @@ test: tests
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(RUN) ./$$t; done
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cli/run.sh
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
+	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/kill.sh; fi
+	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/errors/run.sh; fi
+	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/oom.sh; fi
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
 	@$(MAKE) --no-print-directory check-install
 	@echo "all tests passed"
@@ -251,6 +266,116 @@ uninstall:
 
 clean:
 	rm -rf $(BUILD)
+
+# ---- robustness: fuzzing, sanitizers, valgrind (docs/robustness.md) --------
+#
+#   make fuzz FUZZ_SECONDS=N   build the libFuzzer targets (tests/fuzz/fuzz_*.c,
+#                              clang, ASan + UBSan) in $(BUILD)/fuzz and run
+#                              each for N seconds on a copy of its corpus
+#                              (FUZZ_TARGETS="obj hdr" picks some); fails on
+#                              any crash, leaving it in $(BUILD)/fuzz/artifacts
+#   make fuzz-regress          every target once over tests/fuzz/corpus/<t>/*
+#                              and tests/fuzz/crashes/<t>-* (quick)
+#   make sanitize              `make test` with -fsanitize=address,undefined,
+#                              with gcc ($(BUILD)/asan-gcc) and with clang
+#                              ($(BUILD)/asan-clang)
+#   make valgrind              memcheck of a small default render
+#                              ($(BUILD)/valgrind): no error, no leak
+FUZZ_CC ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD := $(BUILD)/fuzz
+FUZZ_TARGETS ?= $(sort $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c)))
+# Extra libFuzzer options for `make fuzz`, e.g. FUZZ_OPTS=-jobs=2.
+FUZZ_OPTS ?=
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+           LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0
+FUZZ_BIN := $(patsubst %,$(FUZZ_BUILD)/bin/fuzz_%,$(FUZZ_TARGETS))
+VALGRIND ?= valgrind
+VALGRIND_FLAGS := --error-exitcode=1 --leak-check=full --show-leak-kinds=all \
+                  --errors-for-leak-kinds=all --track-origins=yes
+
+.PHONY: fuzz fuzz-build fuzz-regress sanitize valgrind FORCE
+FORCE:
+
+# The library with the sanitizers and libFuzzer's coverage hooks, in its own
+# build directory (a sub-make: its own flags stamp), then one binary per
+# target linked with libFuzzer's main.
+$(FUZZ_BUILD)/libgrotto.a: FORCE
+	@$(MAKE) --no-print-directory $@ BUILD=$(FUZZ_BUILD) CC=$(FUZZ_CC) OPENMP=0 PNG=0 \
+	    EMBREE=0 OSMESA=0 FFTW=0 CFLAGS="-O1 -g $(SAN_FLAGS) -fsanitize=fuzzer-no-link"
+
+$(FUZZ_BUILD)/bin/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_BUILD)/libgrotto.a
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  FUZZ    $@")
+	$(Q)$(FUZZ_CC) $(WARN) -O1 -g $(SAN_FLAGS) -fsanitize=fuzzer -Iinclude $< \
+	    $(FUZZ_BUILD)/libgrotto.a -o $@
+
+fuzz-build: $(FUZZ_BIN)
+
+# Each target on $(BUILD)/fuzz/corpus/<t> (the committed corpus copied over
+# what earlier runs found), with its dictionary when there is one; the log in
+# $(BUILD)/fuzz/logs/<t>.log, the final numbers printed.
+fuzz: fuzz-build
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  c=$(FUZZ_BUILD)/corpus/$$t; mkdir -p $$c $(FUZZ_BUILD)/artifacts $(FUZZ_BUILD)/logs; \
+	  cp tests/fuzz/corpus/$$t/* $$c/; \
+	  d=; [ -f tests/fuzz/$$t.dict ] && d=-dict=tests/fuzz/$$t.dict; \
+	  echo "== fuzz $$t: $(FUZZ_SECONDS) s"; \
+	  if $(SAN_ENV) ./$(FUZZ_BUILD)/bin/fuzz_$$t $$c -max_total_time=$(FUZZ_SECONDS) -timeout=20 \
+	      -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- $$d $(FUZZ_OPTS) \
+	      >$(FUZZ_BUILD)/logs/$$t.log 2>&1; then \
+	    grep -E '^#[0-9]+[[:space:]]+DONE' $(FUZZ_BUILD)/logs/$$t.log | tail -n 1; \
+	    grep -E '^stat::(number_of_executed_units|peak_rss_mb)' $(FUZZ_BUILD)/logs/$$t.log; \
+	    echo "   corpus: $$(ls $$c | wc -l) files, $$(cat $$c/* | wc -c) bytes"; \
+	  else \
+	    echo "fuzz: FAIL: $$t crashed (log $(FUZZ_BUILD)/logs/$$t.log):"; \
+	    grep -E 'ERROR|SUMMARY|invariant|Test unit written' $(FUZZ_BUILD)/logs/$$t.log | head -n 5; \
+	    fail=1; \
+	  fi; \
+	done; exit $$fail
+
+# The corpus and the kept crash inputs, each run once: a regression test.
+fuzz-regress: fuzz-build
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  files=$$(ls tests/fuzz/corpus/$$t/* tests/fuzz/crashes/$$t-* 2>/dev/null); \
+	  mkdir -p $(FUZZ_BUILD)/logs; \
+	  if $(SAN_ENV) ./$(FUZZ_BUILD)/bin/fuzz_$$t $$files >$(FUZZ_BUILD)/logs/$$t-regress.log 2>&1; then \
+	    echo "fuzz-regress: $$t: $$(echo $$files | wc -w) inputs ok"; \
+	  else \
+	    echo "fuzz-regress: FAIL: $$t (log $(FUZZ_BUILD)/logs/$$t-regress.log)"; \
+	    grep -E 'Running:|ERROR|SUMMARY|invariant' $(FUZZ_BUILD)/logs/$$t-regress.log | tail -n 4; \
+	    fail=1; \
+	  fi; \
+	done; exit $$fail
+
+# The whole of `make test` under ASan + UBSan (UB is fatal, leaks are
+# errors; tests/fuzz/lsan.supp names the third-party leaks, in Mesa, that the
+# benchmark anchors bring), with each compiler. The flags ride in CC so that every compile and
+# link gets them, check-install's demos/hello.c included. check_symbols.sh
+# reads the objects through tests/fuzz/nm_nosan.sh, which drops the
+# sanitizers' own runtime symbols (__asan_*, __ubsan_*, ...); every other
+# check it makes still holds.
+sanitize:
+	$(SAN_ENV) NM=$(CURDIR)/tests/fuzz/nm_nosan.sh $(MAKE) --no-print-directory test \
+	    CC="gcc $(SAN_FLAGS)" BUILD=$(BUILD)/asan-gcc CFLAGS="-O1 -g"
+	$(SAN_ENV) NM=$(CURDIR)/tests/fuzz/nm_nosan.sh $(MAKE) --no-print-directory test \
+	    CC="clang $(SAN_FLAGS)" BUILD=$(BUILD)/asan-clang CFLAGS="-O1 -g"
+	@echo "sanitize: make test passed under ASan + UBSan with gcc and with clang"
+
+# A small default render under memcheck: any error or leak (of any kind,
+# still-reachable blocks included) fails. Built with -g in its own directory,
+# without OpenMP and without the benchmark anchors: libgomp's worker threads
+# and the anchors' libraries (Mesa's LLVM) keep blocks of their own until
+# exit, which are not grotto's (memcheck runs the threads one at a time
+# anyway; `make sanitize` runs the threaded code under ASan).
+valgrind:
+	@$(MAKE) --no-print-directory all BUILD=$(BUILD)/valgrind CFLAGS="-O2 -g" OPENMP=0 \
+	    EMBREE=0 OSMESA=0 FFTW=0
+	$(VALGRIND) $(VALGRIND_FLAGS) ./$(BUILD)/valgrind/grotto render --size 64x48 \
+	    --set render.rays=16 --quiet -o $(BUILD)/valgrind/default.ppm
+	@echo "valgrind: no error and no leak"
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(BENCH_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))
 

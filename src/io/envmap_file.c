@@ -32,7 +32,10 @@
  * Both readers return rows top to bottom (the zenith first, as grotto/sky.h
  * wants), allocate exactly 3 * width * height floats through the caller's
  * allocator, and reject non-finite or negative texels. Sizes are limited to
- * 32768 x 32768 and every product is overflow-checked.
+ * 32768 x 32768 and every product is overflow-checked. The map is allocated
+ * only once the input is known to hold all of its pixels (PFM: the byte
+ * count; .hdr: a first pass over the scanlines), so a short file cannot
+ * cause a large allocation.
  * Number parsing uses strtod, which assumes the "C" LC_NUMERIC locale
  * (grotto never calls setlocale).
  */
@@ -409,41 +412,17 @@ static gr_status hdr_header(const unsigned char *d, size_t len, const char *name
     return GR_OK;
 }
 
-gr_status gr_hdr_parse(const unsigned char *data, size_t len, const char *name,
-                       const gr_allocator *a, gr_envmap *out, gr_error *err)
+/* Decodes the h scanlines at data[pos ..) through line (4 w bytes) into rgb
+ * (3 w h floats), or, with rgb NULL, only checks them: gr_hdr_parse runs it
+ * dry first, so the map is allocated only for data that holds every
+ * scanline (a header alone may claim 32768 x 32768 texels, 12 GiB). Both
+ * runs report the same first error. */
+static gr_status hdr_scanlines(const unsigned char *data, size_t len, size_t pos, const char *name,
+                               int w, int h, float inv_exp, unsigned char *line, float *rgb,
+                               gr_error *err)
 {
-    size_t pos = 0;
-    int w = 0, h = 0, y = 0, x = 0, c = 0;
-    float inv_exp = 1.0f;
-    float *rgb = NULL;
-    unsigned char *line = NULL;
-    gr_status st = GR_OK;
-
-    out->width = 0;
-    out->height = 0;
-    out->rgb = NULL;
-    if (data == NULL) {
-        return gr_error_set(err, GR_EFORMAT, "%s: no data", nm(name));
-    }
-    st = hdr_header(data, len, name, &pos, &w, &h, &inv_exp, err);
-    if (st != GR_OK) {
-        return st;
-    }
-    st = alloc_map(name, w, h, a, &rgb, err);
-    if (st != GR_OK) {
-        return st;
-    }
-    /* One scanline of RGBE bytes, 4 w (w <= 32768, no overflow). */
-    line = (unsigned char *)gr__alloc(a, (size_t)w * 4u);
-    if (line == NULL) {
-        gr__free(a, rgb, (size_t)w * (size_t)h * 3u * sizeof(float));
-        return gr_error_set(err, GR_ENOMEM, "%s: out of memory", nm(name));
-    }
-#define FAIL(...)                                                                              \
-    do {                                                                                       \
-        st = gr_error_set(err, GR_EFORMAT, __VA_ARGS__);                                       \
-        goto fail;                                                                             \
-    } while (0)
+    int y = 0, x = 0, c = 0;
+#define FAIL(...) return gr_error_set(err, GR_EFORMAT, __VA_ARGS__)
     for (y = 0; y < h; y++) {
         size_t start = pos;
         if (len - pos < 4) {
@@ -509,23 +488,63 @@ gr_status gr_hdr_parse(const unsigned char *data, size_t len, const char *name,
             }
             pos += (size_t)w * 4u;
         }
-        for (x = 0; x < w; x++) {
-            rgbe_to_float(line + ((size_t)x * 4u), inv_exp,
-                          rgb + (((size_t)y * (size_t)w + (size_t)x) * 3u));
+        if (rgb != NULL) {
+            for (x = 0; x < w; x++) {
+                rgbe_to_float(line + ((size_t)x * 4u), inv_exp,
+                              rgb + (((size_t)y * (size_t)w + (size_t)x) * 3u));
+            }
         }
     }
 #undef FAIL
+    return GR_OK;
+}
+
+gr_status gr_hdr_parse(const unsigned char *data, size_t len, const char *name,
+                       const gr_allocator *a, gr_envmap *out, gr_error *err)
+{
+    size_t pos = 0;
+    int w = 0, h = 0;
+    float inv_exp = 1.0f;
+    float *rgb = NULL;
+    unsigned char *line = NULL;
+    gr_status st = GR_OK;
+
+    out->width = 0;
+    out->height = 0;
+    out->rgb = NULL;
+    if (data == NULL) {
+        return gr_error_set(err, GR_EFORMAT, "%s: no data", nm(name));
+    }
+    st = hdr_header(data, len, name, &pos, &w, &h, &inv_exp, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    /* One scanline of RGBE bytes, 4 w (w <= 32768, no overflow). */
+    line = (unsigned char *)gr__alloc(a, (size_t)w * 4u);
+    if (line == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "%s: out of memory", nm(name));
+    }
+    /* Every scanline checked before the map is allocated. */
+    st = hdr_scanlines(data, len, pos, name, w, h, inv_exp, line, NULL, err);
+    if (st == GR_OK) {
+        st = alloc_map(name, w, h, a, &rgb, err);
+    }
+    if (st == GR_OK) {
+        st = hdr_scanlines(data, len, pos, name, w, h, inv_exp, line, rgb, err);
+        if (st != GR_OK) {
+            gr__free(a, rgb, (size_t)w * (size_t)h * 3u * sizeof(float));
+        }
+    }
     gr__free(a, line, (size_t)w * 4u);
+    if (st != GR_OK) {
+        return st;
+    }
     out->width = w;
     out->height = h;
     out->rgb = rgb;
     /* Decoded RGBE is finite and >= 0; only an EXPOSURE below 1 could
      * overflow to +inf. */
     return check_texels(name, out, a, err);
-fail:
-    gr__free(a, line, (size_t)w * 4u);
-    gr__free(a, rgb, (size_t)w * (size_t)h * 3u * sizeof(float));
-    return st;
 }
 
 /* ---- by content ---------------------------------------------------------- */

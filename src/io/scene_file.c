@@ -770,6 +770,19 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
             if (!(l2 > 0.0f)) {
                 return vfail(m, GR_ERANGE, 1, "must not be the zero vector");
             }
+            /* A tiny vector (l2 near or in the subnormals, e.g. 1e-20 3e-21
+             * 1e-21) first scaled by its largest component, so that the
+             * normalised result is unit to float precision and prints back
+             * to the same bits (found by tests/fuzz/fuzz_scene.c). Larger
+             * vectors are normalised as they always were. */
+            if (l2 < 1e-30f) {
+                gr_real ax = (v.x < 0.0f) ? -v.x : v.x, ay = (v.y < 0.0f) ? -v.y : v.y;
+                gr_real az = (v.z < 0.0f) ? -v.z : v.z;
+                gr_real big = (ax > ay) ? ax : ay;
+                big = (az > big) ? az : big;
+                v = gr_v3(v.x / big, v.y / big, v.z / big);
+                l2 = gr_v3_dot(v, v);
+            }
             /* Already unit (as gr_scene_format prints one): keep the bits,
              * so the round trip is exact; otherwise normalise. */
             if (!(l2 >= 1.0f - 1e-6f && l2 <= 1.0f + 1e-6f)) {

@@ -19,31 +19,35 @@
 
 #include "grotto/optics.h"
 
-int gr__tr_occluded(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax)
+/* The segment [0, tmax] from org along dir; 0 if there is no rock at all. */
+static int segment(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax, gr_ray *r)
 {
-    gr_ray r;
     if (tr->mesh == NULL || tr->mesh->n_tris == 0) {
         return 0;
     }
-    r.org = org;
-    r.dir = dir;
-    r.tmin = GR_R(0.0);
-    r.tmax = tmax;
+    r->org = org;
+    r->dir = dir;
+    r->tmin = GR_R(0.0);
+    r->tmax = tmax;
+    return 1;
+}
+
+int gr__tr_occluded(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax)
+{
+    gr_ray r;
+    if (!segment(tr, org, dir, tmax, &r)) {
+        return 0;
+    }
     return (tr->bvh != NULL) ? gr_bvh_occluded(tr->bvh, &r) : gr_mesh_occluded(tr->mesh, &r);
 }
 
 int gr__tr_closest(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax, gr_hit *h)
 {
     gr_ray r;
-    if (tr->mesh == NULL || tr->mesh->n_tris == 0) {
+    if (!segment(tr, org, dir, tmax, &r)) {
         return 0;
     }
-    r.org = org;
-    r.dir = dir;
-    r.tmin = GR_R(0.0);
-    r.tmax = tmax;
-    return (tr->bvh != NULL) ? gr_bvh_intersect(tr->bvh, &r, h)
-                             : gr_mesh_intersect(tr->mesh, &r, h);
+    return (tr->bvh != NULL) ? gr_bvh_intersect(tr->bvh, &r, h) : gr_mesh_intersect(tr->mesh, &r, h);
 }
 
 int gr__tr_air_dir(const gr_transport *tr, gr_vec3 w, gr_vec3 *air)

@@ -279,8 +279,9 @@ clean:
 #   make sanitize              `make test` with -fsanitize=address,undefined,
 #                              with gcc ($(BUILD)/asan-gcc) and with clang
 #                              ($(BUILD)/asan-clang)
-#   make valgrind              memcheck of a small default render
-#                              ($(BUILD)/valgrind): no error, no leak
+#   make valgrind              memcheck of two small renders (the default
+#                              scene, the spectral sea) ($(BUILD)/valgrind):
+#                              no error, no leak
 FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD := $(BUILD)/fuzz
@@ -328,7 +329,7 @@ fuzz: fuzz-build
 	      >$(FUZZ_BUILD)/logs/$$t.log 2>&1; then \
 	    grep -E '^#[0-9]+[[:space:]]+DONE' $(FUZZ_BUILD)/logs/$$t.log | tail -n 1; \
 	    grep -E '^stat::(number_of_executed_units|peak_rss_mb)' $(FUZZ_BUILD)/logs/$$t.log; \
-	    echo "   corpus: $$(ls $$c | wc -l) files, $$(cat $$c/* | wc -c) bytes"; \
+	    echo "   on disk: $$c, $$(ls $$c | wc -l) files, $$(cat $$c/* | wc -c) bytes"; \
 	  else \
 	    echo "fuzz: FAIL: $$t crashed (log $(FUZZ_BUILD)/logs/$$t.log):"; \
 	    grep -E 'ERROR|SUMMARY|invariant|Test unit written' $(FUZZ_BUILD)/logs/$$t.log | head -n 5; \
@@ -364,8 +365,10 @@ sanitize:
 	    CC="clang $(SAN_FLAGS)" BUILD=$(BUILD)/asan-clang CFLAGS="-O1 -g"
 	@echo "sanitize: make test passed under ASan + UBSan with gcc and with clang"
 
-# A small default render under memcheck: any error or leak (of any kind,
-# still-reachable blocks included) fails. Built with -g in its own directory,
+# Two small renders under memcheck (the default scene with its transport
+# precompute, and the spectral ocean of demos/rough-sea.ini): any error or
+# leak (of any kind, still-reachable blocks included) fails. Built with -g in
+# its own directory,
 # without OpenMP and without the benchmark anchors: libgomp's worker threads
 # and the anchors' libraries (Mesa's LLVM) keep blocks of their own until
 # exit, which are not grotto's (memcheck runs the threads one at a time
@@ -375,6 +378,8 @@ valgrind:
 	    EMBREE=0 OSMESA=0 FFTW=0
 	$(VALGRIND) $(VALGRIND_FLAGS) ./$(BUILD)/valgrind/grotto render --size 64x48 \
 	    --set render.rays=16 --quiet -o $(BUILD)/valgrind/default.ppm
+	$(VALGRIND) $(VALGRIND_FLAGS) ./$(BUILD)/valgrind/grotto render demos/rough-sea.ini --time 5 \
+	    --size 64x48 --set render.rays=16 --quiet -o $(BUILD)/valgrind/rough-sea.ppm
 	@echo "valgrind: no error and no leak"
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(BENCH_OBJ:.o=.d) $(SUPPORT_OBJ:.o=.d) $(patsubst %,$(BUILD)/obj/tests/%.d,$(patsubst tests/%.c,%,$(TEST_SRC)))

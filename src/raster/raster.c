@@ -1124,8 +1124,6 @@ static void resolve_px4(const gr_raster_mesh *meshes, const tri_setup *s, const 
     const __m128 flz = _mm_set1_ps(s->flat.z);
     const __m128i id4 = _mm_set1_epi32((int)s->id);
     const __m128i mesh4 = _mm_set1_epi16((short)s->mesh);
-    const __m128 what4 = _mm_castsi128_ps(_mm_set1_epi8((char)s->what));
-    const __m128 flags4 = _mm_castsi128_ps(_mm_set1_epi8((char)s->flags));
     int c, k;
     for (c = 0; c < m; c++, sxs += 4, p += 4) {
         const __m128 sx = _mm_loadu_ps(sxs);
@@ -1164,9 +1162,13 @@ static void resolve_px4(const gr_raster_mesh *meshes, const tri_setup *s, const 
         }
         _mm_storeu_si128((__m128i *)(void *)(o->id + p), id4);
         _mm_storel_epi64((__m128i *)(void *)(o->mesh + p), mesh4);
-        /* Four bytes each, by a 32-bit store (movss needs no alignment). */
-        _mm_store_ss((float *)(void *)(o->what + p), what4);
-        _mm_store_ss((float *)(void *)(o->flags + p), flags4);
+        /* Four bytes each, written as bytes: a float store at an odd
+         * address (what _mm_store_ss compiles to) is undefined behaviour,
+         * which gcc's UBSan reports (make sanitize). */
+        for (k = 0; k < 4; k++) {
+            o->what[p + (size_t)k] = s->what;
+            o->flags[p + (size_t)k] = s->flags;
+        }
     }
 }
 #endif

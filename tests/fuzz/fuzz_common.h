@@ -108,4 +108,77 @@ static inline char *fuzz_strndup(const uint8_t *data, size_t size)
     return s;
 }
 
+/* The scene printed (gr_scene_format) into a malloc'ed string. */
+static inline char *fuzz_format_scene(const gr_scene *s, size_t *len)
+{
+    size_t n = gr_scene_format(s, NULL, 0);
+    char *buf = (char *)malloc(n + 1);
+    fuzz_require(buf != NULL);
+    fuzz_require(gr_scene_format(s, buf, n + 1) == n);
+    fuzz_require(strlen(buf) == n);
+    *len = n;
+    return buf;
+}
+
+/* The scene's promise: printed, it parses again (what says whose print it
+ * is, for the message) and prints to the same text. Aborts otherwise. */
+static inline void fuzz_scene_round_trip(const gr_scene *s, const char *what)
+{
+    gr_scene again;
+    gr_error err;
+    size_t na = 0, nb = 0;
+    char *a = fuzz_format_scene(s, &na), *b = NULL;
+    gr_scene_default(&again);
+    if (gr_scene_parse(a, na, "fuzz.ini", &again, &err) != GR_OK) {
+        fprintf(stderr, "%s does not print to a parsable file: %s\n", what, err.msg);
+        abort();
+    }
+    b = fuzz_format_scene(&again, &nb);
+    if (na != nb || memcmp(a, b, na) != 0) {
+        fprintf(stderr, "round trip differs:\n--- first\n%s\n--- second\n%s\n", a, b);
+        abort();
+    }
+    free(a);
+    free(b);
+}
+
+/* An environment-map reader (gr_pfm_parse, gr_hdr_parse) on the input,
+ * through the checking allocator. On failure: one line, an empty map, no
+ * memory kept. On success: a size within 32768 x 32768, every texel finite
+ * and >= 0, and, when min_bytes is not 0, at least min_bytes of input per
+ * texel (a format without compression must really hold its pixels); the
+ * map then freed with its allocated size. */
+typedef gr_status (*fuzz_map_parser)(const unsigned char *data, size_t len, const char *name,
+                                     const gr_allocator *a, gr_envmap *out, gr_error *err);
+
+static inline int fuzz_envmap(fuzz_map_parser parse, const uint8_t *data, size_t size,
+                              const char *name, size_t min_bytes)
+{
+    gr_allocator a;
+    fuzz_alloc_state as;
+    gr_envmap m;
+    gr_error err;
+    gr_status st = GR_OK;
+    size_t i = 0, n = 0;
+
+    fuzz_alloc_init(&a, &as);
+    memset(&err, 0, sizeof err);
+    st = parse(data, size, name, &a, &m, &err);
+    if (st != GR_OK) {
+        fuzz_check_error(st, &err);
+        fuzz_require(m.rgb == NULL && m.width == 0 && m.height == 0);
+        fuzz_require(as.live == 0);
+        return 0;
+    }
+    fuzz_require(m.width >= 1 && m.width <= 32768 && m.height >= 1 && m.height <= 32768);
+    n = (size_t)m.width * (size_t)m.height;
+    fuzz_require(min_bytes == 0 || n <= size / min_bytes);
+    for (i = 0; i < 3u * n; i++) {
+        fuzz_require(m.rgb[i] >= 0.0f && m.rgb[i] - m.rgb[i] == 0.0f);
+    }
+    gr_envmap_free(&m, &a);
+    fuzz_require(as.live == 0);
+    return 0;
+}
+
 #endif /* GROTTO_FUZZ_COMMON_H */

@@ -12,23 +12,11 @@
  */
 #include "fuzz_common.h"
 
-static char *format_scene(const gr_scene *s, size_t *len)
-{
-    size_t n = gr_scene_format(s, NULL, 0);
-    char *buf = (char *)malloc(n + 1);
-    fuzz_require(buf != NULL);
-    fuzz_require(gr_scene_format(s, buf, n + 1) == n);
-    *len = n;
-    return buf;
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    gr_scene s, before, again;
+    gr_scene s, before;
     gr_error err;
     size_t pos = 0;
-    char *a = NULL, *b = NULL;
-    size_t na = 0, nb = 0;
 
     gr_scene_default(&s);
     while (pos < size) {
@@ -53,18 +41,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         free(one);
         pos = end + 1;
     }
-    a = format_scene(&s, &na);
-    gr_scene_default(&again);
-    if (gr_scene_parse(a, na, "fuzz.ini", &again, &err) != GR_OK) {
-        fprintf(stderr, "scene after --set does not print to a parsable file: %s\n", err.msg);
-        abort();
-    }
-    b = format_scene(&again, &nb);
-    if (na != nb || memcmp(a, b, na) != 0) {
-        fprintf(stderr, "round trip differs:\n--- first\n%s\n--- second\n%s\n", a, b);
-        abort();
-    }
-    free(a);
-    free(b);
+    fuzz_scene_round_trip(&s, "the scene after --set");
     return 0;
 }

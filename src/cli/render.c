@@ -231,6 +231,7 @@ static int out_dir_ok(const char *out)
     char dir[GR_PATH_MAX];
     const char *sl = strrchr(out, '/');
     size_t n = 0;
+    int r = 0;
     struct stat sb;
     if (sl == NULL) {
         return 1;
@@ -244,8 +245,9 @@ static int out_dir_ok(const char *out)
     if (strchr(dir, '%') != NULL) {
         return 1;
     }
-    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        int e = (stat(dir, &sb) != 0) ? errno : ENOTDIR;
+    r = stat(dir, &sb);
+    if (r != 0 || !S_ISDIR(sb.st_mode)) {
+        int e = (r != 0) ? errno : ENOTDIR;
         fprintf(stderr, "grotto: %s: cannot write into '%s': %s\n", out, dir, strerror(e));
         return 0;
     }

@@ -123,10 +123,14 @@ gr_vec3 gr_transport_sun_irradiance(const gr_transport *tr, gr_vec3 p, gr_vec3 n
         return e;
     }
     l = (p.y < GR_R(0.0)) ? (-p.y / tr->sun_w.y) : GR_R(0.0);
-    e.x = tr->sun_e.x * c * gr_expf(-tr->sigma_t.x * l);
-    e.y = tr->sun_e.y * c * gr_expf(-tr->sigma_t.y * l);
-    e.z = tr->sun_e.z * c * gr_expf(-tr->sigma_t.z * l);
-    return e;
+    return gr__tr_sun_at(tr, l, c);
+}
+
+gr_vec3 gr__tr_sun_at(const gr_transport *tr, gr_real l, gr_real k)
+{
+    return gr_v3(tr->sun_e.x * k * gr_expf(-tr->sigma_t.x * l),
+                 tr->sun_e.y * k * gr_expf(-tr->sigma_t.y * l),
+                 tr->sun_e.z * k * gr_expf(-tr->sigma_t.z * l));
 }
 
 gr_real gr_transport_phase(const gr_transport *tr, gr_real cos_theta)

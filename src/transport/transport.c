@@ -652,7 +652,9 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     }
     /* rho(w', wv) as an SH function of w': HG about the axis wv, with the
      * cosine between the propagation directions -w' and -wv (eq. 14). */
-    gr_sh_zonal_rotate_f(tr->bands, tr->hg_zonal, wv, rho);
+    if (tr->sky_wt == NULL) {
+        gr_sh_zonal_rotate_f(tr->bands, tr->hg_zonal, wv, rho);
+    }
     ph_sun = gr_transport_phase(tr, gr_v3_dot(tr->sun_w, wv));
     for (c = 0; c < 3; c++) {
         /* The sun's path to depth z = l |wv.y| is z / sun_w.y long. */
@@ -716,10 +718,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             if (tr->sun_up) {
                 /* eq. 6: T L_sun exp(-sigma_t L') V (n_P . w'_sun) */
                 gr_real lp = tr->depth / tr->sun_w.y;
-                gr_real kv = sun_vis(tr, bottom) * tr->sun_w.y;
-                esun = gr_v3(tr->sun_e.x * kv * gr_expf(-sig_t.x * lp),
-                             tr->sun_e.y * kv * gr_expf(-sig_t.y * lp),
-                             tr->sun_e.z * kv * gr_expf(-sig_t.z * lp));
+                esun = gr__tr_sun_at(tr, lp, sun_vis(tr, bottom) * tr->sun_w.y);
             }
             out->floor_sky = v3_pos(gr_v3_mul(gr_v3_mul(fr, att), gr_v3(fl_sky[0], fl_sky[1], fl_sky[2])));
             out->floor_sun = gr_v3_mul(gr_v3_mul(fr, att), esun);

@@ -26,6 +26,10 @@ gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1);
 int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len);
 
 void gr__tr_parts_zero(gr_tr_parts *o);
+/* The refracted sun's irradiance after l metres of water, times k (the
+ * cosine on the surface, and the visibility): per channel
+ * sun_e k exp(-sigma_t l). */
+gr_vec3 gr__tr_sun_at(const gr_transport *tr, gr_real l, gr_real k);
 /* The air direction (toward the sky) of stratum j of an nt x np split of
  * the upper hemisphere, uniform in cos theta and phi, jittered by the
  * hash h: the precompute's rays and the reference's directions. */

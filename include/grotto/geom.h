@@ -77,7 +77,7 @@ typedef struct gr_bvh gr_bvh;
 
 typedef struct gr_bvh_config {
     int bins;          /* SAH bins per axis, 4..64; default 16 */
-    /* 1..16; default 4. Not a strict maximum: a node of at most this many
+    /* 1..16; default 6. Not a strict maximum: a node of at most this many
      * triangles is always a leaf, but the SAH may keep a node of up to
      * twice as many as a leaf when that is cheaper than cutting it, so
      * leaves hold at most 2 * max_leaf_tris triangles (and, in a tree of

@@ -49,7 +49,7 @@
 void cli_help_bench(void)
 {
     printf("usage: grotto bench bvh [MESH.obj] [--json] [--runs N] [--threads N] [--rays M]\n"
-           "                        [--quick]\n"
+           "                        [--cave builtin|rough|all] [--leaf N] [--bins N] [--quick]\n"
            "\n"
            "Benchmarks the BVH on the built-in cave, the rough-rock cave (about 130 k\n"
            "triangles) and MESH.obj if given: build time, bytes per triangle, and M rays/s\n"
@@ -63,6 +63,9 @@ void cli_help_bench(void)
            "  --runs N        timed runs per measurement, the median is reported (default 5)\n"
            "  --threads N     threads for the all-threads runs (default: all cores)\n"
            "  --rays M        directions per grid point for (b) and (c) (default 256)\n"
+           "  --cave C        which built-in cave: builtin, rough or all (default all)\n"
+           "  --leaf N        the BVH's max_leaf_tris, 1..16 (default 6; for tuning)\n"
+           "  --bins N        the BVH's SAH bins per axis, 4..64 (default 16; for tuning)\n"
            "  --quick         a small smoke run: 160x120 view, 8 directions, 1 run\n"
            "\n");
     cli_help_bench_raster();
@@ -78,6 +81,8 @@ typedef struct bench_opts {
     int dirs;    /* directions per grid point */
     int quick;
     int width, height; /* the view for (a) */
+    int caves;         /* bit 0: the built-in cave, bit 1: the rough one */
+    gr_bvh_config cfg; /* the BVH's build settings (--leaf, --bins) */
 } bench_opts;
 
 /* The precompute grid (scene defaults: 32 x 32 floor points, 32 x 32 x 8
@@ -548,12 +553,12 @@ static long pick_stride(long n, double budget, uint32_t n_tris)
 }
 
 /* Builds the BVH runs times and keeps the last one. */
-static gr_status build_bvh(const gr_mesh *mesh, int runs, void **tree, void **scratch,
-                           gr_bvh **bvh, double *ms, gr_error *err)
+static gr_status build_bvh(const gr_mesh *mesh, const gr_bvh_config *cfg, int runs, void **tree,
+                           void **scratch, gr_bvh **bvh, double *ms, gr_error *err)
 {
     size_t tb = 0, sb = 0;
     double *dt = (double *)malloc(sizeof(double) * (size_t)runs);
-    gr_status st = gr_bvh_build_size(mesh->n_tris, NULL, &tb, &sb, err);
+    gr_status st = gr_bvh_build_size(mesh->n_tris, cfg, &tb, &sb, err);
     int r;
     *tree = NULL;
     *scratch = NULL;
@@ -571,7 +576,7 @@ static gr_status build_bvh(const gr_mesh *mesh, int runs, void **tree, void **sc
     }
     for (r = 0; r < runs && st == GR_OK; r++) {
         double t0 = cli_now();
-        st = gr_bvh_build(mesh, NULL, *tree, tb, *scratch, sb, bvh, err);
+        st = gr_bvh_build(mesh, cfg, *tree, tb, *scratch, sb, bvh, err);
         dt[r] = cli_now() - t0;
     }
     if (st == GR_OK) {
@@ -613,7 +618,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     rep->sets[3].name = "c_batch_dir_anyhit";
     rep->sets[3].label = "(c) batch by direction";
 
-    st = build_bvh(mesh, runs, &tree, &scratch, &bvh, &rep->build_ms, err);
+    st = build_bvh(mesh, &o->cfg, runs, &tree, &scratch, &bvh, &rep->build_ms, err);
     if (st != GR_OK) {
         free(tree);
         free(scratch);
@@ -993,6 +998,8 @@ int cli_bench(int argc, char **argv)
     o.dirs = 256;
     o.width = 640;
     o.height = 480;
+    o.caves = 3;
+    o.cfg = gr_bvh_config_default();
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
             return cli_usage("bench needs a benchmark name: bvh, raster or transport%s", "");
@@ -1019,6 +1026,35 @@ int cli_bench(int argc, char **argv)
             o.json = 1;
         } else if (strcmp(a, "--quick") == 0) {
             o.quick = 1;
+        } else if (strcmp(a, "--cave") == 0) {
+            if (i + 1 >= argc) {
+                return cli_usage("%s needs a value", a);
+            }
+            i++;
+            if (strcmp(argv[i], "builtin") == 0) {
+                o.caves = 1;
+            } else if (strcmp(argv[i], "rough") == 0) {
+                o.caves = 2;
+            } else if (strcmp(argv[i], "all") == 0) {
+                o.caves = 3;
+            } else {
+                return cli_usage("--cave '%s': expected builtin, rough or all", argv[i]);
+            }
+        } else if (strcmp(a, "--leaf") == 0 || strcmp(a, "--bins") == 0) {
+            int val = 0, leaf = a[2] == 'l';
+            if (i + 1 >= argc) {
+                return cli_usage("%s needs a value", a);
+            }
+            if (!cli_parse_int(argv[i + 1], leaf ? 1 : 4, leaf ? 16 : 64, &val)) {
+                return cli_usage(leaf ? "--leaf '%s': expected 1..16" : "--bins '%s': expected 4..64",
+                                 argv[i + 1]);
+            }
+            if (leaf) {
+                o.cfg.max_leaf_tris = val;
+            } else {
+                o.cfg.bins = val;
+            }
+            i++;
         } else if (strcmp(a, "--runs") == 0 || strcmp(a, "--threads") == 0
                    || strcmp(a, "--rays") == 0) {
             int val = 0;
@@ -1080,6 +1116,9 @@ int cli_bench(int argc, char **argv)
             gr_cave_rough_counts(&nv, &nt);
         } else if (o.mesh_path == NULL) {
             break;
+        }
+        if (k < 2 && ((o.caves >> k) & 1) == 0) {
+            continue;
         }
         if (k < 2) {
             free(v);

@@ -40,24 +40,29 @@
  *    gr_bvh_build_size reserves.
  *
  * Layout (all in the caller's tree memory, 16-byte aligned):
- *   [gr_bvh header, 64 bytes][4-wide nodes, 112 bytes each, depth first
+ *   [gr_bvh header, 64 bytes][4-wide nodes, 128 bytes each, depth first
  *   from the root, node 0: per child its box (the 4 children's boxes as
  *   structure of arrays, so the box test is one 4-lane loop that gcc and
  *   clang vectorise) and its reference (inner node index, or a leaf's
- *   first triangle)][triangles, 40 bytes each, in leaf order: the nine
- *   vertex coordinates as in the mesh and the original triangle index,
- *   whose top bit marks a leaf's last triangle, so a leaf needs no count].
- *   With the default M = 4 (K = 3) that is at most
- *   64 + 112 n / 6 + 15 + 40 n bytes, about 58.7 bytes per triangle (the
- *   binary layout it replaced, 32-byte nodes, took 61.4).
+ *   first triangle), and per ray octant the order of the children along
+ *   the octant's diagonal (set_order)][triangles, 40 bytes each, in leaf
+ *   order: the nine vertex coordinates as in the mesh and the original
+ *   triangle index, whose top bit marks a leaf's last triangle, so a leaf
+ *   needs no count].
+ *   With the default M = 6 (K = 4) that is at most
+ *   64 + 128 n / 8 + 15 + 40 n bytes, 56 bytes per triangle (the 112-byte
+ *   nodes without orders and M = 4 took 58.7; the binary layout before
+ *   them 61.4). M = 6 rather than 4: about 5% faster queries on both
+ *   caves, as the SIMD leaf test takes 4 triangles a pass (docs/bench.md).
  *
  * Traversal: one loop per dominant axis of the ray (bvh_trav.h, included
  * three times), so the triangle test's vertex loads have fixed offsets. At
- * an inner node the four child boxes are tested at once (box4). Closest
- * hit sorts the hit children by entry distance, visits the nearest next
- * and pushes the others on a fixed stack (farthest first), and pops only
- * boxes that start no later than the best hit so far; any hit takes them
- * in slot order (no sort: bvh_trav.h says why) and stops at the first
+ * an inner node the four child boxes are tested at once (box4). Both
+ * queries take the hit children in the node's stored order for the ray's
+ * octant (no per-ray sort): closest hit near to far, visiting the nearest
+ * next and pushing the others on a fixed stack with their entry
+ * distances, and popping only boxes that start no later than the best hit
+ * so far; any hit far to near (bvh_trav.h says why), stopping at the first
  * hit. With GR_SIMD the same loops test the boxes with SSE and up to four
  * triangles of a leaf in one pass (bvh_simd.h); the visiting order, and
  * so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
@@ -132,8 +137,10 @@ GR_STATIC_ASSERT(sizeof(bnode) == 32, bvh_bnode_is_32_bytes);
 typedef struct node {
     gr_real b[24];
     uint32_t child[4];
+    uint8_t order[8]; /* per ray octant: the slots near to far, 2 bits each */
+    uint32_t spare[2];
 } node;
-GR_STATIC_ASSERT(sizeof(node) == 112, bvh_node_is_112_bytes);
+GR_STATIC_ASSERT(sizeof(node) == 128, bvh_node_is_128_bytes);
 
 #define CHILD_LEAF 0x80000000u
 #define CHILD_NONE (CHILD_LEAF | 0u)
@@ -178,7 +185,7 @@ gr_bvh_config gr_bvh_config_default(void)
 {
     gr_bvh_config c;
     c.bins = 16;
-    c.max_leaf_tris = 4;
+    c.max_leaf_tris = 6;
     return c;
 }
 
@@ -598,6 +605,47 @@ static void greedy_items(const builder *bd, uint32_t r, citems *g)
     }
 }
 
+/* The visiting order of a node's children for each of the 8 ray
+ * octants (bit a of the octant: the direction's component a is negative):
+ * the n used slots by the projection of their box centres on the
+ * octant's diagonal (+-1, +-1, +-1), smallest first (equal: lower slot
+ * first), then the unused slots. Packed 2 bits a slot, first in the low
+ * bits. The closest hit visits hit children in this order, near to far
+ * without sorting them by their entry distances per ray. */
+static void set_order(node *nd, uint32_t n)
+{
+    int oct;
+    for (oct = 0; oct < 8; oct++) {
+        gr_real key[4];
+        int slot[4], k, j, code = 0;
+        for (k = 0; k < 4; k++) {
+            gr_real c = GR_R(0.0);
+            int ax;
+            for (ax = 0; ax < 3; ax++) {
+                gr_real m = nd->b[(8 * ax) + k] + nd->b[(8 * ax) + 4 + k];
+                c = ((oct >> ax) & 1) ? (c - m) : (c + m);
+            }
+            key[k] = c;
+            slot[k] = k;
+        }
+        /* Insertion sort of the used slots (stable). */
+        for (k = 1; k < (int)n; k++) {
+            gr_real x = key[k];
+            int sx = slot[k];
+            for (j = k; j > 0 && key[j - 1] > x; j--) {
+                key[j] = key[j - 1];
+                slot[j] = slot[j - 1];
+            }
+            key[j] = x;
+            slot[j] = sx;
+        }
+        for (k = 0; k < 4; k++) {
+            code |= slot[k] << (2 * k);
+        }
+        nd->order[oct] = (uint8_t)code;
+    }
+}
+
 /* Collapses the binary tree bd->nodes[0 .. bd->n_nodes) (at least one
  * inner node) into 4-wide nodes out[], using ci (one per binary node).
  * greedy: each node's children from greedy_items; returns 0 if that
@@ -694,6 +742,7 @@ static uint32_t collapse(const builder *bd, node *out, citems *ci, uint32_t cap,
                 nd->child[k] = ci[it].wide;
             }
         }
+        set_order(nd, c->n);
         /* Push the inner children last to first, so the first is written
          * next (depth first, children in slot order). */
         for (k = c->n; k-- > 0;) {
@@ -853,6 +902,7 @@ typedef struct bvh_ray {
     gr_real o_near[3];   /* origin shifted so the near plane moves out by the margin */
     gr_real o_far[3];    /* the same for the far plane */
     int brute;           /* 1: no box culling (see setup_box_dir) */
+    int octant;          /* bit a: dir component a < 0 (node.order) */
 } bvh_ray;
 
 /* The direction part of the box setup. Returns 0 when the ray hits nothing. */
@@ -880,7 +930,9 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
      * would make the slab test wrong (the ray does cross that slab, at a
      * huge t); such a ray is tested against every triangle instead. */
     br->brute = 0;
+    br->octant = 0;
     for (a = 0; a < 3; a++) {
+        br->octant |= (br->inv[a] < GR_R(0.0)) << a;
         if (dv[a] != GR_R(0.0) && !gr__finite(br->inv[a])) {
             br->brute = 1;
         }

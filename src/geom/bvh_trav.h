@@ -32,30 +32,6 @@ static GR__HOT_INLINE int TRAV_NAME(tri_k)(const gr__ray_setup *rs, const tri *t
                         v);
 }
 
-/* The hit children of a node, nearest first: ids and entry distances
- * into id[0 .. k), d[0 .. k) (insertion sort, stable: equal distances
- * keep the slot order, so the order is deterministic). Returns k. */
-static GR__HOT_INLINE int TRAV_NAME(order_k)(const node *nd, int m, const gr_real *tn,
-                                              uint32_t *id, gr_real *d)
-{
-    int c, k = 0, j;
-    for (c = 0; c < 4; c++) {
-        if ((m >> c) & 1) {
-            gr_real x = tn[c];
-            uint32_t ix = nd->child[c];
-            j = k++;
-            while (j > 0 && d[j - 1] > x) {
-                d[j] = d[j - 1];
-                id[j] = id[j - 1];
-                j--;
-            }
-            d[j] = x;
-            id[j] = ix;
-        }
-    }
-    return k;
-}
-
 /* Any hit, from the root reference (node 0, or CHILD_LEAF for a tree that
  * is one leaf). */
 static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
@@ -80,17 +56,21 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
             int m = box4(br, nd, tmin, tmax, tn);
 #endif
             if (m != 0) {
-                /* The hit children in slot order: the first next, the
-                 * others on the stack (the second on top). No sort by
-                 * entry distance: any hit ends the query, a miss has to
-                 * visit every hit box anyway, and the slot order of the
-                 * collapsed SAH tree is already spatial (a binary node's
-                 * children, left then right); on the rough cave the sort
-                 * cost more than the earlier hits it found (measured:
-                 * about 1.2-1.3x faster any-hit without it, docs/bench.md).
-                 * Closest hit keeps the sort: it culls by the best t. */
-                int c, have = 0;
-                for (c = 3; c >= 0; c--) {
+                /* The hit children far to near by the node's order for
+                 * the ray's octant: the farthest next, the others on the
+                 * stack (the second farthest on top). Any hit ends the
+                 * query and a miss visits every hit box anyway, so the
+                 * order only decides how soon a hit is found; rays from
+                 * inside an enclosure (a cave: the reflection rays, the
+                 * precompute's air segments) meet a wall soonest in the
+                 * far boxes, which hold the enclosure's far side, while
+                 * the near ones are mostly the empty space around the
+                 * origin. Measured on the rough cave's air segments:
+                 * 1.8x the slot order, 2.4x near to far (docs/bench.md).
+                 * Closest hit goes near to far: it culls by the best t. */
+                int j, have = 0, code = nd->order[br->octant];
+                for (j = 0; j < 4; j++) {
+                    int c = (code >> (2 * j)) & 3;
                     if ((m >> c) & 1) {
                         if (have) {
                             st_ref[sp++] = ref;
@@ -159,17 +139,24 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
             int m = box4(br, nd, tmin, best_t, tn);
 #endif
             if (m != 0) {
-                uint32_t id[4];
-                gr_real d[4];
-                int k;
-                k = TRAV_NAME(order_k)(nd, m, tn, id, d);
-                while (k > 1) {
-                    k--;
-                    st_ref[sp] = id[k];
-                    st_t[sp] = d[k];
-                    sp++;
+                /* The hit children near to far by the node's order for
+                 * the ray's octant: the nearest next, the others on the
+                 * stack with their entry distances (farthest deepest). */
+                int code = nd->order[br->octant], j, have = 0;
+                gr_real rt = GR_R(0.0);
+                for (j = 3; j >= 0; j--) {
+                    int c = (code >> (2 * j)) & 3;
+                    if ((m >> c) & 1) {
+                        if (have) {
+                            st_ref[sp] = ref;
+                            st_t[sp] = rt;
+                            sp++;
+                        }
+                        ref = nd->child[c];
+                        rt = tn[c];
+                        have = 1;
+                    }
                 }
-                ref = id[0];
                 continue;
             }
         } else {

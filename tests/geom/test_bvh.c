@@ -33,9 +33,10 @@
 
 /* Pinned: the FNV-1a 64 hash of the built-in cave's tree bytes with the
  * default config. Changes only with the build algorithm, the tree layout
- * or the cave (re-pinned for the 4-wide layout; the same with gcc and
- * clang on x86-64 and with gcc on aarch64 under qemu). */
-#define CAVE_TREE_CHECKSUM 0x5da0fbb61cf4c9a1ULL
+ * or the cave (re-pinned for the 128-byte nodes with their octant orders
+ * and the default max_leaf_tris of 6; the same with gcc and clang on
+ * x86-64 and with gcc on aarch64 under qemu). */
+#define CAVE_TREE_CHECKSUM 0x595de969892f8b71ULL
 
 /* ---- helpers --------------------------------------------------------------- */
 
@@ -435,7 +436,8 @@ static void test_degenerate_centroids(void **state)
     free(idx);
 }
 
-/* Eight clusters of three small triangles at the corners of a cube: the
+/* Eight clusters of three small triangles at the corners of a cube, with
+ * max_leaf_tris = 4 (K = 3): the
  * binary tree is complete, 8 leaves of exactly K = 3 triangles, the most
  * leaves the size bound allows. Collapsing it top down (the biggest boxes
  * first) would need 5 four-wide nodes where 24 triangles reserve 4, so
@@ -448,6 +450,7 @@ static void test_collapse_fallback(void **state)
     gr_mesh m;
     tbvh tb;
     gr_bvh_stats st;
+    gr_bvh_config cfg;
     (void)state;
     for (i = 0; i < 24; i++) {
         uint32_t c = i / 3u, k = i % 3u;
@@ -465,7 +468,9 @@ static void test_collapse_fallback(void **state)
     m.idx = idx;
     m.n_verts = 72;
     m.n_tris = 24;
-    tbvh_build(&tb, &m, NULL);
+    cfg = gr_bvh_config_default();
+    cfg.max_leaf_tris = 4;
+    tbvh_build(&tb, &m, &cfg);
     gr_bvh_get_stats(tb.bvh, &st);
     assert_int_equal(st.n_leaves, 8u);
     assert_int_equal(st.n_nodes, 15u);
@@ -758,7 +763,7 @@ static void test_sizes_and_errors(void **state)
     size_t k;
     (void)state;
     assert_int_equal(cfg.bins, 16);
-    assert_int_equal(cfg.max_leaf_tris, 4);
+    assert_int_equal(cfg.max_leaf_tris, 6);
     /* NULL config = defaults. */
     {
         size_t t2, s2;

@@ -32,6 +32,39 @@ static GR__HOT_INLINE int TRAV_NAME(tri_k)(const gr__ray_setup *rs, const tri *t
                         v);
 }
 
+/* One step of the visiting order (unrolled: the loop over j kept a
+ * variable shift and a counter on the traversal's critical path): slot
+ * j of the node's order, when hit, becomes the next child, and the one
+ * chosen before it goes on the stack (with its entry distance rt for the
+ * closest hit). */
+#ifndef TRAV_ANY_VISIT
+#define TRAV_ANY_VISIT(j)                                                                          \
+    do {                                                                                           \
+        int c_ = (code >> (2 * (j))) & 3;                                                          \
+        if ((m >> c_) & 1) {                                                                       \
+            if (have) {                                                                            \
+                st_ref[sp++] = ref;                                                                \
+            }                                                                                      \
+            ref = nd->child[c_];                                                                   \
+            have = 1;                                                                              \
+        }                                                                                          \
+    } while (0)
+#define TRAV_CLOSEST_VISIT(j)                                                                      \
+    do {                                                                                           \
+        int c_ = (code >> (2 * (j))) & 3;                                                          \
+        if ((m >> c_) & 1) {                                                                       \
+            if (have) {                                                                            \
+                st_ref[sp] = ref;                                                                  \
+                st_t[sp] = rt;                                                                     \
+                sp++;                                                                              \
+            }                                                                                      \
+            ref = nd->child[c_];                                                                   \
+            rt = tn[c_];                                                                           \
+            have = 1;                                                                              \
+        }                                                                                          \
+    } while (0)
+#endif
+
 /* Any hit, from the root reference (node 0, or CHILD_LEAF for a tree that
  * is one leaf). */
 static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
@@ -68,17 +101,11 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
                  * origin. Measured on the rough cave's air segments:
                  * 1.8x the slot order, 2.4x near to far (docs/bench.md).
                  * Closest hit goes near to far: it culls by the best t. */
-                int j, have = 0, code = nd->order[br->octant];
-                for (j = 0; j < 4; j++) {
-                    int c = (code >> (2 * j)) & 3;
-                    if ((m >> c) & 1) {
-                        if (have) {
-                            st_ref[sp++] = ref;
-                        }
-                        ref = nd->child[c];
-                        have = 1;
-                    }
-                }
+                int have = 0, code = nd->order[br->octant];
+                TRAV_ANY_VISIT(0);
+                TRAV_ANY_VISIT(1);
+                TRAV_ANY_VISIT(2);
+                TRAV_ANY_VISIT(3);
                 continue;
             }
         } else {
@@ -142,21 +169,12 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
                 /* The hit children near to far by the node's order for
                  * the ray's octant: the nearest next, the others on the
                  * stack with their entry distances (farthest deepest). */
-                int code = nd->order[br->octant], j, have = 0;
+                int code = nd->order[br->octant], have = 0;
                 gr_real rt = GR_R(0.0);
-                for (j = 3; j >= 0; j--) {
-                    int c = (code >> (2 * j)) & 3;
-                    if ((m >> c) & 1) {
-                        if (have) {
-                            st_ref[sp] = ref;
-                            st_t[sp] = rt;
-                            sp++;
-                        }
-                        ref = nd->child[c];
-                        rt = tn[c];
-                        have = 1;
-                    }
-                }
+                TRAV_CLOSEST_VISIT(3);
+                TRAV_CLOSEST_VISIT(2);
+                TRAV_CLOSEST_VISIT(1);
+                TRAV_CLOSEST_VISIT(0);
                 continue;
             }
         } else {

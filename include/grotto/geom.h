@@ -66,7 +66,7 @@ GR_API void gr_mesh_vertex_normals(const gr_mesh *mesh, gr_vec3 *normals);
 
 /* A bounding volume hierarchy over a mesh's triangles (geom/bvh.c):
  * binned surface-area-heuristic build, collapsed to compact 4-wide nodes
- * (about 59 bytes per triangle with the defaults), triangle data copied
+ * (at most 56 bytes per triangle with the defaults), triangle data copied
  * in, so the mesh may be freed after the build. It lives inside memory the
  * caller provides; nothing here allocates.
  * Queries give exactly the results of the exhaustive loops above (the same

@@ -73,7 +73,9 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE];
     gr_real tmin = br->rs.tmin, tmax = br->rs.tmax;
-    int sp = 0;
+    /* A segment (tmax below FLT_MAX, the "no end" of gr_ray) takes the
+     * children in slot order, a ray to infinity far to near (see below). */
+    int sp = 0, slot_order = tmax < FLT_MAX;
 #if GR_SIMD
     simd_ray sr;
     simd_ray_init(&sr, br);
@@ -90,18 +92,25 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
 #endif
             if (m != 0) {
                 /* The hit children far to near by the node's order for
-                 * the ray's octant: the farthest next, the others on the
-                 * stack (the second farthest on top). Any hit ends the
-                 * query and a miss visits every hit box anyway, so the
-                 * order only decides how soon a hit is found; rays from
-                 * inside an enclosure (a cave: the reflection rays, the
-                 * precompute's air segments) meet a wall soonest in the
-                 * far boxes, which hold the enclosure's far side, while
-                 * the near ones are mostly the empty space around the
-                 * origin. Measured on the rough cave's air segments:
-                 * 1.8x the slot order, 2.4x near to far (docs/bench.md).
-                 * Closest hit goes near to far: it culls by the best t. */
-                int have = 0, code = nd->order[br->octant];
+                 * the ray's octant (a ray to infinity), or in slot order
+                 * (a segment): the first in that order next, the others on
+                 * the stack (the second on top). Any hit ends the query
+                 * and a miss visits every hit box anyway, so the order
+                 * only decides how soon a hit is found, and what it costs:
+                 *  - a ray from inside an enclosure (a cave: the reflection
+                 *    rays, the precompute's air segments) meets a wall
+                 *    soonest in the far boxes, which hold the enclosure's
+                 *    far side, while the near ones are mostly the empty
+                 *    space around the origin. On the rough cave's air
+                 *    segments: 1.8x the slot order, 2.4x near to far.
+                 *  - a segment between two points (the water segments, the
+                 *    sun's paths under water) is mostly clear, so no order
+                 *    finds its rare hit much sooner, and the slot order,
+                 *    which is the depth-first layout's, costs less: 1.07x
+                 *    far to near on the water segments (docs/bench.md).
+                 * Closest hit goes near to far: it culls by the best t.
+                 * 0x1b lists slots 3, 2, 1, 0, so slot 0 comes out next. */
+                int have = 0, code = slot_order ? 0x1b : nd->order[br->octant];
                 TRAV_ANY_VISIT(0);
                 TRAV_ANY_VISIT(1);
                 TRAV_ANY_VISIT(2);

@@ -919,8 +919,11 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
     dv[0] = d.x;
     dv[1] = d.y;
     dv[2] = d.z;
+    /* 1 / d[kz] is the shear's sz already (the same division). */
+    br->inv[br->kx] = GR_R(1.0) / br->rs.dx;
+    br->inv[br->ky] = GR_R(1.0) / br->rs.dy;
+    br->inv[br->kz] = br->rs.sz;
     for (a = 0; a < 3; a++) {
-        br->inv[a] = GR_R(1.0) / dv[a];
         /* 1 / -0 is -inf: the sign test below then picks the hi plane,
          * which is right for either choice on a zero component. */
         br->near_off[a] = (br->inv[a] >= GR_R(0.0)) ? (8 * a) : ((8 * a) + 4);

@@ -350,6 +350,29 @@ static long run_b(occ_fn fn, const void *eng, const bset *b, uint8_t *out, int n
     return hits;
 }
 
+/* (b)'s rays of one kind only (seg 0: the water segments, 1: the air
+ * segments); out[] by (b)'s flat index (the other kind's entries are left
+ * as they are). */
+static long run_bseg(occ_fn fn, const void *eng, const bset *b, int seg, uint8_t *out, int nthr)
+{
+    long p, hits = 0;
+    uint32_t m = b->n_dirs;
+    (void)nthr;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 8) num_threads(nthr) reduction(+ : hits)
+#endif
+    for (p = 0; p < (long)b->n_pts; p++) {
+        uint32_t j;
+        for (j = 0; j < m; j++) {
+            gr_ray r = b_ray(b, (uint32_t)p, j, seg);
+            int o = fn(eng, &r);
+            out[((((size_t)p * m) + j) * 2u) + (size_t)seg] = (uint8_t)o;
+            hits += o;
+        }
+    }
+    return hits;
+}
+
 /* Per-thread buffers of (c). */
 typedef struct cbuf {
     gr_vec3 *orgs;
@@ -406,7 +429,7 @@ typedef struct meas {
 } meas;
 
 /* Which loop a measurement runs. */
-typedef enum kind { K_STORED, K_CLOSEST, K_B, K_C, K_SUB_OCC, K_SUB_HIT } kind;
+typedef enum kind { K_STORED, K_CLOSEST, K_B, K_BSEG, K_C, K_SUB_OCC, K_SUB_HIT } kind;
 
 typedef struct job {
     kind k;
@@ -416,6 +439,7 @@ typedef struct job {
     const gr_ray *rays; /* stored sets and subsamples */
     long n;
     const bset *b;
+    int seg; /* K_BSEG: 0 water segments, 1 air segments */
     cbuf *bufs;
     uint8_t *out;
     uint32_t *prim;
@@ -433,6 +457,8 @@ static long run_job(const job *jb, int nthr)
         return run_closest(jb->hit, jb->eng, jb->rays, jb->n, jb->prim, jb->t, nthr);
     case K_B:
         return run_b(jb->occ, jb->eng, jb->b, jb->out, nthr);
+    case K_BSEG:
+        return run_bseg(jb->occ, jb->eng, jb->b, jb->seg, jb->out, nthr);
     case K_C:
         return run_c((const gr_bvh *)jb->eng, jb->b, jb->bufs, jb->out, nthr);
     }
@@ -532,6 +558,10 @@ static void record_anyhit(set_report *s, const meas *m, const uint8_t *out_bvh,
 }
 
 
+/* The ray sets in the report's order: (a) any-hit and closest, (b), (b)'s
+ * water and air segments alone, (c). */
+enum { SET_A_ANY, SET_A_CLOSEST, SET_B, SET_B_WATER, SET_B_AIR, SET_C, N_SETS };
+
 typedef struct mesh_report {
     char name[64];
     uint32_t n_tris;
@@ -539,7 +569,7 @@ typedef struct mesh_report {
     gr_bvh_stats st;
     int has_emb;
     double emb_build_ms, emb_bytes_per_tri;
-    set_report sets[4]; /* (a) any, (a) closest, (b), (c) */
+    set_report sets[N_SETS];
 } mesh_report;
 
 /* Every sub-th index of 0 .. n-1, at most n_sub of them. */
@@ -595,7 +625,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     gr_ray *arays = NULL, *sub = NULL;
     bset b;
     cbuf *bufs = NULL;
-    uint8_t *out_bvh = NULL, *out_exh = NULL, *out_emb = NULL;
+    uint8_t *out_bvh = NULL, *out_exh = NULL, *out_emb = NULL, *out_seg = NULL, *out_seg_emb = NULL;
     uint32_t *prim_bvh = NULL, *prim_exh = NULL, *prim_emb = NULL;
     gr_real *t_bvh = NULL, *t_exh = NULL, *t_emb = NULL;
     long n_a = 0, n_b = 0, n_max, i, stride;
@@ -615,8 +645,12 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     rep->sets[1].label = "(a) reflection, closest";
     rep->sets[2].name = "b_refracted_anyhit";
     rep->sets[2].label = "(b) refracted, any-hit";
-    rep->sets[3].name = "c_batch_dir_anyhit";
-    rep->sets[3].label = "(c) batch by direction";
+    rep->sets[SET_B_WATER].name = "b_water_segments_anyhit";
+    rep->sets[SET_B_WATER].label = "(b) water segments only";
+    rep->sets[SET_B_AIR].name = "b_air_segments_anyhit";
+    rep->sets[SET_B_AIR].label = "(b) air segments only";
+    rep->sets[SET_C].name = "c_batch_dir_anyhit";
+    rep->sets[SET_C].label = "(c) batch by direction";
 
     st = build_bvh(mesh, &o->cfg, runs, &tree, &scratch, &bvh, &rep->build_ms, err);
     if (st != GR_OK) {
@@ -665,6 +699,8 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     out_bvh = (uint8_t *)malloc((size_t)n_max + 1u);
     out_exh = (uint8_t *)malloc((size_t)n_max + 1u);
     out_emb = (uint8_t *)malloc((size_t)n_max + 1u);
+    out_seg = (uint8_t *)malloc((size_t)n_max + 1u);
+    out_seg_emb = (uint8_t *)malloc((size_t)n_max + 1u);
     prim_bvh = (uint32_t *)malloc(sizeof(uint32_t) * (size_t)(n_a + 1));
     prim_exh = (uint32_t *)malloc(sizeof(uint32_t) * (size_t)(n_a + 1));
     prim_emb = (uint32_t *)malloc(sizeof(uint32_t) * (size_t)(n_a + 1));
@@ -673,7 +709,8 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     t_emb = (gr_real *)malloc(sizeof(gr_real) * (size_t)(n_a + 1));
     sub = (gr_ray *)malloc(sizeof(gr_ray) * (size_t)(n_max + 1));
     bufs = (cbuf *)calloc((size_t)all, sizeof *bufs);
-    if (out_bvh == NULL || out_exh == NULL || out_emb == NULL || prim_bvh == NULL
+    if (out_bvh == NULL || out_exh == NULL || out_emb == NULL || out_seg == NULL
+        || out_seg_emb == NULL || prim_bvh == NULL
         || prim_exh == NULL || prim_emb == NULL || t_bvh == NULL || t_exh == NULL
         || t_emb == NULL || sub == NULL || bufs == NULL) {
         st = gr_error_set(err, GR_ENOMEM, "out of memory for the results");
@@ -801,6 +838,47 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         measure(jobs, nj, nr, rn, th, m);
         record_anyhit(&rep->sets[2], m, out_bvh, out_exh, stride, n_sub, out_emb, n_b,
                       emb != NULL);
+        /* (b)'s two kinds of segment alone, BVH and Embree interleaved
+         * (where each engine wins or loses); each answer must be the one
+         * it gave in (b). The exhaustive loop is not run again. */
+        for (s = 0; s < 2; s++) {
+            set_report *e = &rep->sets[SET_B_WATER + s];
+            long k;
+            memset(jobs, 0, sizeof jobs);
+            jobs[0].k = K_BSEG;
+            jobs[0].occ = bvh_occ;
+            jobs[0].eng = bvh;
+            jobs[0].b = &b;
+            jobs[0].seg = s;
+            jobs[0].out = out_seg;
+            jobs[1] = jobs[0];
+            jobs[1].occ = emb_occ;
+            jobs[1].eng = emb;
+            jobs[1].out = out_seg_emb;
+            nr[0] = nr[1] = n_b / 2;
+            rn[1] = runs;
+            th[1] = all;
+            measure(jobs, (emb != NULL) ? 2 : 1, nr, rn, th, m);
+            e->bvh = m[0];
+            for (mis = 0, k = s; k < n_b; k += 2) {
+                mis += out_seg[k] != out_bvh[k];
+            }
+            e->exh_mismatch = mis;
+            e->exh_rays = 0;
+            if (emb != NULL) {
+                for (mis = 0, k = s; k < n_b; k += 2) {
+                    mis += out_seg_emb[k] != out_emb[k];
+                }
+                e->emb = m[1];
+                e->has_emb = 1;
+                e->emb_mismatch = mis;
+            }
+        }
+        nr[0] = nr[2] = n_b;
+        nr[1] = n_sub;
+        rn[1] = exh_runs;
+        th[1] = 1;
+
         /* (c) against the BVH's single rays (b) (run again beside it, so
          * the two rates share the machine's state); the exhaustive and
          * Embree rates of (b) are the same rays'. */
@@ -811,17 +889,17 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[0].bufs = bufs;
         jobs[0].out = out_emb;
         measure(jobs, 1, nr, rn, th, m);
-        rep->sets[3].bvh = m[0];
-        rep->sets[3].exh = rep->sets[2].exh;
-        rep->sets[3].exh_rays = n_sub;
+        rep->sets[SET_C].bvh = m[0];
+        rep->sets[SET_C].exh = rep->sets[2].exh;
+        rep->sets[SET_C].exh_rays = n_sub;
         for (mis = 0, i = 0; i < n_b; i++) {
             mis += out_emb[i] != out_bvh[i];
         }
-        rep->sets[3].exh_mismatch = mis;
+        rep->sets[SET_C].exh_mismatch = mis;
         if (emb != NULL) {
-            rep->sets[3].emb = rep->sets[2].emb;
-            rep->sets[3].has_emb = 1;
-            rep->sets[3].emb_mismatch = rep->sets[2].emb_mismatch;
+            rep->sets[SET_C].emb = rep->sets[2].emb;
+            rep->sets[SET_C].has_emb = 1;
+            rep->sets[SET_C].emb_mismatch = rep->sets[2].emb_mismatch;
         }
     }
 
@@ -838,6 +916,8 @@ done:
     free(out_bvh);
     free(out_exh);
     free(out_emb);
+    free(out_seg);
+    free(out_seg_emb);
     free(prim_bvh);
     free(prim_exh);
     free(prim_emb);
@@ -884,11 +964,16 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
            "hits", "1 thr", "all thr", "scale", "x exh", "Embree 1", "Embree N", "x Emb 1",
            "x Emb N");
     for (k = 0; k < n; k++) {
-        for (s = 0; s < 4; s++) {
+        for (s = 0; s < N_SETS; s++) {
             const set_report *e = &reps[k].sets[s];
-            printf("%-10s %-25s %9ld %9ld %8.2f %8.2f %6.2f %8.1f", (s == 0) ? reps[k].name : "",
+            printf("%-10s %-25s %9ld %9ld %8.2f %8.2f %6.2f", (s == 0) ? reps[k].name : "",
                    e->label, e->bvh.rays, e->bvh.hits, e->bvh.mrays_1, e->bvh.mrays_all,
-                   ratio(e->bvh.mrays_all, e->bvh.mrays_1), ratio(e->bvh.mrays_1, e->exh.mrays_1));
+                   ratio(e->bvh.mrays_all, e->bvh.mrays_1));
+            if (e->exh.mrays_1 > 0.0) {
+                printf(" %8.1f", ratio(e->bvh.mrays_1, e->exh.mrays_1));
+            } else {
+                printf(" %8s", "-");
+            }
             if (e->has_emb) {
                 printf(" %8.2f %8.2f %7.2f %7.2f", e->emb.mrays_1, e->emb.mrays_all,
                        ratio(e->bvh.mrays_1, e->emb.mrays_1),
@@ -901,17 +986,19 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
     }
     printf("\nhit agreement (rays that differ):\n");
     for (k = 0; k < n; k++) {
-        for (s = 0; s < 4; s++) {
+        for (s = 0; s < N_SETS; s++) {
             const set_report *e = &reps[k].sets[s];
-            if (s < 3) {
+            if (s <= SET_B) {
                 printf("  %-10s %-25s exhaustive %ld of %ld (hits %ld)", (s == 0) ? reps[k].name : "",
                        e->label, e->exh_mismatch, e->exh_rays, e->exh.hits);
             } else {
                 printf("  %-10s %-25s (b) single rays %ld of %ld", "", e->label, e->exh_mismatch,
                        e->bvh.rays);
             }
-            if (e->has_emb && s < 3) {
+            if (e->has_emb && s <= SET_B) {
                 printf(", Embree %ld of %ld (hits %ld)", e->emb_mismatch, e->bvh.rays, e->emb.hits);
+            } else if (e->has_emb && s != SET_C) {
+                printf(", Embree against its (b) %ld", e->emb_mismatch);
             }
             printf("\n");
         }
@@ -947,15 +1034,19 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
             printf("\"embree_build_ms\": null, \"embree_bytes_per_tri\": null, ");
         }
         printf("\"sets\": {");
-        for (s = 0; s < 4; s++) {
+        for (s = 0; s < N_SETS; s++) {
             const set_report *e = &reps[k].sets[s];
             printf("%s\"%s\": {\"rays\": %ld, \"hits\": %ld, ", (s > 0) ? ", " : "", e->name,
                    e->bvh.rays, e->bvh.hits);
             bench_json_num("mrays_1", e->bvh.mrays_1, 0);
             bench_json_num("mrays_all", e->bvh.mrays_all, 0);
             bench_json_num("scaling", ratio(e->bvh.mrays_all, e->bvh.mrays_1), 0);
-            bench_json_num("exhaustive_mrays_1", e->exh.mrays_1, 0);
-            bench_json_num("ratio_exhaustive", ratio(e->bvh.mrays_1, e->exh.mrays_1), 0);
+            if (e->exh.mrays_1 > 0.0) {
+                bench_json_num("exhaustive_mrays_1", e->exh.mrays_1, 0);
+                bench_json_num("ratio_exhaustive", ratio(e->bvh.mrays_1, e->exh.mrays_1), 0);
+            } else {
+                printf("\"exhaustive_mrays_1\": null, \"ratio_exhaustive\": null, ");
+            }
             printf("\"exhaustive_rays\": %ld, \"exhaustive_mismatch\": %ld, ", e->exh_rays,
                    e->exh_mismatch);
             if (e->has_emb) {
@@ -1167,11 +1258,12 @@ int cli_bench(int argc, char **argv)
     /* The BVH must answer as the exhaustive loop does: a disagreement is
      * a bug, reported on stderr and by the exit status. */
     for (k = 0; k < n_reps; k++) {
-        for (s = 0; s < 4; s++) {
+        for (s = 0; s < N_SETS; s++) {
             if (reps[k].sets[s].exh_mismatch != 0) {
-                fprintf(stderr, "grotto: bench: %s %s: the BVH disagrees with the exhaustive "
-                                "loop on %ld rays (a bug)\n",
-                        reps[k].name, reps[k].sets[s].label, reps[k].sets[s].exh_mismatch);
+                fprintf(stderr, "grotto: bench: %s %s: the BVH disagrees with %s on %ld rays (a bug)\n",
+                        reps[k].name, reps[k].sets[s].label,
+                        (s <= SET_B) ? "the exhaustive loop" : "its own single rays of (b)",
+                        reps[k].sets[s].exh_mismatch);
                 code = EXIT_RUNTIME;
             }
         }

@@ -165,11 +165,17 @@ expect 2 '^grotto: --runs' -- $G bench bvh --runs 0
 expect 0 '' -- $G bench bvh --quick --runs 1 --json
 for k in '"bench": "bvh"' '"meshes": [' '"name": "builtin"' '"name": "rough"' '"triangles"' \
          '"build_ms"' '"bytes_per_tri"' '"a_reflection_anyhit"' '"a_reflection_closest"' \
-         '"b_refracted_anyhit"' '"c_batch_dir_anyhit"' '"mrays_1"' '"mrays_all"' '"scaling"' \
+         '"b_refracted_anyhit"' '"b_water_segments_anyhit"' '"b_air_segments_anyhit"' \
+         '"c_batch_dir_anyhit"' '"mrays_1"' '"mrays_all"' '"scaling"' \
          '"ratio_exhaustive"' '"exhaustive_mismatch": 0' '"ratio_embree_1"'; do
     grep -qF "$k" "$T/out" && ok || bad "bench bvh --json lacks $k"
 done
 [ "$(head -c 1 "$T/out")" = "{" ] && [ "$(tail -c 2 "$T/out")" = "}" ] && ok || bad "bench bvh --json is not one object"
+if grep -q '"exhaustive_mismatch": [1-9]' "$T/out"; then bad "bench bvh: the BVH disagrees somewhere"; else ok; fi
+# --cave picks the built-in caves; --leaf and --bins reach the build.
+expect 0 '' -- $G bench bvh --quick --json --cave builtin --leaf 4 --bins 8
+grep -qF '"name": "builtin"' "$T/out" && ok || bad "bench bvh --cave builtin lacks the built-in cave"
+grep -qF '"name": "rough"' "$T/out" && bad "bench bvh --cave builtin ran the rough cave" || ok
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench bvh --json is not valid JSON"
 fi

@@ -903,6 +903,7 @@ typedef struct bvh_ray {
     gr_real o_far[3];    /* the same for the far plane */
     int brute;           /* 1: no box culling (see setup_box_dir) */
     int octant;          /* bit a: dir component a < 0 (node.order) */
+    gr_real t_exit;      /* where the ray leaves the scene box (any-hit's order) */
 } bvh_ray;
 
 /* The direction part of the box setup. Returns 0 when the ray hits nothing. */
@@ -968,6 +969,15 @@ static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 
             br->o_near[a] = ov[a] - m; /* (hi + m) - o = hi - (o - m) */
             br->o_far[a] = ov[a] + m;
         }
+    }
+    /* Where the ray leaves the scene box (for the any-hit's visiting
+     * order only, so no margin: a slab value that is NaN, 0 * inf, is
+     * ignored, and a ray that never leaves keeps FLT_MAX). */
+    br->t_exit = FLT_MAX;
+    for (a = 0; a < 3; a++) {
+        gr_real f = (br->near_off[a] == 8 * a) ? bvh->root_hi[a] : bvh->root_lo[a];
+        gr_real t = (f - ov[a]) * br->inv[a];
+        br->t_exit = (t < br->t_exit) ? t : br->t_exit;
     }
     return 1;
 }

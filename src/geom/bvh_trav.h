@@ -73,9 +73,9 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE];
     gr_real tmin = br->rs.tmin, tmax = br->rs.tmax;
-    /* A segment (tmax below FLT_MAX, the "no end" of gr_ray) takes the
-     * children in slot order, a ray to infinity far to near (see below). */
-    int sp = 0, slot_order = tmax < FLT_MAX;
+    /* A segment that ends inside the scene box takes the children in slot
+     * order, a ray that leaves it far to near (see below). */
+    int sp = 0, slot_order = tmax < br->t_exit;
 #if GR_SIMD
     simd_ray sr;
     simd_ray_init(&sr, br);
@@ -92,8 +92,9 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
 #endif
             if (m != 0) {
                 /* The hit children far to near by the node's order for
-                 * the ray's octant (a ray to infinity), or in slot order
-                 * (a segment): the first in that order next, the others on
+                 * the ray's octant (a ray that leaves the scene box before
+                 * its tmax), or in slot order (a segment that ends inside
+                 * it): the first in that order next, the others on
                  * the stack (the second on top). Any hit ends the query
                  * and a miss visits every hit box anyway, so the order
                  * only decides how soon a hit is found, and what it costs:

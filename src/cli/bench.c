@@ -326,8 +326,12 @@ static long run_closest(hit_fn fn, const void *eng, const gr_ray *rays, long n, 
     return hits;
 }
 
-/* (b) with single rays; out[] by flat index. */
-static long run_b(occ_fn fn, const void *eng, const bset *b, uint8_t *out, int nthr)
+/* (b) with single rays: the segments first .. last of each path (0 the
+ * water segment, 1 the air segment; 0 .. 1 is (b) itself, one kind alone
+ * the water or air rows); out[] by (b)'s flat index (entries of a kind
+ * not run are left as they are). */
+static long run_b(occ_fn fn, const void *eng, const bset *b, int first, int last, uint8_t *out,
+                  int nthr)
 {
     long p, hits = 0;
     uint32_t m = b->n_dirs;
@@ -339,35 +343,13 @@ static long run_b(occ_fn fn, const void *eng, const bset *b, uint8_t *out, int n
         uint32_t j;
         for (j = 0; j < m; j++) {
             size_t f = (((size_t)p * m) + j) * 2u;
-            gr_ray r0 = b_ray(b, (uint32_t)p, j, 0);
-            gr_ray r1 = b_ray(b, (uint32_t)p, j, 1);
-            int o0 = fn(eng, &r0), o1 = fn(eng, &r1);
-            out[f] = (uint8_t)o0;
-            out[f + 1] = (uint8_t)o1;
-            hits += o0 + o1;
-        }
-    }
-    return hits;
-}
-
-/* (b)'s rays of one kind only (seg 0: the water segments, 1: the air
- * segments); out[] by (b)'s flat index (the other kind's entries are left
- * as they are). */
-static long run_bseg(occ_fn fn, const void *eng, const bset *b, int seg, uint8_t *out, int nthr)
-{
-    long p, hits = 0;
-    uint32_t m = b->n_dirs;
-    (void)nthr;
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 8) num_threads(nthr) reduction(+ : hits)
-#endif
-    for (p = 0; p < (long)b->n_pts; p++) {
-        uint32_t j;
-        for (j = 0; j < m; j++) {
-            gr_ray r = b_ray(b, (uint32_t)p, j, seg);
-            int o = fn(eng, &r);
-            out[((((size_t)p * m) + j) * 2u) + (size_t)seg] = (uint8_t)o;
-            hits += o;
+            int seg;
+            for (seg = first; seg <= last; seg++) {
+                gr_ray r = b_ray(b, (uint32_t)p, j, seg);
+                int o = fn(eng, &r);
+                out[f + (size_t)seg] = (uint8_t)o;
+                hits += o;
+            }
         }
     }
     return hits;
@@ -446,6 +428,20 @@ typedef struct job {
     gr_real *t;
 } job;
 
+/* A job over (b)'s rays (K_B: both segments; K_BSEG: segment seg). */
+static job b_job(kind k, occ_fn occ, const void *eng, const bset *b, int seg, uint8_t *out)
+{
+    job jb;
+    memset(&jb, 0, sizeof jb);
+    jb.k = k;
+    jb.occ = occ;
+    jb.eng = eng;
+    jb.b = b;
+    jb.seg = seg;
+    jb.out = out;
+    return jb;
+}
+
 static long run_job(const job *jb, int nthr)
 {
     switch (jb->k) {
@@ -456,9 +452,9 @@ static long run_job(const job *jb, int nthr)
     case K_SUB_HIT:
         return run_closest(jb->hit, jb->eng, jb->rays, jb->n, jb->prim, jb->t, nthr);
     case K_B:
-        return run_b(jb->occ, jb->eng, jb->b, jb->out, nthr);
+        return run_b(jb->occ, jb->eng, jb->b, 0, 1, jb->out, nthr);
     case K_BSEG:
-        return run_bseg(jb->occ, jb->eng, jb->b, jb->seg, jb->out, nthr);
+        return run_b(jb->occ, jb->eng, jb->b, jb->seg, jb->seg, jb->out, nthr);
     case K_C:
         return run_c((const gr_bvh *)jb->eng, jb->b, jb->bufs, jb->out, nthr);
     }
@@ -818,21 +814,14 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
             sub[n_sub++] = b_ray(&b, p, j, (int)(i & 1));
         }
         memset(jobs, 0, sizeof jobs);
-        jobs[0].k = K_B;
-        jobs[0].occ = bvh_occ;
-        jobs[0].eng = bvh;
-        jobs[0].b = &b;
-        jobs[0].out = out_bvh;
+        jobs[0] = b_job(K_B, bvh_occ, bvh, &b, 0, out_bvh);
         jobs[1].k = K_SUB_OCC;
         jobs[1].occ = mesh_occ;
         jobs[1].eng = mesh;
         jobs[1].rays = sub;
         jobs[1].n = n_sub;
         jobs[1].out = out_exh;
-        jobs[2] = jobs[0];
-        jobs[2].occ = emb_occ;
-        jobs[2].eng = emb;
-        jobs[2].out = out_emb;
+        jobs[2] = b_job(K_B, emb_occ, emb, &b, 0, out_emb);
         nr[0] = nr[2] = n_b;
         nr[1] = n_sub;
         measure(jobs, nj, nr, rn, th, m);
@@ -844,17 +833,8 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         for (s = 0; s < 2; s++) {
             set_report *e = &rep->sets[SET_B_WATER + s];
             long k;
-            memset(jobs, 0, sizeof jobs);
-            jobs[0].k = K_BSEG;
-            jobs[0].occ = bvh_occ;
-            jobs[0].eng = bvh;
-            jobs[0].b = &b;
-            jobs[0].seg = s;
-            jobs[0].out = out_seg;
-            jobs[1] = jobs[0];
-            jobs[1].occ = emb_occ;
-            jobs[1].eng = emb;
-            jobs[1].out = out_seg_emb;
+            jobs[0] = b_job(K_BSEG, bvh_occ, bvh, &b, s, out_seg);
+            jobs[1] = b_job(K_BSEG, emb_occ, emb, &b, s, out_seg_emb);
             nr[0] = nr[1] = n_b / 2;
             rn[1] = runs;
             th[1] = all;

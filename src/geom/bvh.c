@@ -62,8 +62,8 @@
  * octant (no per-ray sort): closest hit near to far, visiting the nearest
  * next and pushing the others on a fixed stack with their entry
  * distances, and popping only boxes that start no later than the best hit
- * so far; any hit far to near (bvh_trav.h says why), stopping at the first
- * hit. With GR_SIMD the same loops test the boxes with SSE and up to four
+ * so far; any hit far to near, or in slot order on a segment that ends
+ * inside the scene box (bvh_trav.h says why), stopping at the first hit. With GR_SIMD the same loops test the boxes with SSE and up to four
  * triangles of a leaf in one pass (bvh_simd.h); the visiting order, and
  * so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
  * dependent, unpredictable steps (load a node, test, branch on which
@@ -611,7 +611,8 @@ static void greedy_items(const builder *bd, uint32_t r, citems *g)
  * octant's diagonal (+-1, +-1, +-1), smallest first (equal: lower slot
  * first), then the unused slots. Packed 2 bits a slot, first in the low
  * bits. The closest hit visits hit children in this order, near to far
- * without sorting them by their entry distances per ray. */
+ * without sorting them by their entry distances per ray; any-hit on a ray
+ * that leaves the scene box visits them in the reverse order. */
 static void set_order(node *nd, uint32_t n)
 {
     int oct;

@@ -6,8 +6,10 @@
 
 #include "grotto/transport.h"
 
+#include <float.h>
+
 #define GR_TR_EPS GR_R(1e-3) /* m: offset of ray origins off surfaces */
-#define GR_TR_FAR GR_R(1e30) /* "infinite" tmax */
+#define GR_TR_FAR FLT_MAX    /* "infinite" tmax, as gr_ray has it */
 
 int gr__tr_occluded(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax);
 int gr__tr_closest(const gr_transport *tr, gr_vec3 org, gr_vec3 dir, gr_real tmax, gr_hit *h);

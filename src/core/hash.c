@@ -17,15 +17,19 @@ uint64_t gr_hash_bytes(uint64_t h, const void *p, size_t n)
     return h;
 }
 
-uint64_t gr_hash_u64(uint64_t h, uint64_t v)
+/* The n low bytes of v, least significant first (the same bytes on every
+ * machine, whatever its byte order). */
+static uint64_t hash_le(uint64_t h, uint64_t v, int n)
 {
     unsigned char b[8];
     int i = 0;
-    for (i = 0; i < 8; i++) {
+    for (i = 0; i < n; i++) {
         b[i] = (unsigned char)((v >> (8 * i)) & 0xffu);
     }
-    return gr_hash_bytes(h, b, sizeof b);
+    return gr_hash_bytes(h, b, (size_t)n);
 }
+
+uint64_t gr_hash_u64(uint64_t h, uint64_t v) { return hash_le(h, v, 8); }
 
 uint64_t gr_hash_f32(uint64_t h, float x)
 {
@@ -33,13 +37,8 @@ uint64_t gr_hash_f32(uint64_t h, float x)
         float f;
         uint32_t u;
     } b;
-    unsigned char c[4];
-    int i = 0;
     b.f = x;
-    for (i = 0; i < 4; i++) {
-        c[i] = (unsigned char)((b.u >> (8 * i)) & 0xffu);
-    }
-    return gr_hash_bytes(h, c, sizeof c);
+    return hash_le(h, b.u, 4);
 }
 
 uint64_t gr_hash_f64(uint64_t h, double x)

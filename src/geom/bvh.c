@@ -962,22 +962,21 @@ static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 
         om = gr_maxr(om, gr_absr(ov[a]));
     }
     m = ((r + om) * GR_R(1.52587890625e-5)) + (FLT_MIN * GR_R(1024.0));
+    /* t_exit: where the ray leaves the scene box (for the any-hit's
+     * visiting order only, so no margin: a slab value that is NaN,
+     * 0 * inf, is ignored, and a ray that never leaves keeps FLT_MAX). */
+    br->t_exit = FLT_MAX;
     for (a = 0; a < 3; a++) {
+        gr_real t;
         if (br->near_off[a] == 8 * a) {
             br->o_near[a] = ov[a] + m; /* (lo - m) - o = lo - (o + m) */
             br->o_far[a] = ov[a] - m;
+            t = (bvh->root_hi[a] - ov[a]) * br->inv[a];
         } else {
             br->o_near[a] = ov[a] - m; /* (hi + m) - o = hi - (o - m) */
             br->o_far[a] = ov[a] + m;
+            t = (bvh->root_lo[a] - ov[a]) * br->inv[a];
         }
-    }
-    /* Where the ray leaves the scene box (for the any-hit's visiting
-     * order only, so no margin: a slab value that is NaN, 0 * inf, is
-     * ignored, and a ray that never leaves keeps FLT_MAX). */
-    br->t_exit = FLT_MAX;
-    for (a = 0; a < 3; a++) {
-        gr_real f = (br->near_off[a] == 8 * a) ? bvh->root_hi[a] : bvh->root_lo[a];
-        gr_real t = (f - ov[a]) * br->inv[a];
         br->t_exit = (t < br->t_exit) ? t : br->t_exit;
     }
     return 1;

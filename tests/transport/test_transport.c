@@ -41,6 +41,15 @@ typedef struct world {
     void *mem;
 } world;
 
+/* *dst = *src, with dst's mesh pointing at dst's own arrays (set up
+ * neither). */
+static void world_copy(world *dst, const world *src)
+{
+    *dst = *src;
+    dst->mesh.verts = dst->verts;
+    dst->mesh.idx = dst->idx;
+}
+
 /* An open sea, sun only (black sky), no floor light, paper's defaults
  * otherwise; grids small so the precompute is quick. */
 static void open_sea(world *w)
@@ -323,9 +332,7 @@ static void test_underwater_opening(void **state)
     open_sea(&full);
     lit_everything(&full);
     box(&full, 1);
-    paper = full;
-    paper.mesh.verts = paper.verts;
-    paper.mesh.idx = paper.idx;
+    world_copy(&paper, &full);
     paper.s.render.above_water_only = 1;
     setup(&full);
     setup(&paper);
@@ -405,9 +412,7 @@ static void test_scatter_sky_against_reference(void **state)
     w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
     w.s.water.g = 0.9f;
     w.s.render.rays = 4096;
-    t = w;
-    t.mesh.verts = t.verts;
-    t.mesh.idx = t.idx;
+    world_copy(&t, &w);
     t.s.render.scatter_triple = 1;
     setup(&w);
     setup(&t);
@@ -436,9 +441,7 @@ static void test_precompute_split_independent(void **state)
     open_sea(&a);
     lit_everything(&a);
     box(&a, 1);
-    b = a;
-    b.mesh.verts = b.verts;
-    b.mesh.idx = b.idx;
+    world_copy(&b, &a);
     setup(&a);
     assert_int_equal(gr_transport_size(&b.s, &bytes, &err), GR_OK);
     assert_int_equal(posix_memalign(&b.mem, 16, bytes), 0);

@@ -893,10 +893,14 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
 /* ---- traversal ------------------------------------------------------------ */
 
 /* Everything a traversal needs per ray: the triangle-test setup, the
- * permutation, and the box-test setup. */
+ * permutation, and the box-test setup. rs's origin (ox, oy, oz) is left
+ * unset by the setup: the traversal loops, one per kz, fill it from org
+ * with constant indices (bvh_trav.h), which spares the setup a second
+ * branch on kz; the brute-force path fills it with rs_origin. */
 typedef struct bvh_ray {
     gr__ray_setup rs;
     int kx, ky, kz;      /* world axes of the sheared x, y, z */
+    gr_real org[3];      /* the origin, world axes */
     gr_real inv[3];      /* 1 / dir (+-inf for a zero component) */
     int near_off[3];     /* index into node.b of the planes entered first */
     int far_off[3];      /* ... and of the plane left last */
@@ -907,79 +911,119 @@ typedef struct bvh_ray {
     gr_real t_exit;      /* where the ray leaves the scene box (any-hit's order) */
 } bvh_ray;
 
-/* The direction part of the box setup. Returns 0 when the ray hits nothing. */
+/* 1 when x is finite and its inverse is not (a nonzero component below
+ * 2^-128, see setup_box_dir). */
+static GR__HOT_INLINE int inv_overflows(gr_real x, gr_real inv)
+{
+    return (x != GR_R(0.0)) & !gr__finite(inv);
+}
+
+/* The direction part of the box setup. Returns 0 when the ray hits
+ * nothing. Written out per axis, without loops or kx = (kz + 1) % 3: this
+ * runs once per ray, and a lean setup is worth about 10% of a query on
+ * the precompute's short air segments (docs/bench.md). */
 static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 {
-    gr_real dv[3];
-    int a;
+    gr_real i0, i1, i2;
     if (!gr__setup_dir(d, &br->rs)) {
         return 0;
     }
-    br->kz = br->rs.kz;
-    br->kx = (br->kz + 1) % 3;
-    br->ky = (br->kz + 2) % 3;
-    dv[0] = d.x;
-    dv[1] = d.y;
-    dv[2] = d.z;
     /* 1 / d[kz] is the shear's sz already (the same division). */
-    br->inv[br->kx] = GR_R(1.0) / br->rs.dx;
-    br->inv[br->ky] = GR_R(1.0) / br->rs.dy;
-    br->inv[br->kz] = br->rs.sz;
-    for (a = 0; a < 3; a++) {
-        /* 1 / -0 is -inf: the sign test below then picks the hi plane,
-         * which is right for either choice on a zero component. */
-        br->near_off[a] = (br->inv[a] >= GR_R(0.0)) ? (8 * a) : ((8 * a) + 4);
-        br->far_off[a] = (br->inv[a] >= GR_R(0.0)) ? ((8 * a) + 4) : (8 * a);
+    br->kz = br->rs.kz;
+    if (br->kz == 0) {
+        br->kx = 1;
+        br->ky = 2;
+        i0 = br->rs.sz;
+        i1 = GR_R(1.0) / br->rs.dx;
+        i2 = GR_R(1.0) / br->rs.dy;
+    } else if (br->kz == 1) {
+        br->kx = 2;
+        br->ky = 0;
+        i0 = GR_R(1.0) / br->rs.dy;
+        i1 = br->rs.sz;
+        i2 = GR_R(1.0) / br->rs.dx;
+    } else {
+        br->kx = 0;
+        br->ky = 1;
+        i0 = GR_R(1.0) / br->rs.dx;
+        i1 = GR_R(1.0) / br->rs.dy;
+        i2 = br->rs.sz;
     }
+    br->inv[0] = i0;
+    br->inv[1] = i1;
+    br->inv[2] = i2;
+    /* 1 / -0 is -inf: the sign test then picks the hi plane, which is
+     * right for either choice on a zero component. */
+    br->near_off[0] = (i0 >= GR_R(0.0)) ? 0 : 4;
+    br->far_off[0] = (i0 >= GR_R(0.0)) ? 4 : 0;
+    br->near_off[1] = (i1 >= GR_R(0.0)) ? 8 : 12;
+    br->far_off[1] = (i1 >= GR_R(0.0)) ? 12 : 8;
+    br->near_off[2] = (i2 >= GR_R(0.0)) ? 16 : 20;
+    br->far_off[2] = (i2 >= GR_R(0.0)) ? 20 : 16;
+    br->octant = (i0 < GR_R(0.0)) | ((i1 < GR_R(0.0)) << 1) | ((i2 < GR_R(0.0)) << 2);
     /* A nonzero component so tiny (< 2^-128) that its inverse overflows
      * would make the slab test wrong (the ray does cross that slab, at a
      * huge t); such a ray is tested against every triangle instead. */
-    br->brute = 0;
-    br->octant = 0;
-    for (a = 0; a < 3; a++) {
-        br->octant |= (br->inv[a] < GR_R(0.0)) << a;
-        if (dv[a] != GR_R(0.0) && !gr__finite(br->inv[a])) {
-            br->brute = 1;
-        }
-    }
+    br->brute = inv_overflows(d.x, i0) | inv_overflows(d.y, i1) | inv_overflows(d.z, i2);
     return 1;
 }
 
+/* One axis of the origin's box setup: the shifted origins of the near and
+ * far planes, and where the ray leaves the scene box's slab. */
+#define SETUP_ORG_AXIS(a, lo, hi, o)                                                               \
+    do {                                                                                           \
+        gr_real t_;                                                                                \
+        if (br->near_off[a] == 8 * (a)) {                                                          \
+            br->o_near[a] = (o) + m; /* (lo - m) - o = lo - (o + m) */                             \
+            br->o_far[a] = (o) - m;                                                                \
+            t_ = ((hi) - (o)) * br->inv[a];                                                        \
+        } else {                                                                                   \
+            br->o_near[a] = (o) - m; /* (hi + m) - o = hi - (o - m) */                             \
+            br->o_far[a] = (o) + m;                                                                \
+            t_ = ((lo) - (o)) * br->inv[a];                                                        \
+        }                                                                                          \
+        t_exit = (t_ < t_exit) ? t_ : t_exit;                                                      \
+    } while (0)
+
 /* The origin part: the margin (see the file comment): 2^-16 of the
- * farthest scene corner's distance from the origin plus |o|. */
+ * farthest scene corner's distance from the origin plus |o|. Returns 0
+ * when the origin is not finite. */
 static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
 {
-    gr_real ov[3], r = GR_R(0.0), om = GR_R(0.0), m;
-    int a;
-    if (!gr__setup_org(o, &br->rs)) {
+    const gr_real *lo = bvh->root_lo, *hi = bvh->root_hi;
+    gr_real r, om, m, t_exit = FLT_MAX;
+    /* Finite, all three at once: x - x is NaN for an infinite or NaN x. */
+    if (!(((o.x - o.x) + (o.y - o.y)) + (o.z - o.z) == GR_R(0.0))) {
         return 0;
     }
-    ov[0] = o.x;
-    ov[1] = o.y;
-    ov[2] = o.z;
-    for (a = 0; a < 3; a++) {
-        r = gr_maxr(r, gr_maxr(gr_absr(bvh->root_lo[a] - ov[a]), gr_absr(bvh->root_hi[a] - ov[a])));
-        om = gr_maxr(om, gr_absr(ov[a]));
-    }
+    br->org[0] = o.x;
+    br->org[1] = o.y;
+    br->org[2] = o.z;
+    /* Maxima of non-negative numbers, so the grouping changes nothing. */
+    r = gr_maxr(gr_maxr(gr_maxr(gr_absr(lo[0] - o.x), gr_absr(hi[0] - o.x)),
+                        gr_maxr(gr_absr(lo[1] - o.y), gr_absr(hi[1] - o.y))),
+                gr_maxr(gr_absr(lo[2] - o.z), gr_absr(hi[2] - o.z)));
+    om = gr_maxr(gr_maxr(gr_absr(o.x), gr_absr(o.y)), gr_absr(o.z));
     m = ((r + om) * GR_R(1.52587890625e-5)) + (FLT_MIN * GR_R(1024.0));
     /* t_exit: where the ray leaves the scene box (for the any-hit's
      * visiting order only, so no margin: a slab value that is NaN,
      * 0 * inf, is ignored, and a ray that never leaves keeps FLT_MAX). */
-    br->t_exit = FLT_MAX;
-    for (a = 0; a < 3; a++) {
-        gr_real t;
-        if (br->near_off[a] == 8 * a) {
-            br->o_near[a] = ov[a] + m; /* (lo - m) - o = lo - (o + m) */
-            br->o_far[a] = ov[a] - m;
-            t = (bvh->root_hi[a] - ov[a]) * br->inv[a];
-        } else {
-            br->o_near[a] = ov[a] - m; /* (hi + m) - o = hi - (o - m) */
-            br->o_far[a] = ov[a] + m;
-            t = (bvh->root_lo[a] - ov[a]) * br->inv[a];
-        }
-        br->t_exit = (t < br->t_exit) ? t : br->t_exit;
-    }
+    SETUP_ORG_AXIS(0, lo[0], hi[0], o.x);
+    SETUP_ORG_AXIS(1, lo[1], hi[1], o.y);
+    SETUP_ORG_AXIS(2, lo[2], hi[2], o.z);
+    br->t_exit = t_exit;
     return 1;
+}
+
+/* rs with its origin, permuted for kz (the brute-force path; the
+ * traversal loops do this with constants). */
+static gr__ray_setup rs_origin(const bvh_ray *br)
+{
+    gr__ray_setup rs = br->rs;
+    rs.ox = br->org[br->kx];
+    rs.oy = br->org[br->ky];
+    rs.oz = br->org[br->kz];
+    return rs;
 }
 
 #if !GR_SIMD
@@ -1037,12 +1081,12 @@ static GR__HOT_INLINE int box4(const bvh_ray *br, const node *nd, gr_real tmin, 
 
 /* The triangle test on a stored triangle, permuted for the ray (the
  * brute-force path only; the traversal uses the kz-specialised copies). */
-static GR_INLINE int test_tri(const bvh_ray *br, const tri *tr, gr_real tmax, gr_real *t,
-                              gr_real *u, gr_real *v)
+static GR_INLINE int test_tri(const bvh_ray *br, const gr__ray_setup *rs, const tri *tr,
+                              gr_real tmax, gr_real *t, gr_real *u, gr_real *v)
 {
     const gr_real *p = tr->v;
     int kx = br->kx, ky = br->ky, kz = br->kz;
-    return gr__tri_test(&br->rs, p[kx], p[ky], p[kz], p[3 + kx], p[3 + ky], p[3 + kz], p[6 + kx],
+    return gr__tri_test(rs, p[kx], p[ky], p[kz], p[3 + kx], p[3 + ky], p[3 + kz], p[6 + kx],
                         p[6 + ky], p[6 + kz], tmax, t, u, v);
 }
 
@@ -1050,12 +1094,13 @@ static GR_INLINE int test_tri(const bvh_ray *br, const tri *tr, gr_real tmax, gr
 static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
 {
     const tri *tris = bvh_tris(bvh);
+    gr__ray_setup rs = rs_origin(br);
     uint32_t i, best_p = 0;
     gr_real best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
     int found = 0;
     for (i = 0; i < bvh->n_tris; i++) {
         gr_real t, u, v;
-        if (test_tri(br, &tris[i], best_t, &t, &u, &v)
+        if (test_tri(br, &rs, &tris[i], best_t, &t, &u, &v)
             && (!found || t < best_t || (tris[i].prim & ~TRI_LAST) < best_p)) {
             found = 1;
             best_t = t;
@@ -1118,10 +1163,11 @@ static int anyhit(const gr_bvh *bvh, const bvh_ray *br)
     }
     if (br->brute) {
         const tri *tris = bvh_tris(bvh);
+        gr__ray_setup rs = rs_origin(br);
         uint32_t i;
         for (i = 0; i < bvh->n_tris; i++) {
             gr_real t, u, v;
-            if (test_tri(br, &tris[i], br->rs.tmax, &t, &u, &v)) {
+            if (test_tri(br, &rs, &tris[i], rs.tmax, &t, &u, &v)) {
                 return 1;
             }
         }

@@ -29,20 +29,21 @@ typedef struct simd_ray {
     int near_off[3], far_off[3];
 } simd_ray;
 
-static GR__HOT_INLINE void simd_ray_init(simd_ray *s, const bvh_ray *br)
+static GR__HOT_INLINE void simd_ray_init(simd_ray *s, const bvh_ray *br,
+                                          const gr__ray_setup *rs)
 {
     int a;
-    s->ox = _mm_set1_ps(br->rs.ox);
-    s->oy = _mm_set1_ps(br->rs.oy);
-    s->oz = _mm_set1_ps(br->rs.oz);
-    s->sx = _mm_set1_ps(br->rs.sx);
-    s->sy = _mm_set1_ps(br->rs.sy);
-    s->sz = _mm_set1_ps(br->rs.sz);
-    s->dx = _mm_set1_ps(br->rs.dx);
-    s->dy = _mm_set1_ps(br->rs.dy);
-    s->dz = _mm_set1_ps(br->rs.dz);
-    s->tmin = _mm_set1_ps(br->rs.tmin);
-    s->tmax = _mm_set1_ps(br->rs.tmax);
+    s->ox = _mm_set1_ps(rs->ox);
+    s->oy = _mm_set1_ps(rs->oy);
+    s->oz = _mm_set1_ps(rs->oz);
+    s->sx = _mm_set1_ps(rs->sx);
+    s->sy = _mm_set1_ps(rs->sy);
+    s->sz = _mm_set1_ps(rs->sz);
+    s->dx = _mm_set1_ps(rs->dx);
+    s->dy = _mm_set1_ps(rs->dy);
+    s->dz = _mm_set1_ps(rs->dz);
+    s->tmin = _mm_set1_ps(rs->tmin);
+    s->tmax = _mm_set1_ps(rs->tmax);
     for (a = 0; a < 3; a++) {
         s->on[a] = _mm_set1_ps(br->o_near[a]);
         s->of[a] = _mm_set1_ps(br->o_far[a]);

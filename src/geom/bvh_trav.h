@@ -32,6 +32,17 @@ static GR__HOT_INLINE int TRAV_NAME(tri_k)(const gr__ray_setup *rs, const tri *t
                         v);
 }
 
+/* The triangle test's setup with the origin permuted for this kz (the
+ * box setup leaves it to this, see bvh_ray). */
+static GR__HOT_INLINE gr__ray_setup TRAV_NAME(rs_k)(const bvh_ray *br)
+{
+    gr__ray_setup rs = br->rs;
+    rs.ox = br->org[TRAV_KX];
+    rs.oy = br->org[TRAV_KY];
+    rs.oz = br->org[TRAV_KZ];
+    return rs;
+}
+
 /* One step of the visiting order (unrolled: the loop over j kept a
  * variable shift and a counter on the traversal's critical path): slot
  * j of the node's order, when hit, becomes the next child, and the one
@@ -72,13 +83,14 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
     const node *nodes = bvh_nodes(bvh);
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE];
-    gr_real tmin = br->rs.tmin, tmax = br->rs.tmax;
+    gr__ray_setup rs = TRAV_NAME(rs_k)(br);
+    gr_real tmin = rs.tmin, tmax = rs.tmax;
     /* A segment that ends inside the scene box takes the children in slot
      * order, a ray that leaves it far to near (see below). */
     int sp = 0, slot_order = tmax < br->t_exit;
 #if GR_SIMD
     simd_ray sr;
-    simd_ray_init(&sr, br);
+    simd_ray_init(&sr, br, &rs);
     (void)tmin;
 #endif
     for (;;) {
@@ -135,7 +147,7 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
 #else
             for (;; tr++) {
                 gr_real t, u, v;
-                if (TRAV_NAME(tri_k)(&br->rs, tr, tmax, &t, &u, &v)) {
+                if (TRAV_NAME(tri_k)(&rs, tr, tmax, &t, &u, &v)) {
                     return 1;
                 }
                 if (tr->prim & TRI_LAST) {
@@ -159,11 +171,12 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE], best_p = 0;
     gr_real st_t[STACK_SIZE];
-    gr_real tmin = br->rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
+    gr__ray_setup rs = TRAV_NAME(rs_k)(br);
+    gr_real tmin = rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
     int sp = 0, found = 0;
 #if GR_SIMD
     simd_ray sr;
-    simd_ray_init(&sr, br);
+    simd_ray_init(&sr, br, &rs);
     (void)tmin;
 #endif
     for (;;) {
@@ -220,7 +233,7 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
             for (;; tr++) {
                 gr_real t, u, v;
                 uint32_t p = tr->prim & ~TRI_LAST;
-                if (TRAV_NAME(tri_k)(&br->rs, tr, best_t, &t, &u, &v)
+                if (TRAV_NAME(tri_k)(&rs, tr, best_t, &t, &u, &v)
                     && (!found || t < best_t || p < best_p)) {
                     /* The test accepted t <= best_t, so here t < best_t
                      * or a tie that the lower index wins. */

@@ -1121,6 +1121,15 @@ static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
 /* The SIMD build's box and triangle tests (GR_SIMD, above). */
 #if GR_SIMD
 #include "bvh_simd.h"
+#else
+/* The portable loops have no prefetch (C99 has none); bvh_simd.h's says
+ * what it is for. */
+static GR__HOT_INLINE void prefetch_ref(const node *nodes, const tri *tris, uint32_t ref)
+{
+    (void)nodes;
+    (void)tris;
+    (void)ref;
+}
 #endif
 
 /* The traversal loops, one copy per dominant axis (bvh_trav.h says why). */

@@ -56,6 +56,20 @@ static GR__HOT_INLINE void simd_ray_init(simd_ray *s, const bvh_ray *br,
 /* The closest hit's shrunk bound, for the box tests that follow. */
 static GR__HOT_INLINE void simd_ray_tmax(simd_ray *s, gr_real tmax) { s->tmax = _mm_set1_ps(tmax); }
 
+/* A hint to load a pushed child's memory (its node, or its leaf's first
+ * triangles) while the nearer children are traversed: the closest hit
+ * visits most of what it pushes, and about a tenth of its time went to
+ * waiting for those loads; 1.02-1.05x on the rough cave's air segments
+ * (docs/bench.md). Not used by the any-hit, which mostly stops before it
+ * pops (no gain measured there). Only a hint: no result depends on it. */
+static GR__HOT_INLINE void prefetch_ref(const node *nodes, const tri *tris, uint32_t ref)
+{
+    const char *p = ((ref & CHILD_LEAF) == 0) ? (const char *)&nodes[ref]
+                                              : (const char *)&tris[ref & ~CHILD_LEAF];
+    _mm_prefetch(p, _MM_HINT_T0);
+    _mm_prefetch(p + 64, _MM_HINT_T0);
+}
+
 /* box4 of bvh.c on 4 lanes: the same slab test, the same operations per
  * child, the mask by movemask instead of four flags. */
 static GR__HOT_INLINE int simd_box4(const simd_ray *s, const gr_real *b, gr_real *tn)

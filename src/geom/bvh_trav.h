@@ -47,7 +47,7 @@ static GR__HOT_INLINE gr__ray_setup TRAV_NAME(rs_k)(const bvh_ray *br)
  * variable shift and a counter on the traversal's critical path): slot
  * j of the node's order, when hit, becomes the next child, and the one
  * chosen before it goes on the stack (with its entry distance rt for the
- * closest hit). */
+ * closest hit, which also asks for its memory early: prefetch_ref). */
 #ifndef TRAV_ANY_VISIT
 #define TRAV_ANY_VISIT(j)                                                                          \
     do {                                                                                           \
@@ -65,6 +65,7 @@ static GR__HOT_INLINE gr__ray_setup TRAV_NAME(rs_k)(const bvh_ray *br)
         int c_ = (code >> (2 * (j))) & 3;                                                          \
         if ((m >> c_) & 1) {                                                                       \
             if (have) {                                                                            \
+                prefetch_ref(nodes, tris, ref);                                                    \
                 st_ref[sp] = ref;                                                                  \
                 st_t[sp] = rt;                                                                     \
                 sp++;                                                                              \

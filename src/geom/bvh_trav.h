@@ -78,17 +78,17 @@ static GR__HOT_INLINE gr__ray_setup TRAV_NAME(rs_k)(const bvh_ray *br)
 #endif
 
 /* Any hit, from the root reference (node 0, or CHILD_LEAF for a tree that
- * is one leaf). */
-static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
+ * is one leaf): slot_order 1 takes the children in slot order, 0 far to
+ * near (see below); a constant in each of the two callers below. */
+static GR__HOT_INLINE int TRAV_NAME(anyhit_body)(const gr_bvh *bvh, const bvh_ray *br,
+                                                 uint32_t ref, int slot_order)
 {
     const node *nodes = bvh_nodes(bvh);
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE];
     gr__ray_setup rs = TRAV_NAME(rs_k)(br);
     gr_real tmin = rs.tmin, tmax = rs.tmax;
-    /* A segment that ends inside the scene box takes the children in slot
-     * order, a ray that leaves it far to near (see below). */
-    int sp = 0, slot_order = tmax < br->t_exit;
+    int sp = 0;
 #if GR_SIMD
     simd_ray sr;
     simd_ray_init(&sr, br, &rs);
@@ -162,6 +162,29 @@ static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t re
         }
         ref = st_ref[--sp];
     }
+}
+
+/* The any-hit loop compiled twice, once per visiting order, so each has
+ * its own copy of the code: a segment that ends inside the scene box
+ * (slot order) and a ray that leaves it (far to near). The two kinds
+ * alternate in the precompute (a water segment, then its air segment),
+ * and with one copy their branches shared the predictor's entries: apart,
+ * (b)'s rays are about 1.1x faster when the kinds alternate
+ * (docs/bench.md). */
+static int TRAV_NAME(anyhit_slot_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
+{
+    return TRAV_NAME(anyhit_body)(bvh, br, ref, 1);
+}
+
+static int TRAV_NAME(anyhit_far_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
+{
+    return TRAV_NAME(anyhit_body)(bvh, br, ref, 0);
+}
+
+static int TRAV_NAME(anyhit_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
+{
+    return (br->rs.tmax < br->t_exit) ? TRAV_NAME(anyhit_slot_k)(bvh, br, ref)
+                                      : TRAV_NAME(anyhit_far_k)(bvh, br, ref);
 }
 
 /* Closest hit, from the root reference as above. Returns 1 and fills *hit

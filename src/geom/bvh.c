@@ -63,9 +63,11 @@
  * next and pushing the others on a fixed stack with their entry
  * distances, and popping only boxes that start no later than the best hit
  * so far; any hit far to near, or in slot order on a segment that ends
- * inside the scene box (bvh_trav.h says why), stopping at the first hit. With GR_SIMD the same loops test the boxes with SSE and up to four
- * triangles of a leaf in one pass (bvh_simd.h); the visiting order, and
- * so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
+ * inside the scene box (bvh_trav.h says why; each order has its own copy
+ * of the loop), stopping at the first hit. With GR_SIMD the same loops
+ * test the boxes with SSE and up to four triangles of a leaf in one pass,
+ * and the closest hit prefetches the children it pushes (bvh_simd.h); the
+ * visiting order, and so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
  * dependent, unpredictable steps (load a node, test, branch on which
  * child), not its arithmetic; a 4-wide tree has half the depth of the
  * binary one, and its four box tests are independent work for the vector

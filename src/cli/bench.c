@@ -27,7 +27,8 @@
  * an edge (reported).
  *
  * A benchmark, not a test: it reports numbers and never fails on them.
- * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC).
+ * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC); the
+ * ratios to Embree are medians of the run-by-run ratios (see measure).
  *
  * `grotto bench raster` lives in bench_raster.c; cli_bench hands it over.
  */
@@ -404,9 +405,12 @@ static long run_c(const gr_bvh *bvh, const bset *b, cbuf *bufs, uint8_t *out, in
 /* ---- one measurement ------------------------------------------------------ */
 
 /* One engine on one ray set: median M rays/s at 1 and at all threads, and
- * the hits. mrays_all is 0 when it was not measured. */
+ * the hits. mrays_all is 0 when it was not measured. For every job but
+ * the first of a measurement, x0_1 and x0_all: the first job's rate over
+ * this one's, the median of the run-by-run ratios (0 when not measured). */
 typedef struct meas {
     double mrays_1, mrays_all;
+    double x0_1, x0_all;
     long hits, rays;
 } meas;
 
@@ -495,6 +499,28 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                 t0 = cli_now();
                 m[i].hits = run_job(&jobs[i], (pass == 0) ? 1 : threads[i]);
                 dt[i][r] = cli_now() - t0;
+            }
+        }
+        /* The first job against each other one, run by run: each pair of
+         * runs is timed back to back, so a change of the machine's load
+         * from one run to the next (this VM has slow phases of about a
+         * minute) cancels out of their ratio, which it does not from the
+         * ratio of two medians. Before the medians below, which sort dt. */
+        for (i = 1; i < n_jobs; i++) {
+            double q[1000];
+            int nq = (runs[i] < runs[0]) ? runs[i] : runs[0];
+            if (pass == 1 && (threads[i] <= 1 || threads[0] <= 1)) {
+                m[i].x0_all = (threads[i] <= 1 && threads[0] <= 1) ? m[i].x0_1 : 0.0;
+                continue;
+            }
+            for (r = 0; r < nq; r++) {
+                double d = dt[0][r] * (double)n_rays[i];
+                q[r] = (d > 0.0) ? (dt[i][r] * (double)n_rays[0]) / d : 0.0;
+            }
+            if (pass == 0) {
+                m[i].x0_1 = (nq > 0) ? bench_median(q, nq) : 0.0;
+            } else {
+                m[i].x0_all = (nq > 0) ? bench_median(q, nq) : 0.0;
             }
         }
         for (i = 0; i < n_jobs; i++) {
@@ -878,6 +904,9 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         rep->sets[SET_C].exh_mismatch = mis;
         if (emb != NULL) {
             rep->sets[SET_C].emb = rep->sets[2].emb;
+            /* (b)'s pairing was with (b)'s BVH runs, not (c)'s. */
+            rep->sets[SET_C].emb.x0_1 = 0.0;
+            rep->sets[SET_C].emb.x0_all = 0.0;
             rep->sets[SET_C].has_emb = 1;
             rep->sets[SET_C].emb_mismatch = rep->sets[2].emb_mismatch;
         }
@@ -915,6 +944,18 @@ done:
 
 static double ratio(double a, double b) { return (b > 0.0) ? a / b : 0.0; }
 
+/* Ours over Embree on a set (all: at all threads): the median of the
+ * run-by-run ratios where the two were timed in one measurement, else
+ * ((c), whose Embree rate is (b)'s) the ratio of the medians. */
+static double x_embree(const set_report *e, int all)
+{
+    double p = all ? e->emb.x0_all : e->emb.x0_1;
+    if (p > 0.0) {
+        return p;
+    }
+    return all ? ratio(e->bvh.mrays_all, e->emb.mrays_all) : ratio(e->bvh.mrays_1, e->emb.mrays_1);
+}
+
 static void print_table(const mesh_report *reps, int n, const bench_opts *o, int all)
 {
     int k, s;
@@ -939,7 +980,7 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
         printf("\n");
     }
     printf("\nM rays/s (x exh: BVH / exhaustive loop, 1 thread; x Embree: ours / Embree, same "
-           "threads)\n");
+           "threads, median of the run-by-run ratios)\n");
     printf("%-10s %-25s %9s %9s %8s %8s %6s %8s %8s %8s %7s %7s\n", "mesh", "ray set", "rays",
            "hits", "1 thr", "all thr", "scale", "x exh", "Embree 1", "Embree N", "x Emb 1",
            "x Emb N");
@@ -956,8 +997,7 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
             }
             if (e->has_emb) {
                 printf(" %8.2f %8.2f %7.2f %7.2f", e->emb.mrays_1, e->emb.mrays_all,
-                       ratio(e->bvh.mrays_1, e->emb.mrays_1),
-                       ratio(e->bvh.mrays_all, e->emb.mrays_all));
+                       x_embree(e, 0), x_embree(e, 1));
             } else {
                 printf(" %8s %8s %7s %7s", "-", "-", "-", "-");
             }
@@ -1032,8 +1072,8 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
             if (e->has_emb) {
                 bench_json_num("embree_mrays_1", e->emb.mrays_1, 0);
                 bench_json_num("embree_mrays_all", e->emb.mrays_all, 0);
-                bench_json_num("ratio_embree_1", ratio(e->bvh.mrays_1, e->emb.mrays_1), 0);
-                bench_json_num("ratio_embree_all", ratio(e->bvh.mrays_all, e->emb.mrays_all), 0);
+                bench_json_num("ratio_embree_1", x_embree(e, 0), 0);
+                bench_json_num("ratio_embree_all", x_embree(e, 1), 0);
                 printf("\"embree_hits\": %ld, \"embree_mismatch\": %ld}", e->emb.hits,
                        e->emb_mismatch);
             } else {

@@ -168,9 +168,9 @@ static GR__HOT_INLINE int TRAV_NAME(anyhit_body)(const gr_bvh *bvh, const bvh_ra
  * its own copy of the code: a segment that ends inside the scene box
  * (slot order) and a ray that leaves it (far to near). The two kinds
  * alternate in the precompute (a water segment, then its air segment),
- * and with one copy their branches shared the predictor's entries: apart,
- * (b)'s rays are about 1.1x faster when the kinds alternate
- * (docs/bench.md). */
+ * and in one copy their branches shared the predictor's entries. With a
+ * copy each, (b)'s alternating rays ran 1.03-1.07x faster (SIMD build,
+ * rough cave; docs/bench.md). */
 static int TRAV_NAME(anyhit_slot_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t ref)
 {
     return TRAV_NAME(anyhit_body)(bvh, br, ref, 1);

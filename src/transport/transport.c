@@ -33,11 +33,16 @@ static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
 {
+    /* Zeroed first, so that no field is ever read unset: gcc -O3 cannot
+     * see that the callers read lo only after GR_OK, and with -Werror its
+     * maybe-uninitialized warning stopped a CFLAGS=-O3 build. */
+    static const tr_layout zero;
     uint64_t nc = (uint64_t)s->render.sh_bands * (uint64_t)s->render.sh_bands;
     uint64_t nf = (uint64_t)s->render.floor_grid[0] * (uint64_t)s->render.floor_grid[1];
     uint64_t nv = (uint64_t)s->render.volume_grid[0] * (uint64_t)s->render.volume_grid[1] *
                   (uint64_t)s->render.volume_grid[2];
     size_t off = 0;
+    *lo = zero;
     if (s->render.sh_bands < 1 || s->render.sh_bands > 8) {
         return gr_error_set(err, GR_ERANGE, "render.sh_bands %d outside [1, 8]",
                             s->render.sh_bands);

@@ -107,9 +107,17 @@ ifeq ($(OPENMP),1)
 OMP_FLAGS := -fopenmp
 endif
 # SIMD=1: the BVH's SIMD traversal (no -mfma: results stay bit-identical).
+# With the default optimisation (no CFLAGS given, no DEBUG=1) its bvh.c is
+# compiled at -O3: gcc's -O3 code for the SIMD loops is 1.02-1.06x its -O2
+# code on both caves, while the portable loops at -O3 run at 0.88x
+# (docs/bench.md). The same IEEE operations either way (no fast-math, no
+# contraction), so the same results; the tests run this build.
 SIMD ?= 0
 ifeq ($(SIMD),1)
 ALL_CFLAGS += -DGR_SIMD=1 -mavx2
+ifeq ($(CFLAGS)$(DEBUG),-O20)
+$(BUILD)/obj/src/geom/bvh.o: ALL_CFLAGS += -O3
+endif
 endif
 # RASTER_SSE=0: the rasterizer's plain C path on x86-64 too (its SSE2 path
 # is on by default where the compiler targets SSE2; same bits either way).

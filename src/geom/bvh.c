@@ -67,8 +67,8 @@
  * of the loop), stopping at the first hit. With GR_SIMD the same loops
  * test the boxes with SSE and up to four triangles of a leaf in one pass,
  * and the closest hit prefetches the children it pushes (bvh_simd.h); the
- * visiting order, and so every result, is the portable loops'. Why 4-wide: the traversal's cost is its chain of
- * dependent, unpredictable steps (load a node, test, branch on which
+ * visiting order, and so every result, is the portable loops'.
+ * Why 4-wide: the traversal's cost is its chain of dependent, unpredictable steps (load a node, test, branch on which
  * child), not its arithmetic; a 4-wide tree has half the depth of the
  * binary one, and its four box tests are independent work for the vector
  * unit. (Measured on the built-in and the rough cave, single rays: about
@@ -896,9 +896,9 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
 
 /* Everything a traversal needs per ray: the triangle-test setup, the
  * permutation, and the box-test setup. rs's origin (ox, oy, oz) is left
- * unset by the setup: the traversal loops, one per kz, fill it from org
- * with constant indices (bvh_trav.h), which spares the setup a second
- * branch on kz; the brute-force path fills it with rs_origin. */
+ * unset by the setup: rs_origin fills it from org, with constant indices
+ * in the traversal loops, one per kz (bvh_trav.h), which spares the setup
+ * a second branch on kz. */
 typedef struct bvh_ray {
     gr__ray_setup rs;
     int kx, ky, kz;      /* world axes of the sheared x, y, z */
@@ -922,8 +922,9 @@ static GR__HOT_INLINE int inv_overflows(gr_real x, gr_real inv)
 
 /* The direction part of the box setup. Returns 0 when the ray hits
  * nothing. Written out per axis, without loops or kx = (kz + 1) % 3: this
- * runs once per ray, and a lean setup is worth about 10% of a query on
- * the precompute's short air segments (docs/bench.md). */
+ * runs once per ray (the profile put the setup at about a sixth of an air
+ * segment's any-hit; this form is 1.02-1.04x in the SIMD build,
+ * docs/bench.md). */
 static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 {
     gr_real i0, i1, i2;
@@ -1017,14 +1018,14 @@ static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 
     return 1;
 }
 
-/* rs with its origin, permuted for kz (the brute-force path; the
- * traversal loops do this with constants). */
-static gr__ray_setup rs_origin(const bvh_ray *br)
+/* rs with its origin permuted to (kx, ky, kz): the traversal loops pass
+ * their constants, the brute-force path the ray's own axes. */
+static GR__HOT_INLINE gr__ray_setup rs_origin(const bvh_ray *br, int kx, int ky, int kz)
 {
     gr__ray_setup rs = br->rs;
-    rs.ox = br->org[br->kx];
-    rs.oy = br->org[br->ky];
-    rs.oz = br->org[br->kz];
+    rs.ox = br->org[kx];
+    rs.oy = br->org[ky];
+    rs.oz = br->org[kz];
     return rs;
 }
 
@@ -1096,7 +1097,7 @@ static GR_INLINE int test_tri(const bvh_ray *br, const gr__ray_setup *rs, const 
 static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
 {
     const tri *tris = bvh_tris(bvh);
-    gr__ray_setup rs = rs_origin(br);
+    gr__ray_setup rs = rs_origin(br, br->kx, br->ky, br->kz);
     uint32_t i, best_p = 0;
     gr_real best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
     int found = 0;
@@ -1174,7 +1175,7 @@ static int anyhit(const gr_bvh *bvh, const bvh_ray *br)
     }
     if (br->brute) {
         const tri *tris = bvh_tris(bvh);
-        gr__ray_setup rs = rs_origin(br);
+        gr__ray_setup rs = rs_origin(br, br->kx, br->ky, br->kz);
         uint32_t i;
         for (i = 0; i < bvh->n_tris; i++) {
             gr_real t, u, v;

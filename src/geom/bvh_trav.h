@@ -9,7 +9,7 @@
  * purpose.
  *
  * Needs, from bvh.c: node, tri, bvh_ray, bvh_nodes, bvh_tris, box4,
- * CHILD_LEAF, TRI_LAST, STACK_SIZE; with GR_SIMD, bvh_simd.h's simd_ray,
+ * rs_origin, prefetch_ref, CHILD_LEAF, TRI_LAST, STACK_SIZE; with GR_SIMD, bvh_simd.h's simd_ray,
  * simd_box4 and simd_tris instead of box4 and tri_k.
  */
 #if !defined(TRAV_KZ) || (TRAV_KZ != 0 && TRAV_KZ != 1 && TRAV_KZ != 2)
@@ -30,17 +30,6 @@ static GR__HOT_INLINE int TRAV_NAME(tri_k)(const gr__ray_setup *rs, const tri *t
     return gr__tri_test(rs, p[TRAV_KX], p[TRAV_KY], p[TRAV_KZ], p[3 + TRAV_KX], p[3 + TRAV_KY],
                         p[3 + TRAV_KZ], p[6 + TRAV_KX], p[6 + TRAV_KY], p[6 + TRAV_KZ], tmax, t, u,
                         v);
-}
-
-/* The triangle test's setup with the origin permuted for this kz (the
- * box setup leaves it to this, see bvh_ray). */
-static GR__HOT_INLINE gr__ray_setup TRAV_NAME(rs_k)(const bvh_ray *br)
-{
-    gr__ray_setup rs = br->rs;
-    rs.ox = br->org[TRAV_KX];
-    rs.oy = br->org[TRAV_KY];
-    rs.oz = br->org[TRAV_KZ];
-    return rs;
 }
 
 /* One step of the visiting order (unrolled: the loop over j kept a
@@ -86,7 +75,7 @@ static GR__HOT_INLINE int TRAV_NAME(anyhit_body)(const gr_bvh *bvh, const bvh_ra
     const node *nodes = bvh_nodes(bvh);
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE];
-    gr__ray_setup rs = TRAV_NAME(rs_k)(br);
+    gr__ray_setup rs = rs_origin(br, TRAV_KX, TRAV_KY, TRAV_KZ);
     gr_real tmin = rs.tmin, tmax = rs.tmax;
     int sp = 0;
 #if GR_SIMD
@@ -195,7 +184,7 @@ static int TRAV_NAME(closest_k)(const gr_bvh *bvh, const bvh_ray *br, uint32_t r
     const tri *tris = bvh_tris(bvh);
     uint32_t st_ref[STACK_SIZE], best_p = 0;
     gr_real st_t[STACK_SIZE];
-    gr__ray_setup rs = TRAV_NAME(rs_k)(br);
+    gr__ray_setup rs = rs_origin(br, TRAV_KX, TRAV_KY, TRAV_KZ);
     gr_real tmin = rs.tmin, best_t = br->rs.tmax, best_u = GR_R(0.0), best_v = GR_R(0.0);
     int sp = 0, found = 0;
 #if GR_SIMD

@@ -902,23 +902,32 @@ gr_status gr_bvh_build(const gr_mesh *mesh, const gr_bvh_config *cfg, void *tree
 typedef struct bvh_ray {
     gr__ray_setup rs;
     int kx, ky, kz;      /* world axes of the sheared x, y, z */
-    gr_real org[3];      /* the origin, world axes */
-    gr_real inv[3];      /* 1 / dir (+-inf for a zero component) */
+    /* The float triples have a fourth slot, unused, so that the SIMD
+     * build's setup stores them as whole vectors. */
+    gr_real org[4];      /* the origin, world axes */
+    gr_real inv[4];      /* 1 / dir (+-inf for a zero component) */
     int near_off[3];     /* index into node.b of the planes entered first */
     int far_off[3];      /* ... and of the plane left last */
-    gr_real o_near[3];   /* origin shifted so the near plane moves out by the margin */
-    gr_real o_far[3];    /* the same for the far plane */
+    gr_real o_near[4];   /* origin shifted so the near plane moves out by the margin */
+    gr_real o_far[4];    /* the same for the far plane */
     int brute;           /* 1: no box culling (see setup_box_dir) */
     int octant;          /* bit a: dir component a < 0 (node.order) */
     gr_real t_exit;      /* where the ray leaves the scene box (any-hit's order) */
 } bvh_ray;
 
+/* The SIMD build's setup, box and triangle tests (GR_SIMD, above). */
+#if GR_SIMD
+#include "bvh_simd.h"
+#endif
+
+#if !GR_SIMD
 /* 1 when x is finite and its inverse is not (a nonzero component below
  * 2^-128, see setup_box_dir). */
 static GR__HOT_INLINE int inv_overflows(gr_real x, gr_real inv)
 {
     return (x != GR_R(0.0)) & !gr__finite(inv);
 }
+#endif
 
 /* The direction part of the box setup. Returns 0 when the ray hits
  * nothing. Written out per axis, without loops or kx = (kz + 1) % 3: this
@@ -927,6 +936,9 @@ static GR__HOT_INLINE int inv_overflows(gr_real x, gr_real inv)
  * docs/bench.md). */
 static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 {
+#if GR_SIMD
+    return simd_setup_dir(br, d);
+#else
     gr_real i0, i1, i2;
     if (!gr__setup_dir(d, &br->rs)) {
         return 0;
@@ -969,6 +981,7 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
      * huge t); such a ray is tested against every triangle instead. */
     br->brute = inv_overflows(d.x, i0) | inv_overflows(d.y, i1) | inv_overflows(d.z, i2);
     return 1;
+#endif
 }
 
 /* One axis of the origin's box setup: the shifted origins of the near and
@@ -993,6 +1006,9 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
  * when the origin is not finite. */
 static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
 {
+#if GR_SIMD
+    return simd_setup_org(br, bvh, o);
+#else
     const gr_real *lo = bvh->root_lo, *hi = bvh->root_hi;
     gr_real r, om, m, t_exit = FLT_MAX;
     /* Finite, all three at once: x - x is NaN for an infinite or NaN x. */
@@ -1016,6 +1032,7 @@ static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 
     SETUP_ORG_AXIS(2, lo[2], hi[2], o.z);
     br->t_exit = t_exit;
     return 1;
+#endif
 }
 
 /* rs with its origin permuted to (kx, ky, kz): the traversal loops pass
@@ -1121,10 +1138,9 @@ static int closest_all(const gr_bvh *bvh, const bvh_ray *br, gr_hit *hit)
     return found;
 }
 
-/* The SIMD build's box and triangle tests (GR_SIMD, above). */
-#if GR_SIMD
-#include "bvh_simd.h"
-#else
+/* The SIMD build's box and triangle tests are in bvh_simd.h (included
+ * above, with bvh_ray). */
+#if !GR_SIMD
 /* The portable loops have no prefetch (C99 has none); bvh_simd.h's says
  * what it is for. */
 static GR__HOT_INLINE void prefetch_ref(const node *nodes, const tri *tris, uint32_t ref)

@@ -16,10 +16,10 @@
 #ifndef GROTTO_BVH_SIMD_H
 #define GROTTO_BVH_SIMD_H
 
-#if !defined(__SSE2__)
-#error "GR_SIMD=1 needs SSE2 (x86-64)"
+#if !defined(__SSE2__) || !defined(__AVX__)
+#error "GR_SIMD=1 needs x86-64 with AVX (the Makefile passes -mavx2)"
 #endif
-#include <emmintrin.h>
+#include <immintrin.h> /* SSE2, and AVX's permutevar and SSE4.1's blends (-mavx2) */
 
 /* A ray's setup broadcast to 4 lanes, once per traversal. */
 typedef struct simd_ray {
@@ -51,6 +51,113 @@ static GR__HOT_INLINE void simd_ray_init(simd_ray *s, const bvh_ray *br,
         s->near_off[a] = br->near_off[a];
         s->far_off[a] = br->far_off[a];
     }
+}
+
+/* setup_box_dir of bvh.c on 4 lanes (lane 3 is padding): the same
+ * values, bit for bit, from the same IEEE operations. The five divisions
+ * (1 / d per world axis, d[kx] / d[kz] and d[ky] / d[kz]) are two vector
+ * divides, and nothing branches on the direction's signs or on which axis
+ * dominates, so a stream of rays in every direction (the precompute's air
+ * segments) pays no mispredictions here. The scalar form spent about a
+ * sixth of an air segment's any-hit in this setup (docs/bench.md). */
+static GR__HOT_INLINE int simd_setup_dir(bvh_ray *br, gr_vec3 d)
+{
+    /* (kx, ky, kz, pad) per kz: gr__setup_dir's permutation. */
+    static const int perm[3][4] = {{1, 2, 0, 3}, {2, 0, 1, 3}, {0, 1, 2, 3}};
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(GR_R(1.0));
+    __m128 dv = _mm_setr_ps(d.x, d.y, d.z, GR_R(1.0));
+    __m128 p, s, inv, neg;
+    gr_real ax, ay, az, l[4];
+    int kz, sgn, c0, c1;
+    /* Finite: d - d is 0 in every lane (lane 3 is 1 - 1). */
+    if (_mm_movemask_ps(_mm_cmpeq_ps(_mm_sub_ps(dv, dv), zero)) != 15) {
+        return 0;
+    }
+    /* The dominant axis by gr__setup_dir's comparisons, ties alike. */
+    ax = gr_absr(d.x);
+    ay = gr_absr(d.y);
+    az = gr_absr(d.z);
+    c0 = (ax >= ay) & (ax >= az);
+    c1 = ay >= az;
+    kz = (1 - c0) * (2 - c1);
+    p = _mm_permutevar_ps(dv, _mm_loadu_si128((const __m128i *)perm[kz]));
+    if (_mm_cvtss_f32(_mm_shuffle_ps(p, p, 0xaa)) == GR_R(0.0)) {
+        return 0; /* the largest component is zero: a zero direction */
+    }
+    /* (d[kx], d[ky], 1, 1) / d[kz]: sx, sy, sz; and 1 / d per axis. */
+    s = _mm_div_ps(_mm_blend_ps(p, one, 12), _mm_shuffle_ps(p, p, 0xaa));
+    inv = _mm_div_ps(one, dv);
+    _mm_storeu_ps(l, p);
+    br->rs.kz = kz;
+    br->rs.dx = l[0];
+    br->rs.dy = l[1];
+    br->rs.dz = l[2];
+    _mm_storeu_ps(l, s);
+    br->rs.sx = l[0];
+    br->rs.sy = l[1];
+    br->rs.sz = l[2];
+    br->kx = perm[kz][0];
+    br->ky = perm[kz][1];
+    br->kz = kz;
+    _mm_storeu_ps(br->inv, inv);
+    /* 1 / -0 is -inf: negative, as in the scalar form. */
+    neg = _mm_cmplt_ps(inv, zero);
+    sgn = _mm_movemask_ps(neg) & 7;
+    br->octant = sgn;
+    br->near_off[0] = (sgn & 1) << 2;
+    br->far_off[0] = 4 - br->near_off[0];
+    br->near_off[1] = 8 + ((sgn & 2) << 1);
+    br->far_off[1] = 20 - br->near_off[1];
+    br->near_off[2] = 16 + (sgn & 4);
+    br->far_off[2] = 36 - br->near_off[2];
+    /* inv_overflows per lane: d != 0 and 1 / d not finite. */
+    br->brute = (_mm_movemask_ps(_mm_andnot_ps(_mm_cmpeq_ps(_mm_sub_ps(inv, inv), zero),
+                                               _mm_cmpneq_ps(dv, zero)))
+                 & 7)
+                != 0;
+    return 1;
+}
+
+/* setup_box_org of bvh.c on 4 lanes, after simd_setup_dir: the margin,
+ * the shifted origins and t_exit with the same operations, the plane
+ * choice by the sign mask instead of a branch per axis. */
+static GR__HOT_INLINE int simd_setup_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
+{
+    const __m128 zero = _mm_setzero_ps(), sign = _mm_set1_ps(GR_R(-0.0));
+    const gr_real *lo = bvh->root_lo, *hi = bvh->root_hi;
+    /* Lane 3 repeats lane 0, so the maxima below may take all four. */
+    __m128 ov = _mm_setr_ps(o.x, o.y, o.z, o.x);
+    __m128 lv = _mm_setr_ps(lo[0], lo[1], lo[2], lo[0]);
+    __m128 hv = _mm_setr_ps(hi[0], hi[1], hi[2], hi[0]);
+    __m128 inv = _mm_loadu_ps(br->inv), neg, r, om, mv, t, e;
+    gr_real m;
+    if (_mm_movemask_ps(_mm_cmpeq_ps(_mm_sub_ps(ov, ov), zero)) != 15) {
+        return 0;
+    }
+    _mm_storeu_ps(br->org, ov);
+    /* Maxima of non-negative numbers (|x| by clearing the sign), so the
+     * order changes nothing. */
+    r = _mm_max_ps(_mm_andnot_ps(sign, _mm_sub_ps(lv, ov)), _mm_andnot_ps(sign, _mm_sub_ps(hv, ov)));
+    om = _mm_andnot_ps(sign, ov);
+    r = _mm_max_ps(r, _mm_shuffle_ps(r, r, 0x4e));
+    om = _mm_max_ps(om, _mm_shuffle_ps(om, om, 0x4e));
+    r = _mm_max_ss(r, _mm_shuffle_ps(r, r, 0xb1));
+    om = _mm_max_ss(om, _mm_shuffle_ps(om, om, 0xb1));
+    m = ((_mm_cvtss_f32(r) + _mm_cvtss_f32(om)) * GR_R(1.52587890625e-5)) + (FLT_MIN * GR_R(1024.0));
+    /* +-m per axis: +m where the direction is not negative. o + (-m) is
+     * o - m exactly (IEEE subtraction is the addition of the negation). */
+    neg = _mm_cmplt_ps(inv, zero);
+    mv = _mm_xor_ps(_mm_set1_ps(m), _mm_and_ps(neg, sign));
+    _mm_storeu_ps(br->o_near, _mm_add_ps(ov, mv));
+    _mm_storeu_ps(br->o_far, _mm_sub_ps(ov, mv));
+    /* t_exit: the exit plane's t per axis, then (t < e) ? t : e in axis
+     * order from FLT_MAX (min_ss is exactly that, NaN included). */
+    t = _mm_mul_ps(_mm_sub_ps(_mm_blendv_ps(hv, lv, neg), ov), inv);
+    e = _mm_min_ss(t, _mm_set_ss(FLT_MAX));
+    e = _mm_min_ss(_mm_shuffle_ps(t, t, 0x55), e);
+    e = _mm_min_ss(_mm_shuffle_ps(t, t, 0xaa), e);
+    br->t_exit = _mm_cvtss_f32(e);
+    return 1;
 }
 
 /* The closest hit's shrunk bound, for the box tests that follow. */

@@ -228,6 +228,18 @@ static void check_rays(const gr_mesh *m, const gr_bvh *bvh, int n_rays)
         } else if (kind == 7) {
             /* A tiny direction (t values huge) or a huge one. */
             r.dir = gr_v3_scale(r.dir, (i % 20 < 10) ? 1e-20f : 1e20f);
+        } else if (kind == 8 && i % 40 < 20) {
+            /* A subnormal component, of either sign: its inverse
+             * overflows, so the BVH takes its brute-force path. */
+            float tiny = (i % 80 < 40) ? 1e-40f : -1e-40f;
+            int z = (int)(gr_test_rnd() * 3.0f) % 3;
+            if (z == 0) {
+                r.dir.x = tiny;
+            } else if (z == 1) {
+                r.dir.y = tiny;
+            } else {
+                r.dir.z = tiny;
+            }
         }
         check_ray(m, bvh, &r);
     }

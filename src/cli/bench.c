@@ -28,7 +28,8 @@
  *
  * A benchmark, not a test: it reports numbers and never fails on them.
  * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC); the
- * ratios to Embree are medians of the run-by-run ratios (see measure).
+ * ratios to Embree and the thread scaling are medians of run-by-run
+ * ratios (see measure).
  *
  * `grotto bench raster` lives in bench_raster.c; cli_bench hands it over.
  */
@@ -360,12 +361,14 @@ static long run_b(occ_fn fn, const void *eng, const bset *b, int first, int last
 typedef struct cbuf {
     gr_vec3 *orgs;
     gr_real *tmax;
-    uint8_t *out;
 } cbuf;
 
 /* (c): per direction, one gr_bvh_occluded_dir over every grid point's
- * water segment, then one over their air segments; out[] by (b)'s flat
- * index, so the two compare one for one. */
+ * water segment, then one over their air segments; out[] direction by
+ * direction, ((j * 2) + seg) * n_pts + p (c_mismatches compares it with
+ * (b)'s flat index). Not in (b)'s order: there the directions j and j + 1
+ * that two threads take at once land in the same cache line, and that
+ * false sharing held (c) to 1.55x on 2 threads (portable, built-in cave). */
 static long run_c(const gr_bvh *bvh, const bset *b, cbuf *bufs, uint8_t *out, int nthr)
 {
     long j, hits = 0;
@@ -386,30 +389,47 @@ static long run_c(const gr_bvh *bvh, const bset *b, cbuf *bufs, uint8_t *out, in
         for (p = 0; p < np; p++) {
             cb->tmax[p] = water_len(b->pts[p], w);
         }
-        gr_bvh_occluded_dir(bvh, w, b->pts, 0.0f, cb->tmax, np, cb->out);
+        uint8_t *ow = out + ((size_t)j * 2u * np), *oa = ow + np;
+        gr_bvh_occluded_dir(bvh, w, b->pts, 0.0f, cb->tmax, np, ow);
         for (p = 0; p < np; p++) {
-            out[((((size_t)p * m) + (size_t)j) * 2u)] = cb->out[p];
-            hits += cb->out[p];
+            hits += ow[p];
             cb->orgs[p] = surface_point(b->pts[p], w, cb->tmax[p]);
             cb->tmax[p] = FLT_MAX;
         }
-        gr_bvh_occluded_dir(bvh, b->adir[j], cb->orgs, 0.0f, cb->tmax, np, cb->out);
+        gr_bvh_occluded_dir(bvh, b->adir[j], cb->orgs, 0.0f, cb->tmax, np, oa);
         for (p = 0; p < np; p++) {
-            out[((((size_t)p * m) + (size_t)j) * 2u) + 1u] = cb->out[p];
-            hits += cb->out[p];
+            hits += oa[p];
         }
     }
     return hits;
 }
 
+/* The rays whose answer in (c) (out_c, run_c's order) differs from (b)'s
+ * (out_b, (b)'s flat index). */
+static long c_mismatches(const bset *b, const uint8_t *out_c, const uint8_t *out_b)
+{
+    uint32_t p, j, m = b->n_dirs, np = b->n_pts;
+    long mis = 0;
+    for (j = 0; j < m; j++) {
+        const uint8_t *ow = out_c + ((size_t)j * 2u * np), *oa = ow + np;
+        for (p = 0; p < np; p++) {
+            size_t f = (((size_t)p * m) + j) * 2u;
+            mis += (ow[p] != out_b[f]) + (oa[p] != out_b[f + 1u]);
+        }
+    }
+    return mis;
+}
+
 /* ---- one measurement ------------------------------------------------------ */
 
 /* One engine on one ray set: median M rays/s at 1 and at all threads, and
- * the hits. mrays_all is 0 when it was not measured. For every job but
- * the first of a measurement, x0_1 and x0_all: the first job's rate over
- * this one's, the median of the run-by-run ratios (0 when not measured). */
+ * the hits. mrays_all is 0 when it was not measured. scale: all threads
+ * over one, the median of the run-by-run ratios (1 when all threads is
+ * one). For every job but the first of a measurement, x0_1 and x0_all:
+ * the first job's rate over this one's, the median of the run-by-run
+ * ratios (0 when not measured). */
 typedef struct meas {
-    double mrays_1, mrays_all;
+    double mrays_1, mrays_all, scale;
     double x0_1, x0_all;
     long hits, rays;
 } meas;
@@ -466,56 +486,82 @@ static long run_job(const job *jb, int nthr)
 }
 
 /* Times up to three engines on one ray set, interleaved: each run times
- * every job once, one after the other, so a change in the machine's load
- * during the measurement hits all of them alike and the ratios stay fair.
- * jobs[i] runs runs[i] times on one thread, then (when threads[i] > 1)
- * runs[i] times on threads[i] threads, each after one untimed warm-up
- * run; each rate is the median. */
+ * every job once on one thread and then (when threads[i] > 1) once on
+ * threads[i] threads, one after the other, so that a change in the
+ * machine's load during the measurement hits all of them alike. jobs[i]
+ * runs runs[i] times, after one untimed warm-up run at each thread count;
+ * each rate is the median. The ratios are medians of run-by-run ratios:
+ * each pair of runs is timed back to back, so a change of the machine's
+ * load from one run to the next (this VM has slow phases of about a
+ * minute) cancels out of their ratio, which it does not from the ratio of
+ * two medians. */
 #define MAX_JOBS 3
+#define MAX_RUNS 1000
+
+/* Wakes the OpenMP team before a timed run on nthr threads. The runs on
+ * one thread between them leave the other threads idle long enough to
+ * sleep, and waking a sleeping thread (on this VM, a descheduled virtual
+ * CPU) took a millisecond or more: (a)'s runs on 2 threads take about
+ * 5 ms, and their scaling read 1.44 instead of 1.8-1.9. An application
+ * keeps its team busy; so does the timed run, once the team is up. */
+static void wake_team(int nthr)
+{
+    (void)nthr;
+#if GR_OPENMP
+    /* An empty region still starts (and joins) every thread of the team. */
+#pragma omp parallel num_threads(nthr)
+    {
+    }
+#endif
+}
+
 static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *runs,
                     const int *threads, meas *m)
 {
-    double dt[MAX_JOBS][1000];
+    static double dt[MAX_JOBS][2][MAX_RUNS]; /* [job][0: one thread, 1: threads[i]][run] */
+    double q[MAX_RUNS];
     int r, pass, i, max_runs = 0;
     for (i = 0; i < n_jobs; i++) {
         memset(&m[i], 0, sizeof m[i]);
         m[i].rays = n_rays[i];
         max_runs = (runs[i] > max_runs) ? runs[i] : max_runs;
     }
-    for (pass = 0; pass < 2; pass++) {
-        /* One untimed warm-up run each: caches, page faults, and the
-         * OpenMP team's start-up stay out of the medians. */
-        for (i = 0; i < n_jobs; i++) {
-            if (!(pass == 1 && threads[i] <= 1)) {
-                (void)run_job(&jobs[i], (pass == 0) ? 1 : threads[i]);
-            }
+    /* One untimed warm-up run each: caches, page faults, and the OpenMP
+     * team's start-up stay out of the medians. */
+    for (i = 0; i < n_jobs; i++) {
+        (void)run_job(&jobs[i], 1);
+        if (threads[i] > 1) {
+            (void)run_job(&jobs[i], threads[i]);
         }
-        for (r = 0; r < max_runs; r++) {
-            for (i = 0; i < n_jobs; i++) {
+    }
+    for (r = 0; r < max_runs; r++) {
+        for (i = 0; i < n_jobs; i++) {
+            for (pass = 0; pass < 2; pass++) {
                 double t0;
                 if (r >= runs[i] || (pass == 1 && threads[i] <= 1)) {
                     continue;
                 }
+                if (pass == 1) {
+                    wake_team(threads[i]);
+                }
                 t0 = cli_now();
                 m[i].hits = run_job(&jobs[i], (pass == 0) ? 1 : threads[i]);
-                dt[i][r] = cli_now() - t0;
+                dt[i][pass][r] = cli_now() - t0;
             }
         }
-        /* The first job against each other one, run by run: each pair of
-         * runs is timed back to back, so a change of the machine's load
-         * from one run to the next (this VM has slow phases of about a
-         * minute) cancels out of their ratio, which it does not from the
-         * ratio of two medians. Before the medians below, which sort dt. */
+    }
+    for (pass = 0; pass < 2; pass++) {
+        /* The first job against each other one, run by run. Before the
+         * medians below, which sort dt. */
         for (i = 1; i < n_jobs; i++) {
-            double q[1000];
             int nq = (runs[i] < runs[0]) ? runs[i] : runs[0];
             if (pass == 1 && (threads[i] <= 1 || threads[0] <= 1)) {
                 m[i].x0_all = (threads[i] <= 1 && threads[0] <= 1) ? m[i].x0_1 : 0.0;
                 continue;
             }
             for (r = 0; r < nq; r++) {
-                double d = dt[0][r] * (double)n_rays[i];
-                q[r] = (d > 0.0) ? (dt[i][r] * (double)n_rays[0]) / d : 0.0;
+                double d = dt[0][pass][r] * (double)n_rays[i];
+                q[r] = (d > 0.0) ? (dt[i][pass][r] * (double)n_rays[0]) / d : 0.0;
             }
             if (pass == 0) {
                 m[i].x0_1 = (nq > 0) ? bench_median(q, nq) : 0.0;
@@ -523,13 +569,25 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                 m[i].x0_all = (nq > 0) ? bench_median(q, nq) : 0.0;
             }
         }
-        for (i = 0; i < n_jobs; i++) {
-            double med, rate;
+    }
+    for (i = 0; i < n_jobs; i++) {
+        double med;
+        /* The thread scaling, run by run: one thread's time over the
+         * same run's time on threads[i]. */
+        if (threads[i] > 1) {
+            for (r = 0; r < runs[i]; r++) {
+                q[r] = (dt[i][1][r] > 0.0) ? dt[i][0][r] / dt[i][1][r] : 0.0;
+            }
+            m[i].scale = (runs[i] > 0) ? bench_median(q, runs[i]) : 0.0;
+        }
+        for (pass = 0; pass < 2; pass++) {
+            double rate;
             if (pass == 1 && threads[i] <= 1) {
                 m[i].mrays_all = m[i].mrays_1; /* all threads is one thread */
+                m[i].scale = 1.0;
                 continue;
             }
-            med = bench_median(dt[i], runs[i]);
+            med = bench_median(dt[i][pass], runs[i]);
             rate = (med > 0.0) ? ((double)n_rays[i] / med) * 1e-6 : 0.0;
             if (pass == 0) {
                 m[i].mrays_1 = rate;
@@ -741,8 +799,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     for (s = 0; s < all; s++) {
         bufs[s].orgs = (gr_vec3 *)malloc(sizeof(gr_vec3) * b.n_pts);
         bufs[s].tmax = (gr_real *)malloc(sizeof(gr_real) * b.n_pts);
-        bufs[s].out = (uint8_t *)malloc(b.n_pts);
-        if (bufs[s].orgs == NULL || bufs[s].tmax == NULL || bufs[s].out == NULL) {
+        if (bufs[s].orgs == NULL || bufs[s].tmax == NULL) {
             st = gr_error_set(err, GR_ENOMEM, "out of memory for the batches");
             goto done;
         }
@@ -898,10 +955,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         rep->sets[SET_C].bvh = m[0];
         rep->sets[SET_C].exh = rep->sets[2].exh;
         rep->sets[SET_C].exh_rays = n_sub;
-        for (mis = 0, i = 0; i < n_b; i++) {
-            mis += out_emb[i] != out_bvh[i];
-        }
-        rep->sets[SET_C].exh_mismatch = mis;
+        rep->sets[SET_C].exh_mismatch = c_mismatches(&b, out_emb, out_bvh);
         if (emb != NULL) {
             rep->sets[SET_C].emb = rep->sets[2].emb;
             /* (b)'s pairing was with (b)'s BVH runs, not (c)'s. */
@@ -917,7 +971,6 @@ done:
         for (s = 0; s < all; s++) {
             free(bufs[s].orgs);
             free(bufs[s].tmax);
-            free(bufs[s].out);
         }
     }
     free(bufs);
@@ -979,8 +1032,8 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
         }
         printf("\n");
     }
-    printf("\nM rays/s (x exh: BVH / exhaustive loop, 1 thread; x Embree: ours / Embree, same "
-           "threads, median of the run-by-run ratios)\n");
+    printf("\nM rays/s (scale: all threads / 1; x exh: BVH / exhaustive loop, 1 thread; x Embree: "
+           "ours / Embree, same threads; scale and x Embree are medians of run-by-run ratios)\n");
     printf("%-10s %-25s %9s %9s %8s %8s %6s %8s %8s %8s %7s %7s\n", "mesh", "ray set", "rays",
            "hits", "1 thr", "all thr", "scale", "x exh", "Embree 1", "Embree N", "x Emb 1",
            "x Emb N");
@@ -989,7 +1042,7 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
             const set_report *e = &reps[k].sets[s];
             printf("%-10s %-25s %9ld %9ld %8.2f %8.2f %6.2f", (s == 0) ? reps[k].name : "",
                    e->label, e->bvh.rays, e->bvh.hits, e->bvh.mrays_1, e->bvh.mrays_all,
-                   ratio(e->bvh.mrays_all, e->bvh.mrays_1));
+                   e->bvh.scale);
             if (e->exh.mrays_1 > 0.0) {
                 printf(" %8.1f", ratio(e->bvh.mrays_1, e->exh.mrays_1));
             } else {
@@ -1060,7 +1113,7 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
                    e->bvh.rays, e->bvh.hits);
             bench_json_num("mrays_1", e->bvh.mrays_1, 0);
             bench_json_num("mrays_all", e->bvh.mrays_all, 0);
-            bench_json_num("scaling", ratio(e->bvh.mrays_all, e->bvh.mrays_1), 0);
+            bench_json_num("scaling", e->bvh.scale, 0);
             if (e->exh.mrays_1 > 0.0) {
                 bench_json_num("exhaustive_mrays_1", e->exh.mrays_1, 0);
                 bench_json_num("ratio_exhaustive", ratio(e->bvh.mrays_1, e->exh.mrays_1), 0);

@@ -1,7 +1,9 @@
 /*
- * bvh_simd.h - the SIMD build's box and triangle tests (GR_SIMD=1, make
- * SIMD=1; x86-64 SSE2 intrinsics, compiled with -mavx2 for the VEX
- * encoding). Included by bvh.c only, after its types; not a public header.
+ * bvh_simd.h - the SIMD build's per-ray setup, box test and triangle test
+ * (GR_SIMD=1, make SIMD=1; x86-64 SSE intrinsics, with AVX's permutevar
+ * and SSE4.1's blends in the setup; compiled with -mavx2, which also gives
+ * the VEX encoding). Included by bvh.c only, after its types; not a public
+ * header.
  *
  * Same results as the portable loops, bit for bit, because every lane runs
  * exactly the float operations of the scalar code in the same order:

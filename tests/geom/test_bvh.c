@@ -448,6 +448,70 @@ static void test_degenerate_centroids(void **state)
     free(idx);
 }
 
+/* A direction whose components are so small that 1 / d overflows on an
+ * axis (below 2^-128) while the hit is still at a finite t: from x = -1.1,
+ * outside the x range of every box, the ray reaches the triangles at
+ * x = -0.93 only at t ~ 1.7e38. The slab test with an infinite inverse
+ * would call that a miss; the BVH must see it (its brute-force path) as
+ * the oracle does. A 4 x 4 strip of squares at y = 1, so the tree has
+ * inner nodes. */
+static void test_tiny_direction(void **state)
+{
+    gr_vec3 v[4 * 4 * 4];
+    uint32_t idx[4 * 4 * 6];
+    gr_vec3 orgs[3];
+    gr_real tmax[3];
+    uint8_t out[3];
+    uint32_t i, j, nv = 0, nt = 0;
+    gr_mesh m;
+    tbvh tb;
+    gr_ray r;
+    (void)state;
+    for (j = 0; j < 4; j++) {
+        for (i = 0; i < 4; i++) {
+            float x0 = -1.0f + (0.5f * (float)i), z0 = -1.0f + (0.5f * (float)j);
+            v[nv] = gr_v3(x0, 1.0f, z0);
+            v[nv + 1] = gr_v3(x0 + 0.5f, 1.0f, z0);
+            v[nv + 2] = gr_v3(x0 + 0.5f, 1.0f, z0 + 0.5f);
+            v[nv + 3] = gr_v3(x0, 1.0f, z0 + 0.5f);
+            idx[3 * nt] = nv;
+            idx[3 * nt + 1] = nv + 1;
+            idx[3 * nt + 2] = nv + 2;
+            idx[3 * nt + 3] = nv;
+            idx[3 * nt + 4] = nv + 2;
+            idx[3 * nt + 5] = nv + 3;
+            nv += 4;
+            nt += 2;
+        }
+    }
+    m.verts = v;
+    m.idx = idx;
+    m.n_verts = nv;
+    m.n_tris = nt;
+    tbvh_build(&tb, &m, NULL);
+    r = gr_test_ray(gr_v3(-1.1f, 0.5f, 0.05f), gr_v3(1e-39f, 3e-39f, 0.0f), 0.0f, INFINITY);
+    assert_int_equal(gr_mesh_occluded(&m, &r), 1); /* the case is real */
+    check_ray(&m, tb.bvh, &r);
+    r.dir.x = -1e-39f; /* away from the squares: a miss */
+    assert_int_equal(gr_mesh_occluded(&m, &r), 0);
+    check_ray(&m, tb.bvh, &r);
+    /* The batch by direction takes the same path. */
+    orgs[0] = gr_v3(-1.1f, 0.5f, 0.05f);
+    orgs[1] = gr_v3(-1.1f, 0.5f, 2.0f);
+    orgs[2] = gr_v3(-1.01f, 0.2f, -0.3f);
+    for (i = 0; i < 3; i++) {
+        tmax[i] = INFINITY;
+    }
+    gr_bvh_occluded_dir(tb.bvh, gr_v3(1e-39f, 3e-39f, 0.0f), orgs, 0.0f, tmax, 3, out);
+    for (i = 0; i < 3; i++) {
+        r = gr_test_ray(orgs[i], gr_v3(1e-39f, 3e-39f, 0.0f), 0.0f, INFINITY);
+        assert_int_equal(out[i], gr_mesh_occluded(&m, &r));
+    }
+    assert_int_equal(out[0], 1);
+    assert_int_equal(out[1], 0);
+    tbvh_free(&tb);
+}
+
 /* Eight clusters of three small triangles at the corners of a cube, with
  * max_leaf_tris = 4 (K = 3): the
  * binary tree is complete, 8 leaves of exactly K = 3 triangles, the most
@@ -977,6 +1041,7 @@ int main(void)
         cmocka_unit_test(test_soups),
         cmocka_unit_test(test_configs),
         cmocka_unit_test(test_degenerate_centroids),
+        cmocka_unit_test(test_tiny_direction),
         cmocka_unit_test(test_collapse_fallback),
         cmocka_unit_test(test_cave),
         cmocka_unit_test(test_batch),

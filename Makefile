@@ -30,7 +30,7 @@
 #   RASTER_SSE=0          the rasterizer without its SSE2 path (x86-64); make
 #                         check's OPENMP=0 pass uses it, so the plain C path
 #                         is tested on x86-64 too (aarch64 always runs it)
-#   SIMD=0|1              1: the BVH traversal with SSE intrinsics (x86-64;
+#   SIMD=0|1              1: the BVH with SSE/AVX intrinsics (x86-64 with AVX2;
 #                         src/geom/bvh_simd.h), same results; default 0.
 #                         `make check` also runs test_bvh with SIMD=1 on x86-64;
 #                         every test: make test SIMD=1 BUILD=build/simd

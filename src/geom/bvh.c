@@ -932,8 +932,9 @@ static GR__HOT_INLINE int inv_overflows(gr_real x, gr_real inv)
 /* The direction part of the box setup. Returns 0 when the ray hits
  * nothing. Written out per axis, without loops or kx = (kz + 1) % 3: this
  * runs once per ray (the profile put the setup at about a sixth of an air
- * segment's any-hit; this form is 1.02-1.04x in the SIMD build,
- * docs/bench.md). */
+ * segment's any-hit; this form was 1.02-1.04x the looped one,
+ * docs/bench.md). The SIMD build has its own, simd_setup_dir, with the
+ * same results. */
 static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 {
 #if GR_SIMD
@@ -1003,7 +1004,7 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 
 /* The origin part: the margin (see the file comment): 2^-16 of the
  * farthest scene corner's distance from the origin plus |o|. Returns 0
- * when the origin is not finite. */
+ * when the origin is not finite. The SIMD build's: simd_setup_org. */
 static GR__HOT_INLINE int setup_box_org(bvh_ray *br, const gr_bvh *bvh, gr_vec3 o)
 {
 #if GR_SIMD

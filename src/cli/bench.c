@@ -515,6 +515,19 @@ static void wake_team(int nthr)
 #endif
 }
 
+/* The median over r < n of (a[r] ka) / (b[r] kb), a run-by-run ratio (0
+ * for a run whose denominator is 0, and 0 when n is 0); q: room for n. */
+static double paired_median(const double *a, double ka, const double *b, double kb, int n,
+                            double *q)
+{
+    int r;
+    for (r = 0; r < n; r++) {
+        double d = b[r] * kb;
+        q[r] = (d > 0.0) ? (a[r] * ka) / d : 0.0;
+    }
+    return (n > 0) ? bench_median(q, n) : 0.0;
+}
+
 static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *runs,
                     const int *threads, meas *m)
 {
@@ -555,18 +568,17 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
          * medians below, which sort dt. */
         for (i = 1; i < n_jobs; i++) {
             int nq = (runs[i] < runs[0]) ? runs[i] : runs[0];
+            double x;
             if (pass == 1 && (threads[i] <= 1 || threads[0] <= 1)) {
                 m[i].x0_all = (threads[i] <= 1 && threads[0] <= 1) ? m[i].x0_1 : 0.0;
                 continue;
             }
-            for (r = 0; r < nq; r++) {
-                double d = dt[0][pass][r] * (double)n_rays[i];
-                q[r] = (d > 0.0) ? (dt[i][pass][r] * (double)n_rays[0]) / d : 0.0;
-            }
+            x = paired_median(dt[i][pass], (double)n_rays[0], dt[0][pass], (double)n_rays[i], nq,
+                              q);
             if (pass == 0) {
-                m[i].x0_1 = (nq > 0) ? bench_median(q, nq) : 0.0;
+                m[i].x0_1 = x;
             } else {
-                m[i].x0_all = (nq > 0) ? bench_median(q, nq) : 0.0;
+                m[i].x0_all = x;
             }
         }
     }
@@ -575,10 +587,7 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
         /* The thread scaling, run by run: one thread's time over the
          * same run's time on threads[i]. */
         if (threads[i] > 1) {
-            for (r = 0; r < runs[i]; r++) {
-                q[r] = (dt[i][1][r] > 0.0) ? dt[i][0][r] / dt[i][1][r] : 0.0;
-            }
-            m[i].scale = (runs[i] > 0) ? bench_median(q, runs[i]) : 0.0;
+            m[i].scale = paired_median(dt[i][0], 1.0, dt[i][1], 1.0, runs[i], q);
         }
         for (pass = 0; pass < 2; pass++) {
             double rate;

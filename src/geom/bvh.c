@@ -64,11 +64,13 @@
  * distances, and popping only boxes that start no later than the best hit
  * so far; any hit far to near, or in slot order on a segment that ends
  * inside the scene box (bvh_trav.h says why; each order has its own copy
- * of the loop), stopping at the first hit. With GR_SIMD the same loops
- * test the boxes with SSE and up to four triangles of a leaf in one pass,
- * and the closest hit prefetches the children it pushes (bvh_simd.h); the
- * visiting order, and so every result, is the portable loops'.
- * Why 4-wide: the traversal's cost is its chain of dependent, unpredictable steps (load a node, test, branch on which
+ * of the loop), stopping at the first hit. With GR_SIMD the per-ray setup
+ * is vector code, the same loops test the boxes with SSE and up to four
+ * triangles of a leaf in one pass, and the closest hit prefetches the
+ * children it pushes (bvh_simd.h); the visiting order, and so every
+ * result, is the portable loops'.
+ * Why 4-wide: the traversal's cost is its chain of dependent,
+ * unpredictable steps (load a node, test, branch on which
  * child), not its arithmetic; a 4-wide tree has half the depth of the
  * binary one, and its four box tests are independent work for the vector
  * unit. (Measured on the built-in and the rough cave, single rays: about
@@ -985,6 +987,7 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
 #endif
 }
 
+#if !GR_SIMD
 /* One axis of the origin's box setup: the shifted origins of the near and
  * far planes, and where the ray leaves the scene box's slab. */
 #define SETUP_ORG_AXIS(a, lo, hi, o)                                                               \
@@ -1001,6 +1004,7 @@ static GR__HOT_INLINE int setup_box_dir(bvh_ray *br, gr_vec3 d)
         }                                                                                          \
         t_exit = (t_ < t_exit) ? t_ : t_exit;                                                      \
     } while (0)
+#endif
 
 /* The origin part: the margin (see the file comment): 2^-16 of the
  * farthest scene corner's distance from the origin plus |o|. Returns 0

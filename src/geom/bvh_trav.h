@@ -9,8 +9,9 @@
  * purpose.
  *
  * Needs, from bvh.c: node, tri, bvh_ray, bvh_nodes, bvh_tris, box4,
- * rs_origin, prefetch_ref, CHILD_LEAF, TRI_LAST, STACK_SIZE; with GR_SIMD, bvh_simd.h's simd_ray,
- * simd_box4 and simd_tris instead of box4 and tri_k.
+ * rs_origin, prefetch_ref, CHILD_LEAF, TRI_LAST, STACK_SIZE; with GR_SIMD,
+ * bvh_simd.h's simd_ray, simd_box4 and simd_tris instead of box4 and
+ * tri_k.
  */
 #if !defined(TRAV_KZ) || (TRAV_KZ != 0 && TRAV_KZ != 1 && TRAV_KZ != 2)
 #error "bvh_trav.h: define TRAV_KZ as 0, 1 or 2 before including it"

@@ -24,7 +24,8 @@
  * ours / Embree). Hit counts are compared engine against engine; the BVH
  * must agree with the exhaustive loop exactly (a mismatch is a bug and
  * makes the command exit 1), Embree may differ on a few rays that graze
- * an edge (reported).
+ * an edge (reported). On (a) the closest hit is also timed against our
+ * own any-hit, run by run (closest hit / any-hit, issue 3's target).
  *
  * A benchmark, not a test: it reports numbers and never fails on them.
  * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC); the
@@ -495,7 +496,7 @@ static long run_job(const job *jb, int nthr)
  * load from one run to the next (this VM has slow phases of about a
  * minute) cancels out of their ratio, which it does not from the ratio of
  * two medians. */
-#define MAX_JOBS 3
+#define MAX_JOBS 4
 #define MAX_RUNS 1000
 
 /* Wakes the OpenMP team before a timed run on nthr threads. The runs on
@@ -659,6 +660,11 @@ typedef struct mesh_report {
     int has_emb;
     double emb_build_ms, emb_bytes_per_tri;
     set_report sets[N_SETS];
+    /* (a): closest hit's rate over any-hit's, medians of run-by-run
+     * ratios (1 thread, all threads), and the rays where the two disagree
+     * on hit or miss (must be 0). */
+    double closest_over_any_1, closest_over_any_all;
+    long closest_any_mismatch;
 } mesh_report;
 
 /* Every sub-th index of 0 .. n-1, at most n_sub of them. */
@@ -877,9 +883,25 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[2].eng = emb;
         jobs[2].prim = prim_emb;
         jobs[2].t = t_emb;
-        measure(jobs, nj, nr, rn, th, m);
+        /* And our any-hit on the same rays, timed in the same runs, for
+         * closest hit over any-hit as a run-by-run ratio (issue 3's
+         * target); its answers must be the closest hit's hit or miss. */
+        jobs[nj] = jobs[0];
+        jobs[nj].k = K_STORED;
+        jobs[nj].occ = bvh_occ;
+        jobs[nj].out = out_seg;
+        nr[nj] = n_a;
+        rn[nj] = runs;
+        th[nj] = all;
+        measure(jobs, nj + 1, nr, rn, th, m);
         rep->sets[1].bvh = m[0];
         rep->sets[1].exh = m[1];
+        rep->closest_over_any_1 = m[nj].x0_1;
+        rep->closest_over_any_all = m[nj].x0_all;
+        for (mis = 0, i = 0; i < n_a; i++) {
+            mis += (prim_bvh[i] != UINT32_MAX) != (out_seg[i] != 0);
+        }
+        rep->closest_any_mismatch = mis;
         /* The same arithmetic: the same triangle and the same t bits. */
         for (mis = 0, i = 0; i < n_sub; i++) {
             mis += prim_exh[i] != prim_bvh[i * stride]
@@ -1066,6 +1088,18 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
             printf("\n");
         }
     }
+    printf("\n(a) closest hit / any-hit, ours, median of run-by-run ratios (1 thread, all "
+           "threads):");
+    for (k = 0; k < n; k++) {
+        const set_report *ea = &reps[k].sets[SET_A_ANY], *ec = &reps[k].sets[SET_A_CLOSEST];
+        printf("%s %s %.2f %.2f", (k > 0) ? ";" : "", reps[k].name, reps[k].closest_over_any_1,
+               reps[k].closest_over_any_all);
+        if (ea->has_emb && ec->has_emb) {
+            printf(" (Embree's, of its medians: %.2f %.2f)", ratio(ec->emb.mrays_1, ea->emb.mrays_1),
+                   ratio(ec->emb.mrays_all, ea->emb.mrays_all));
+        }
+    }
+    printf("\n");
     printf("\nhit agreement (rays that differ):\n");
     for (k = 0; k < n; k++) {
         for (s = 0; s < N_SETS; s++) {
@@ -1083,6 +1117,10 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
                 printf(", Embree against its (b) %ld", e->emb_mismatch);
             }
             printf("\n");
+            if (s == SET_A_CLOSEST) {
+                printf("  %-10s %-25s our any-hit, hit or miss, %ld of %ld\n", "",
+                       "(a) closest vs any-hit", reps[k].closest_any_mismatch, e->bvh.rays);
+            }
         }
     }
 }
@@ -1109,6 +1147,9 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
         printf("\"nodes\": %u, \"leaves\": %u, \"max_depth\": %u, ", (unsigned)r->st.n_nodes,
                (unsigned)r->st.n_leaves, (unsigned)r->st.max_depth);
         bench_json_num("sah_cost", r->st.sah_cost, 0);
+        bench_json_num("closest_over_anyhit_1", r->closest_over_any_1, 0);
+        bench_json_num("closest_over_anyhit_all", r->closest_over_any_all, 0);
+        printf("\"closest_anyhit_mismatch\": %ld, ", r->closest_any_mismatch);
         if (r->has_emb) {
             bench_json_num("embree_build_ms", r->emb_build_ms, 0);
             bench_json_num("embree_bytes_per_tri", r->emb_bytes_per_tri, 0);
@@ -1348,6 +1389,12 @@ int cli_bench(int argc, char **argv)
                         reps[k].sets[s].exh_mismatch);
                 code = EXIT_RUNTIME;
             }
+        }
+        if (reps[k].closest_any_mismatch != 0) {
+            fprintf(stderr, "grotto: bench: %s (a): closest hit and any-hit disagree on hit or miss "
+                            "on %ld rays (a bug)\n",
+                    reps[k].name, reps[k].closest_any_mismatch);
+            code = EXIT_RUNTIME;
         }
     }
     if (fflush(stdout) != 0) {

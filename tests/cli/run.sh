@@ -167,7 +167,8 @@ for k in '"bench": "bvh"' '"meshes": [' '"name": "builtin"' '"name": "rough"' '"
          '"build_ms"' '"bytes_per_tri"' '"a_reflection_anyhit"' '"a_reflection_closest"' \
          '"b_refracted_anyhit"' '"b_water_segments_anyhit"' '"b_air_segments_anyhit"' \
          '"c_batch_dir_anyhit"' '"mrays_1"' '"mrays_all"' '"scaling"' \
-         '"ratio_exhaustive"' '"exhaustive_mismatch": 0' '"ratio_embree_1"'; do
+         '"ratio_exhaustive"' '"exhaustive_mismatch": 0' '"ratio_embree_1"' \
+         '"closest_over_anyhit_1"' '"closest_anyhit_mismatch": 0'; do
     grep -qF "$k" "$T/out" && ok || bad "bench bvh --json lacks $k"
 done
 [ "$(head -c 1 "$T/out")" = "{" ] && [ "$(tail -c 2 "$T/out")" = "}" ] && ok || bad "bench bvh --json is not one object"

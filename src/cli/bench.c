@@ -18,6 +18,8 @@
  *   (c) the same rays as (b) in the precompute's batch shape: one
  *       gr_bvh_occluded_dir call per direction and segment over all grid
  *       points.
+ * (a) is small, so each of its timed runs passes over it until it has
+ * answered A_MIN_RAYS rays.
  * In the same run and on the same rays: the exhaustive loop on a
  * subsample (ratio BVH / exhaustive) and, when the CLI was built with
  * Embree (bench/anchor.h), Embree 3's rtcOccluded1 / rtcIntersect1 (ratio
@@ -99,6 +101,7 @@ typedef struct bench_opts {
  * tests: its subsample is this divided by the mesh's triangles. */
 #define EXHAUSTIVE_BUDGET 1.5e8
 #define EXHAUSTIVE_BUDGET_QUICK 4e6
+#define A_MIN_RAYS 1000000L /* rays a timed run of (a) answers at least (bench_mesh) */
 
 /* ---- engines: one signature for every ray engine ------------------------ */
 
@@ -451,6 +454,7 @@ typedef struct job {
     uint8_t *out;
     uint32_t *prim;
     gr_real *t;
+    int reps; /* K_STORED, K_CLOSEST: passes over the rays per run (0: one) */
 } job;
 
 /* A job over (b)'s rays (K_B: both segments; K_BSEG: segment seg). */
@@ -472,10 +476,18 @@ static long run_job(const job *jb, int nthr)
     switch (jb->k) {
     case K_STORED:
     case K_SUB_OCC:
-        return run_stored(jb->occ, jb->eng, jb->rays, jb->n, jb->out, nthr);
     case K_CLOSEST:
-    case K_SUB_HIT:
-        return run_closest(jb->hit, jb->eng, jb->rays, jb->n, jb->prim, jb->t, nthr);
+    case K_SUB_HIT: {
+        /* Every pass answers the same rays the same way: the hits of one. */
+        long hits = 0;
+        int k, passes = (jb->reps > 1) ? jb->reps : 1;
+        for (k = 0; k < passes; k++) {
+            hits = (jb->k == K_STORED || jb->k == K_SUB_OCC)
+                       ? run_stored(jb->occ, jb->eng, jb->rays, jb->n, jb->out, nthr)
+                       : run_closest(jb->hit, jb->eng, jb->rays, jb->n, jb->prim, jb->t, nthr);
+        }
+        return hits;
+    }
     case K_B:
         return run_b(jb->occ, jb->eng, jb->b, 0, 1, jb->out, nthr);
     case K_BSEG:
@@ -533,11 +545,12 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                     const int *threads, meas *m)
 {
     static double dt[MAX_JOBS][2][MAX_RUNS]; /* [job][0: one thread, 1: threads[i]][run] */
-    double q[MAX_RUNS];
+    double q[MAX_RUNS], work[MAX_JOBS]; /* work: rays answered per run */
     int r, pass, i, max_runs = 0;
     for (i = 0; i < n_jobs; i++) {
         memset(&m[i], 0, sizeof m[i]);
         m[i].rays = n_rays[i];
+        work[i] = (double)n_rays[i] * (double)((jobs[i].reps > 1) ? jobs[i].reps : 1);
         max_runs = (runs[i] > max_runs) ? runs[i] : max_runs;
     }
     /* One untimed warm-up run each: caches, page faults, and the OpenMP
@@ -574,8 +587,7 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                 m[i].x0_all = (threads[i] <= 1 && threads[0] <= 1) ? m[i].x0_1 : 0.0;
                 continue;
             }
-            x = paired_median(dt[i][pass], (double)n_rays[0], dt[0][pass], (double)n_rays[i], nq,
-                              q);
+            x = paired_median(dt[i][pass], work[0], dt[0][pass], work[i], nq, q);
             if (pass == 0) {
                 m[i].x0_1 = x;
             } else {
@@ -598,7 +610,7 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
                 continue;
             }
             med = bench_median(dt[i][pass], runs[i]);
-            rate = (med > 0.0) ? ((double)n_rays[i] / med) * 1e-6 : 0.0;
+            rate = (med > 0.0) ? (work[i] / med) * 1e-6 : 0.0;
             if (pass == 0) {
                 m[i].mrays_1 = rate;
             } else {
@@ -665,6 +677,7 @@ typedef struct mesh_report {
      * on hit or miss (must be 0). */
     double closest_over_any_1, closest_over_any_all;
     long closest_any_mismatch;
+    int a_reps; /* passes over (a)'s rays per timed run */
 } mesh_report;
 
 /* Every sub-th index of 0 .. n-1, at most n_sub of them. */
@@ -724,6 +737,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     uint32_t *prim_bvh = NULL, *prim_exh = NULL, *prim_emb = NULL;
     gr_real *t_bvh = NULL, *t_exh = NULL, *t_emb = NULL;
     long n_a = 0, n_b = 0, n_max, i, stride;
+    int a_reps;
     size_t emb_bytes = 0;
     int s, runs = o->runs, exh_runs = (o->runs < 3) ? o->runs : 3;
     double budget = o->quick ? EXHAUSTIVE_BUDGET_QUICK : EXHAUSTIVE_BUDGET;
@@ -766,6 +780,12 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     /* The ray sets. The footprint of (b): the chamber of the built-in
      * caves, or an OBJ's bounding box in x and z. */
     n_a = make_aset(bvh, o->width, o->height, &arays);
+    /* (a) is small (125 000 rays, about 6 ms on 2 threads), and on this VM
+     * a run that short is at the mercy of a hiccup: one pair of runs read
+     * a thread scaling of 2.48, another 1.64. So each timed run of (a)
+     * passes over the rays until it has answered A_MIN_RAYS (--quick: once). */
+    a_reps = (o->quick || n_a <= 0) ? 1 : (int)((A_MIN_RAYS + n_a - 1) / n_a);
+    rep->a_reps = a_reps;
     if (strcmp(name, "builtin") == 0 || strcmp(name, "rough") == 0) {
         x0 = -12.0f;
         x1 = 12.0f;
@@ -841,6 +861,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[0].rays = arays;
         jobs[0].n = n_a;
         jobs[0].out = out_bvh;
+        jobs[0].reps = a_reps;
         jobs[1].k = K_SUB_OCC;
         jobs[1].occ = mesh_occ;
         jobs[1].eng = mesh;
@@ -871,6 +892,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[0].n = n_a;
         jobs[0].prim = prim_bvh;
         jobs[0].t = t_bvh;
+        jobs[0].reps = a_reps;
         jobs[1].k = K_SUB_HIT;
         jobs[1].hit = mesh_hit;
         jobs[1].eng = mesh;
@@ -1046,8 +1068,13 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
     printf("grotto bench bvh: %d run%s (median), 1 and %d threads%s; %s\n", o->runs,
            (o->runs == 1) ? "" : "s", all, GR_OPENMP ? "" : " (built without OpenMP)",
            anchor_name());
-    printf("(b)/(c): %d grid points x %d directions x 2 segments; (a): water pixels of a %dx%d view\n\n",
+    printf("(b)/(c): %d grid points x %d directions x 2 segments; (a): water pixels of a %dx%d view,",
            (GRID_X * GRID_Z * GRID_LEVELS) + (GRID_X * GRID_Z), o->dirs, o->width, o->height);
+    printf(" passes per timed run:");
+    for (k = 0; k < n; k++) {
+        printf("%s %s %d", (k > 0) ? "," : "", reps[k].name, reps[k].a_reps);
+    }
+    printf("\n\n");
     printf("%-10s %9s %9s %9s %7s %6s", "mesh", "triangles", "build ms", "bytes/tri", "nodes",
            "depth");
     if (anchor_available()) {
@@ -1147,6 +1174,7 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
         printf("\"nodes\": %u, \"leaves\": %u, \"max_depth\": %u, ", (unsigned)r->st.n_nodes,
                (unsigned)r->st.n_leaves, (unsigned)r->st.max_depth);
         bench_json_num("sah_cost", r->st.sah_cost, 0);
+        printf("\"a_passes\": %d, ", r->a_reps);
         bench_json_num("closest_over_anyhit_1", r->closest_over_any_1, 0);
         bench_json_num("closest_over_anyhit_all", r->closest_over_any_all, 0);
         printf("\"closest_anyhit_mismatch\": %ld, ", r->closest_any_mismatch);

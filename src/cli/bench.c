@@ -498,10 +498,11 @@ static long run_job(const job *jb, int nthr)
     return 0;
 }
 
-/* Times up to three engines on one ray set, interleaved: each run times
- * every job once on one thread and then (when threads[i] > 1) once on
- * threads[i] threads, one after the other, so that a change in the
- * machine's load during the measurement hits all of them alike. jobs[i]
+/* Times up to MAX_JOBS jobs (engines, or one engine's two queries) on one
+ * ray set, interleaved: each run times every job once on one thread and
+ * then (when threads[i] > 1) once on threads[i] threads, one after the
+ * other, so that a change in the machine's load during the measurement
+ * hits all of them alike. jobs[i]
  * runs runs[i] times, after one untimed warm-up run at each thread count;
  * each rate is the median. The ratios are medians of run-by-run ratios:
  * each pair of runs is timed back to back, so a change of the machine's
@@ -780,10 +781,11 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     /* The ray sets. The footprint of (b): the chamber of the built-in
      * caves, or an OBJ's bounding box in x and z. */
     n_a = make_aset(bvh, o->width, o->height, &arays);
-    /* (a) is small (125 000 rays, about 6 ms on 2 threads), and on this VM
-     * a run that short is at the mercy of a hiccup: one pair of runs read
-     * a thread scaling of 2.48, another 1.64. So each timed run of (a)
-     * passes over the rays until it has answered A_MIN_RAYS (--quick: once). */
+    /* (a) is small (125 000 rays, about 6 ms on 2 threads), and a run that
+     * short is at the mercy of any hiccup of this VM. So each timed run of
+     * (a) passes over the rays until it has answered A_MIN_RAYS (--quick:
+     * once). That does not remove the VM's slow phases, which last longer
+     * than a run: the 2-thread scale of (a) still spreads (docs/bench.md). */
     a_reps = (o->quick || n_a <= 0) ? 1 : (int)((A_MIN_RAYS + n_a - 1) / n_a);
     rep->a_reps = a_reps;
     if (strcmp(name, "builtin") == 0 || strcmp(name, "rough") == 0) {

@@ -471,6 +471,9 @@ static job b_job(kind k, occ_fn occ, const void *eng, const bset *b, int seg, ui
     return jb;
 }
 
+/* A job's passes over its rays per run (reps, where 0 means one). */
+static int job_passes(const job *jb) { return (jb->reps > 1) ? jb->reps : 1; }
+
 static long run_job(const job *jb, int nthr)
 {
     switch (jb->k) {
@@ -480,7 +483,7 @@ static long run_job(const job *jb, int nthr)
     case K_SUB_HIT: {
         /* Every pass answers the same rays the same way: the hits of one. */
         long hits = 0;
-        int k, passes = (jb->reps > 1) ? jb->reps : 1;
+        int k, passes = job_passes(jb);
         for (k = 0; k < passes; k++) {
             hits = (jb->k == K_STORED || jb->k == K_SUB_OCC)
                        ? run_stored(jb->occ, jb->eng, jb->rays, jb->n, jb->out, nthr)
@@ -502,9 +505,8 @@ static long run_job(const job *jb, int nthr)
  * ray set, interleaved: each run times every job once on one thread and
  * then (when threads[i] > 1) once on threads[i] threads, one after the
  * other, so that a change in the machine's load during the measurement
- * hits all of them alike. jobs[i]
- * runs runs[i] times, after one untimed warm-up run at each thread count;
- * each rate is the median. The ratios are medians of run-by-run ratios:
+ * hits all of them alike. jobs[i] runs runs[i] times, after one untimed
+ * warm-up run at each thread count; each rate is the median. The ratios are medians of run-by-run ratios:
  * each pair of runs is timed back to back, so a change of the machine's
  * load from one run to the next (this VM has slow phases of about a
  * minute) cancels out of their ratio, which it does not from the ratio of
@@ -551,7 +553,7 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
     for (i = 0; i < n_jobs; i++) {
         memset(&m[i], 0, sizeof m[i]);
         m[i].rays = n_rays[i];
-        work[i] = (double)n_rays[i] * (double)((jobs[i].reps > 1) ? jobs[i].reps : 1);
+        work[i] = (double)n_rays[i] * (double)job_passes(&jobs[i]);
         max_runs = (runs[i] > max_runs) ? runs[i] : max_runs;
     }
     /* One untimed warm-up run each: caches, page faults, and the OpenMP
@@ -738,7 +740,6 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
     uint32_t *prim_bvh = NULL, *prim_exh = NULL, *prim_emb = NULL;
     gr_real *t_bvh = NULL, *t_exh = NULL, *t_emb = NULL;
     long n_a = 0, n_b = 0, n_max, i, stride;
-    int a_reps;
     size_t emb_bytes = 0;
     int s, runs = o->runs, exh_runs = (o->runs < 3) ? o->runs : 3;
     double budget = o->quick ? EXHAUSTIVE_BUDGET_QUICK : EXHAUSTIVE_BUDGET;
@@ -786,8 +787,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
      * (a) passes over the rays until it has answered A_MIN_RAYS (--quick:
      * once). That does not remove the VM's slow phases, which last longer
      * than a run: the 2-thread scale of (a) still spreads (docs/bench.md). */
-    a_reps = (o->quick || n_a <= 0) ? 1 : (int)((A_MIN_RAYS + n_a - 1) / n_a);
-    rep->a_reps = a_reps;
+    rep->a_reps = (o->quick || n_a <= 0) ? 1 : (int)((A_MIN_RAYS + n_a - 1) / n_a);
     if (strcmp(name, "builtin") == 0 || strcmp(name, "rough") == 0) {
         x0 = -12.0f;
         x1 = 12.0f;
@@ -863,7 +863,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[0].rays = arays;
         jobs[0].n = n_a;
         jobs[0].out = out_bvh;
-        jobs[0].reps = a_reps;
+        jobs[0].reps = rep->a_reps;
         jobs[1].k = K_SUB_OCC;
         jobs[1].occ = mesh_occ;
         jobs[1].eng = mesh;
@@ -894,7 +894,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
         jobs[0].n = n_a;
         jobs[0].prim = prim_bvh;
         jobs[0].t = t_bvh;
-        jobs[0].reps = a_reps;
+        jobs[0].reps = rep->a_reps;
         jobs[1].k = K_SUB_HIT;
         jobs[1].hit = mesh_hit;
         jobs[1].eng = mesh;

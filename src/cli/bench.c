@@ -27,7 +27,9 @@
  * must agree with the exhaustive loop exactly (a mismatch is a bug and
  * makes the command exit 1), Embree may differ on a few rays that graze
  * an edge (reported). On (a) the closest hit is also timed against our
- * own any-hit, run by run (closest hit / any-hit, issue 3's target).
+ * own any-hit, run by run (closest hit / any-hit, issue 3's target);
+ * with --closest-b, on (b)'s water and air segments too (rays that mostly
+ * miss, and rays that nearly all end on the rock: the ratio's two ends).
  *
  * A benchmark, not a test: it reports numbers and never fails on them.
  * Times are medians of --runs runs from cli_now (CLOCK_MONOTONIC); the
@@ -55,6 +57,7 @@ void cli_help_bench(void)
 {
     printf("usage: grotto bench bvh [MESH.obj] [--json] [--runs N] [--threads N] [--rays M]\n"
            "                        [--cave builtin|rough|all] [--leaf N] [--bins N] [--quick]\n"
+           "                        [--closest-b]\n"
            "\n"
            "Benchmarks the BVH on the built-in cave, the rough-rock cave (about 130 k\n"
            "triangles) and MESH.obj if given: build time, bytes per triangle, and M rays/s\n"
@@ -72,6 +75,9 @@ void cli_help_bench(void)
            "  --leaf N        the BVH's max_leaf_tris, 1..16 (default 6; for tuning)\n"
            "  --bins N        the BVH's SAH bins per axis, 4..64 (default 16; for tuning)\n"
            "  --quick         a small smoke run: 160x120 view, 8 directions, 1 run\n"
+           "  --closest-b     also time the closest hit on (b)'s water and air segments,\n"
+           "                  each against our any-hit on the same rays (about 40%%\n"
+           "                  more time)\n"
            "\n");
     cli_help_bench_raster();
 }
@@ -85,6 +91,7 @@ typedef struct bench_opts {
     int threads; /* 0: all */
     int dirs;    /* directions per grid point */
     int quick;
+    int closest_b;     /* --closest-b: closest hit / any-hit on (b)'s segments too */
     int width, height; /* the view for (a) */
     int caves;         /* bit 0: the built-in cave, bit 1: the rough one */
     gr_bvh_config cfg; /* the BVH's build settings (--leaf, --bins) */
@@ -112,6 +119,13 @@ static int bvh_occ(const void *e, const gr_ray *r) { return gr_bvh_occluded((con
 static int bvh_hit(const void *e, const gr_ray *r, gr_hit *h)
 {
     return gr_bvh_intersect((const gr_bvh *)e, r, h);
+}
+/* The closest hit with an any-hit's signature (hit or miss), for
+ * --closest-b: the whole query runs, its hit is dropped. */
+static int bvh_closest_occ(const void *e, const gr_ray *r)
+{
+    gr_hit h;
+    return gr_bvh_intersect((const gr_bvh *)e, r, &h);
 }
 static int mesh_occ(const void *e, const gr_ray *r) { return gr_mesh_occluded((const gr_mesh *)e, r); }
 static int mesh_hit(const void *e, const gr_ray *r, gr_hit *h)
@@ -680,6 +694,11 @@ typedef struct mesh_report {
      * on hit or miss (must be 0). */
     double closest_over_any_1, closest_over_any_all;
     long closest_any_mismatch;
+    /* --closest-b: the same ratio on (b)'s water [0] and air [1]
+     * segments, [seg][0] one thread, [seg][1] all; and the segments
+     * where the two disagree on hit or miss (must be 0). */
+    double closest_over_any_b[2][2];
+    long closest_any_b_mismatch;
     int a_reps; /* passes over (a)'s rays per timed run */
 } mesh_report;
 
@@ -992,6 +1011,24 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
                 e->emb_mismatch = mis;
             }
         }
+        /* --closest-b: the closest hit on each kind of segment, timed
+         * beside our any-hit on the same segments; the closest hit's hit
+         * or miss must be the any-hit's of (b). */
+        for (s = 0; o->closest_b && s < 2; s++) {
+            long k;
+            jobs[0] = b_job(K_BSEG, bvh_closest_occ, bvh, &b, s, out_seg);
+            jobs[1] = b_job(K_BSEG, bvh_occ, bvh, &b, s, out_seg_emb);
+            nr[0] = nr[1] = n_b / 2;
+            rn[1] = runs;
+            th[1] = all;
+            measure(jobs, 2, nr, rn, th, m);
+            rep->closest_over_any_b[s][0] = m[1].x0_1;
+            rep->closest_over_any_b[s][1] = m[1].x0_all;
+            for (k = s; k < n_b; k += 2) {
+                rep->closest_any_b_mismatch += (out_seg[k] != out_bvh[k])
+                                               || (out_seg_emb[k] != out_bvh[k]);
+            }
+        }
         nr[0] = nr[2] = n_b;
         nr[1] = n_sub;
         rn[1] = exh_runs;
@@ -1129,6 +1166,16 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
         }
     }
     printf("\n");
+    if (o->closest_b) {
+        printf("(b) closest hit / any-hit, ours, the same way (1 thread, all threads):");
+        for (k = 0; k < n; k++) {
+            printf("%s %s water segments %.2f %.2f, air segments %.2f %.2f", (k > 0) ? ";" : "",
+                   reps[k].name, reps[k].closest_over_any_b[0][0],
+                   reps[k].closest_over_any_b[0][1], reps[k].closest_over_any_b[1][0],
+                   reps[k].closest_over_any_b[1][1]);
+        }
+        printf("\n");
+    }
     printf("\nhit agreement (rays that differ):\n");
     for (k = 0; k < n; k++) {
         for (s = 0; s < N_SETS; s++) {
@@ -1149,6 +1196,11 @@ static void print_table(const mesh_report *reps, int n, const bench_opts *o, int
             if (s == SET_A_CLOSEST) {
                 printf("  %-10s %-25s our any-hit, hit or miss, %ld of %ld\n", "",
                        "(a) closest vs any-hit", reps[k].closest_any_mismatch, e->bvh.rays);
+            }
+            if (s == SET_B_AIR && o->closest_b) {
+                printf("  %-10s %-25s (b) single rays, hit or miss, %ld of %ld\n", "",
+                       "(b) closest vs any-hit", reps[k].closest_any_b_mismatch,
+                       reps[k].sets[SET_B].bvh.rays);
             }
         }
     }
@@ -1180,6 +1232,16 @@ static void print_json(const mesh_report *reps, int n, const bench_opts *o, int 
         bench_json_num("closest_over_anyhit_1", r->closest_over_any_1, 0);
         bench_json_num("closest_over_anyhit_all", r->closest_over_any_all, 0);
         printf("\"closest_anyhit_mismatch\": %ld, ", r->closest_any_mismatch);
+        if (o->closest_b) {
+            printf("\"closest_over_anyhit_b\": {");
+            bench_json_num("water_1", r->closest_over_any_b[0][0], 0);
+            bench_json_num("water_all", r->closest_over_any_b[0][1], 0);
+            bench_json_num("air_1", r->closest_over_any_b[1][0], 0);
+            bench_json_num("air_all", r->closest_over_any_b[1][1], 1);
+            printf("}, \"closest_anyhit_b_mismatch\": %ld, ", r->closest_any_b_mismatch);
+        } else {
+            printf("\"closest_over_anyhit_b\": null, \"closest_anyhit_b_mismatch\": null, ");
+        }
         if (r->has_emb) {
             bench_json_num("embree_build_ms", r->emb_build_ms, 0);
             bench_json_num("embree_bytes_per_tri", r->emb_bytes_per_tri, 0);
@@ -1270,6 +1332,8 @@ int cli_bench(int argc, char **argv)
             o.json = 1;
         } else if (strcmp(a, "--quick") == 0) {
             o.quick = 1;
+        } else if (strcmp(a, "--closest-b") == 0) {
+            o.closest_b = 1;
         } else if (strcmp(a, "--cave") == 0) {
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
@@ -1424,6 +1488,12 @@ int cli_bench(int argc, char **argv)
             fprintf(stderr, "grotto: bench: %s (a): closest hit and any-hit disagree on hit or miss "
                             "on %ld rays (a bug)\n",
                     reps[k].name, reps[k].closest_any_mismatch);
+            code = EXIT_RUNTIME;
+        }
+        if (reps[k].closest_any_b_mismatch != 0) {
+            fprintf(stderr, "grotto: bench: %s (b): closest hit and any-hit disagree on hit or miss "
+                            "on %ld segments (a bug)\n",
+                    reps[k].name, reps[k].closest_any_b_mismatch);
             code = EXIT_RUNTIME;
         }
     }

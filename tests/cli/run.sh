@@ -168,13 +168,19 @@ for k in '"bench": "bvh"' '"meshes": [' '"name": "builtin"' '"name": "rough"' '"
          '"b_refracted_anyhit"' '"b_water_segments_anyhit"' '"b_air_segments_anyhit"' \
          '"c_batch_dir_anyhit"' '"mrays_1"' '"mrays_all"' '"scaling"' \
          '"ratio_exhaustive"' '"exhaustive_mismatch": 0' '"ratio_embree_1"' \
-         '"closest_over_anyhit_1"' '"closest_anyhit_mismatch": 0'; do
+         '"closest_over_anyhit_1"' '"closest_anyhit_mismatch": 0' \
+         '"closest_over_anyhit_b": null'; do
     grep -qF "$k" "$T/out" && ok || bad "bench bvh --json lacks $k"
 done
 [ "$(head -c 1 "$T/out")" = "{" ] && [ "$(tail -c 2 "$T/out")" = "}" ] && ok || bad "bench bvh --json is not one object"
 if grep -q '"exhaustive_mismatch": [1-9]' "$T/out"; then bad "bench bvh: the BVH disagrees somewhere"; else ok; fi
-# --cave picks the built-in caves; --leaf and --bins reach the build.
-expect 0 '' -- $G bench bvh --quick --json --cave builtin --leaf 4 --bins 8
+# --cave picks the built-in caves; --leaf and --bins reach the build;
+# --closest-b adds the closest hit on (b)'s segments, which must agree
+# with the any-hit on hit or miss.
+expect 0 '' -- $G bench bvh --quick --json --cave builtin --leaf 4 --bins 8 --closest-b
+for k in '"closest_over_anyhit_b": {"water_1": ' '"air_all": ' '"closest_anyhit_b_mismatch": 0'; do
+    grep -qF "$k" "$T/out" && ok || bad "bench bvh --closest-b --json lacks $k"
+done
 grep -qF '"name": "builtin"' "$T/out" && ok || bad "bench bvh --cave builtin lacks the built-in cave"
 grep -qF '"name": "rough"' "$T/out" && bad "bench bvh --cave builtin ran the rough cave" || ok
 if command -v python3 >/dev/null 2>&1; then

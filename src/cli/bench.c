@@ -639,6 +639,18 @@ static void measure(const job *jobs, int n_jobs, const long *n_rays, const int *
 
 /* ---- per mesh -------------------------------------------------------------- */
 
+/* Times jobs[0 .. n_jobs) (at most 2) on n_seg of (b)'s segments of one
+ * kind, each runs times, on one thread and on all. */
+static void measure_segs(const job *jobs, int n_jobs, long n_seg, int runs, int all, meas *m)
+{
+    long nr[2];
+    int rn[2], th[2];
+    nr[0] = nr[1] = n_seg;
+    rn[0] = rn[1] = runs;
+    th[0] = th[1] = all;
+    measure(jobs, n_jobs, nr, rn, th, m);
+}
+
 /* One ray set's numbers for the report. */
 typedef struct set_report {
     const char *name;  /* JSON key */
@@ -992,10 +1004,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
             long k;
             jobs[0] = b_job(K_BSEG, bvh_occ, bvh, &b, s, out_seg);
             jobs[1] = b_job(K_BSEG, emb_occ, emb, &b, s, out_seg_emb);
-            nr[0] = nr[1] = n_b / 2;
-            rn[1] = runs;
-            th[1] = all;
-            measure(jobs, (emb != NULL) ? 2 : 1, nr, rn, th, m);
+            measure_segs(jobs, (emb != NULL) ? 2 : 1, n_b / 2, runs, all, m);
             e->bvh = m[0];
             for (mis = 0, k = s; k < n_b; k += 2) {
                 mis += out_seg[k] != out_bvh[k];
@@ -1018,10 +1027,7 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
             long k;
             jobs[0] = b_job(K_BSEG, bvh_closest_occ, bvh, &b, s, out_seg);
             jobs[1] = b_job(K_BSEG, bvh_occ, bvh, &b, s, out_seg_emb);
-            nr[0] = nr[1] = n_b / 2;
-            rn[1] = runs;
-            th[1] = all;
-            measure(jobs, 2, nr, rn, th, m);
+            measure_segs(jobs, 2, n_b / 2, runs, all, m);
             rep->closest_over_any_b[s][0] = m[1].x0_1;
             rep->closest_over_any_b[s][1] = m[1].x0_all;
             for (k = s; k < n_b; k += 2) {
@@ -1029,10 +1035,6 @@ static gr_status bench_mesh(const char *name, const gr_mesh *mesh, const bench_o
                                                || (out_seg_emb[k] != out_bvh[k]);
             }
         }
-        nr[0] = nr[2] = n_b;
-        nr[1] = n_sub;
-        rn[1] = exh_runs;
-        th[1] = 1;
 
         /* (c) against the BVH's single rays (b) (run again beside it, so
          * the two rates share the machine's state); the exhaustive and

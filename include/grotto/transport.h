@@ -89,6 +89,10 @@ typedef struct gr_transport {
      * surface; 0 when the sun is below the horizon */
     gr_vec3 sun_w, sun_e;
     int sun_up;
+    /* the sun's disc (sun.angular_radius > 0): sin^2 of half its angular
+     * radius (0 for a delta sun) and two unit vectors across it */
+    gr_real sun_s2;
+    gr_vec3 sun_du, sun_dv;
 } gr_transport;
 
 /* Bytes of the block gr_transport_init lays its fields and tables in, for
@@ -155,9 +159,18 @@ GR_API void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr
  * angle (that light is reflected back down). */
 GR_API gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, gr_vec3 *air);
 
-/* Is the refracted sun visible from p (under the water)? The same two
- * segments as gr_transport_path. */
-GR_API int gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p);
+/* How much of the refracted sun is visible from p (under the water): the
+ * same two segments as gr_transport_path, along each direction of the
+ * sun's disc. A delta sun gives 0 or 1; a disc the fraction of a fixed
+ * pattern of GR_TR_SUN_DIRS directions over it (its four outer
+ * directions first: when they agree, that is the answer), so a shadow's
+ * edge has a penumbra as wide as the disc makes it. */
+#define GR_TR_SUN_DIRS 16
+GR_API gr_real gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p);
+
+/* Is direction j of that pattern (j mod GR_TR_SUN_DIRS) clear from p?
+ * The fast path's steps through the water take one each, in turn. */
+GR_API int gr_transport_sun_dir_visible(const gr_transport *tr, gr_vec3 p, int j);
 
 /* Irradiance of the sun on a surface at p under the water with unit
  * normal n (0 if the sun is below the horizon, hidden, or behind n). */

@@ -52,6 +52,12 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
     if (st != GR_OK) {
         return st;
     }
+    if (s->render.method == GR_METHOD_REFERENCE) {
+        /* The reference integrates by rays alone: the fields, the sun's
+         * grid and the sky's SH would be computed for nothing (and the
+         * cache neither read nor written). */
+        return GR_OK;
+    }
     sections(ct, sec);
     key = gr_transport_key(&ct->tr);
     if (cache != NULL) {

@@ -106,24 +106,96 @@ gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, gr_vec3 
     return e;
 }
 
-int gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p)
+gr_vec3 gr__tr_sun_disc_dir(const gr_transport *tr, gr_real u, gr_real v)
+{
+    /* Half-angle form: 1 - cos(alpha) = 2 sin^2(alpha / 2) keeps its
+     * precision for a disc a fraction of a degree wide, where cos(alpha)
+     * itself rounds to within an ulp or two of 1. */
+    gr_real s = gr_sqrtf(u * tr->sun_s2), c = gr_sqrtf(GR_R(1.0) - (s * s));
+    gr_real sa = GR_R(2.0) * s * c, ca = GR_R(1.0) - (GR_R(2.0) * s * s);
+    gr_real phi = GR_R(2.0) * GR_PIF * v;
+    gr_vec3 a = gr_v3_scale(tr->sun.dir, ca);
+    if (!(tr->sun_s2 > GR_R(0.0))) {
+        return tr->sun.dir;
+    }
+    a = gr_v3_madd(a, tr->sun_du, sa * gr_cosf(phi));
+    a = gr_v3_madd(a, tr->sun_dv, sa * gr_sinf(phi));
+    return gr_v3_normalize(a);
+}
+
+int gr__tr_sun_dir_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 a)
+{
+    gr_real l = 0;
+    if (!tr->sun_up || !(a.y > GR_R(1e-6))) {
+        return 0;
+    }
+    if (!(tr->sun_s2 > GR_R(0.0))) {
+        return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l);
+    }
+    return path_clear(tr, p, gr__tr_water_dir(tr, a), a, &l);
+}
+
+/* Direction j of the fast path's pattern over the disc: 4 rings of equal
+ * area (u at their middles) by 4 azimuths, each ring turned a quarter
+ * step from the last; j = 0..3 is the outer ring. */
+static gr_vec3 sun_pattern_dir(const gr_transport *tr, int j)
+{
+    int ring = 3 - ((j / 4) & 3), k = j & 3;
+    gr_real u = (GR_R(ring) + GR_R(0.5)) * GR_R(0.25);
+    gr_real v = (GR_R(k) + (GR_R(ring) * GR_R(0.25)) + GR_R(0.125)) * GR_R(0.25);
+    return gr__tr_sun_disc_dir(tr, u, v);
+}
+
+int gr_transport_sun_dir_visible(const gr_transport *tr, gr_vec3 p, int j)
 {
     gr_real l = 0;
     if (!tr->sun_up) {
         return 0;
     }
-    return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l);
+    if (!(tr->sun_s2 > GR_R(0.0))) {
+        return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l);
+    }
+    return gr__tr_sun_dir_clear(tr, p, sun_pattern_dir(tr, j % GR_TR_SUN_DIRS));
+}
+
+gr_real gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p)
+{
+    int j = 0, n = 0;
+    gr_real l = 0;
+    if (!tr->sun_up) {
+        return GR_R(0.0);
+    }
+    if (!(tr->sun_s2 > GR_R(0.0))) {
+        return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l) ? GR_R(1.0) : GR_R(0.0);
+    }
+    /* The outer ring first: a point fully lit or fully shadowed (nearly
+     * every point) costs four directions; only where they disagree, in a
+     * penumbra, are the other twelve traced. */
+    for (j = 0; j < 4; j++) {
+        n += gr_transport_sun_dir_visible(tr, p, j);
+    }
+    if (n == 0 || n == 4) {
+        return (n == 4) ? GR_R(1.0) : GR_R(0.0);
+    }
+    for (j = 4; j < GR_TR_SUN_DIRS; j++) {
+        n += gr_transport_sun_dir_visible(tr, p, j);
+    }
+    return (gr_real)n / (gr_real)GR_TR_SUN_DIRS;
 }
 
 gr_vec3 gr_transport_sun_irradiance(const gr_transport *tr, gr_vec3 p, gr_vec3 n)
 {
     gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
-    gr_real c = gr_v3_dot(n, tr->sun_w), l = 0;
-    if (!tr->sun_up || !(c > GR_R(0.0)) || !gr_transport_sun_visible(tr, p)) {
+    gr_real c = gr_v3_dot(n, tr->sun_w), l = 0, vis = 0;
+    if (!tr->sun_up || !(c > GR_R(0.0))) {
+        return e;
+    }
+    vis = gr_transport_sun_visible(tr, p);
+    if (!(vis > GR_R(0.0))) {
         return e;
     }
     l = (p.y < GR_R(0.0)) ? (-p.y / tr->sun_w.y) : GR_R(0.0);
-    return gr__tr_sun_at(tr, l, c);
+    return gr__tr_sun_at(tr, l, c * vis);
 }
 
 gr_vec3 gr__tr_sun_at(const gr_transport *tr, gr_real l, gr_real k)

@@ -221,6 +221,20 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         }
         tr->sun_e = gr_v3_scale(tr->sun.irradiance, t);
     }
+    /* The disc: its radiometry stays that of the centre direction (T, the
+     * beam's narrowing and its path length vary by well under a per cent
+     * across a few degrees); what the disc changes is how much of it a
+     * point sees past the rock (gr_transport_sun_visible). */
+    tr->sun_s2 = GR_R(0.0);
+    tr->sun_du = gr_v3(1.0f, 0.0f, 0.0f);
+    tr->sun_dv = gr_v3(0.0f, 0.0f, 1.0f);
+    if (tr->sun_up && tr->sun.cos_radius < GR_R(1.0)) {
+        gr_vec3 up = (gr_absr(tr->sun.dir.y) < GR_R(0.9)) ? gr_v3(0.0f, 1.0f, 0.0f)
+                                                          : gr_v3(1.0f, 0.0f, 0.0f);
+        tr->sun_s2 = GR_R(0.5) * (GR_R(1.0) - tr->sun.cos_radius);
+        tr->sun_du = gr_v3_normalize(gr_v3_cross(up, tr->sun.dir));
+        tr->sun_dv = gr_v3_cross(tr->sun.dir, tr->sun_du);
+    }
     gr_error_clear(err);
     return GR_OK;
 }
@@ -312,7 +326,7 @@ void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
     for (i = i0; tr->sun_v != NULL && i < i1 && i < n; i++) {
         int is_floor = 0;
         gr_vec3 p = item_pos(tr, nf + i, &is_floor);
-        tr->sun_v[i] = gr_transport_sun_visible(tr, p) ? 1.0f : 0.0f;
+        tr->sun_v[i] = (float)gr_transport_sun_visible(tr, p);
     }
 }
 
@@ -566,9 +580,11 @@ static void vol_interp(const gr_transport *tr, gr_vec3 p, gr_real *out)
     }
 }
 
-/* The sun's visibility at p under the water: traced, or (sun grid)
- * interpolated between the volume points, a number in [0, 1]. */
-static gr_real sun_vis(const gr_transport *tr, gr_vec3 p)
+/* The sun's visibility at p under the water, a number in [0, 1]: traced
+ * (j < 0: the visible fraction of the disc; j >= 0: direction j of its
+ * pattern alone, so that the steps along a ray share the pattern out), or
+ * (sun grid) interpolated between the volume points. */
+static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
 {
     int ix = 0, iz = 0, iy = 0;
     gr_real fx = 0, fz = 0, fy = 0;
@@ -576,7 +592,10 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p)
     const float *v = tr->sun_v;
     gr_real a, b, c, d;
     if (v == NULL) {
-        return gr_transport_sun_visible(tr, p) ? GR_R(1.0) : GR_R(0.0);
+        if (j < 0) {
+            return gr_transport_sun_visible(tr, p);
+        }
+        return gr_transport_sun_dir_visible(tr, p, j) ? GR_R(1.0) : GR_R(0.0);
     }
     if (!tr->sun_up) {
         return GR_R(0.0);
@@ -678,7 +697,9 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         /* Eq. 10 with the exponentials integrated exactly over the step;
          * the visibility at the step's midpoint. */
         if (tr->sun_up) {
-            gr_real vis = sun_vis(tr, p);
+            /* 5 is prime to GR_TR_SUN_DIRS: 16 steps visit every
+             * direction of the disc's pattern once, rings mixed. */
+            gr_real vis = sun_vis(tr, p, (s * 5) % GR_TR_SUN_DIRS);
             for (c = 0; c < 3 && vis > GR_R(0.0); c++) {
                 sun_acc[c] += vis * gr__tr_seg_exp(ksun[c], l0, l1);
             }
@@ -723,7 +744,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             if (tr->sun_up) {
                 /* eq. 6: T L_sun exp(-sigma_t L') V (n_P . w'_sun) */
                 gr_real lp = tr->depth / tr->sun_w.y;
-                esun = gr__tr_sun_at(tr, lp, sun_vis(tr, bottom) * tr->sun_w.y);
+                esun = gr__tr_sun_at(tr, lp, sun_vis(tr, bottom, -1) * tr->sun_w.y);
             }
             out->floor_sky = v3_pos(gr_v3_mul(gr_v3_mul(fr, att), gr_v3(fl_sky[0], fl_sky[1], fl_sky[2])));
             out->floor_sun = gr_v3_mul(gr_v3_mul(fr, att), esun);

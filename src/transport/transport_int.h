@@ -36,5 +36,12 @@ gr_vec3 gr__tr_sun_at(const gr_transport *tr, gr_real l, gr_real k);
  * the upper hemisphere, uniform in cos theta and phi, jittered by the
  * hash h: the precompute's rays and the reference's directions. */
 gr_vec3 gr__tr_stratum_dir(int j, int nt, int np, uint64_t h);
+/* The air direction toward the point (u, v) of [0, 1)^2 mapped onto the
+ * sun's disc, uniform in solid angle: sin(alpha / 2) = sqrt(u) sin(r / 2)
+ * from the centre, azimuth 2 pi v. The centre for a delta sun. */
+gr_vec3 gr__tr_sun_disc_dir(const gr_transport *tr, gr_real u, gr_real v);
+/* Both segments clear from p toward the sun along the air direction a
+ * of its disc? 0 if a is not above the horizon. */
+int gr__tr_sun_dir_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 a);
 
 #endif

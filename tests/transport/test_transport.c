@@ -215,6 +215,78 @@ static void test_reference_converges(void **state)
     teardown(&w);
 }
 
+/* The ruler converges for every part: over 32 seeds (pixel keys) at one
+ * open-water pixel, each part's standard deviation must fall as
+ * 1/sqrt(spp), so 16 times the samples gives 0.25 times the spread; the
+ * check allows 0.35 (the spread of a spread measured on 32 seeds is
+ * about 1/sqrt(64) = 12 %). With g = 0 and g = 0.9, a sky and a sun
+ * (with a disc, so its directions are sampled too) together. A part
+ * that is exact (no spread at 256 spp) must stay exact. */
+static void part_values(const gr_tr_parts *o, double v[4])
+{
+    v[0] = (double)o->floor_sky.z;
+    v[1] = (double)o->floor_sun.z;
+    v[2] = (double)o->scat_sky.z;
+    v[3] = (double)o->scat_sun.z;
+}
+
+static void test_reference_spread_falls(void **state)
+{
+    static const char *names[4] = {"floor-sky", "floor-sun", "scatter-sky", "scatter-sun"};
+    static const float gs[2] = {0.0f, 0.9f};
+    static const int spp[2] = {256, 4096};
+    enum { SEEDS = 32 };
+    int gi = 0, k = 0, q = 0, i = 0;
+    (void)state;
+    for (gi = 0; gi < 2; gi++) {
+        world w;
+        double sd[2][4];
+        gr_vec3 d = gr_v3_normalize(gr_v3(0.3f, -1.0f, 0.2f));
+        open_sea(&w);
+        w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+        w.s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
+        w.s.water.depth = 5.0f;
+        w.s.water.g = gs[gi];
+        w.s.sun.angular_radius = 2.0f;
+        setup(&w);
+        for (k = 0; k < 2; k++) {
+            double sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
+            for (i = 0; i < SEEDS; i++) {
+                gr_tr_parts o;
+                double v[4];
+                gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), d, spp[k],
+                                       (uint64_t)(1000 * k + i), NULL, NULL, &o);
+                part_values(&o, v);
+                for (q = 0; q < 4; q++) {
+                    sum[q] += v[q];
+                    sum2[q] += v[q] * v[q];
+                }
+            }
+            for (q = 0; q < 4; q++) {
+                double m = sum[q] / SEEDS, var = (sum2[q] - SEEDS * m * m) / (SEEDS - 1);
+                assert_true(m > 0.0);
+                sd[k][q] = (var > 0.0) ? sqrt(var) : 0.0;
+                /* (a spread below float rounding of the mean is none) */
+                if (sd[k][q] < 1e-6 * m) {
+                    sd[k][q] = 0.0;
+                }
+            }
+        }
+        for (q = 0; q < 4; q++) {
+            print_message("reference, g %.1f, %-11s: sd %.3g at 256 spp, %.3g at 4096 (ratio %.3f; "
+                          "ideal 0.25)\n",
+                          (double)gs[gi], names[q], sd[0][q], sd[1][q],
+                          sd[0][q] > 0.0 ? sd[1][q] / sd[0][q] : 0.0);
+            if (sd[0][q] == 0.0) {
+                assert_true(sd[1][q] == 0.0);
+            } else {
+                assert_true(sd[1][q] <= 0.35 * sd[0][q]);
+            }
+        }
+        teardown(&w);
+    }
+}
+
 static void test_no_scattering_without_sigma_s(void **state)
 {
     world w;
@@ -356,8 +428,9 @@ static void test_underwater_opening(void **state)
      * opening reaches the floor near the wall... */
     {
         gr_vec3 p = gr_v3(0.0f, -20.0f, 7.0f);
-        int vis_full = gr_transport_sun_visible(&full.tr, p);
-        int vis_paper = gr_transport_sun_visible(&paper.tr, p);
+        /* (a delta sun: all or nothing) */
+        int vis_full = gr_transport_sun_visible(&full.tr, p) == GR_R(1.0);
+        int vis_paper = gr_transport_sun_visible(&paper.tr, p) == GR_R(1.0);
         /* from (0,-20,7) toward the sun: tan(20.5 deg) * 20 = 7.5 m of
          * horizontal travel; it meets the wall z = 10 at y = -12, below
          * the opening: rock in the full test, ignored by the paper's. */
@@ -471,6 +544,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fast_matches_closed_form),
         cmocka_unit_test(test_reference_converges),
+        cmocka_unit_test(test_reference_spread_falls),
         cmocka_unit_test(test_no_scattering_without_sigma_s),
         cmocka_unit_test(test_closed_box_is_dark),
         cmocka_unit_test(test_underwater_opening),

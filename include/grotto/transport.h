@@ -61,6 +61,9 @@ typedef struct gr_transport {
     gr_real g, ior, depth;
     int physical;      /* 1: n^2 radiance and beam narrowing (default) */
     int underwater;    /* 1: the segment under the water is tested too */
+    /* per channel, 1/m: vol_e is stored times exp(vol_rate * depth), so
+     * that its depth profile is nearly flat between levels */
+    gr_vec3 vol_rate;
     /* the grids: nodes at x0 + i (x1 - x0) / (nx - 1), likewise z; the
      * volume's depth levels at y = -depth * k / (ny - 1) */
     gr_real x0, z0, x1, z1;
@@ -81,6 +84,10 @@ typedef struct gr_transport {
      * W_c,k(w_v) = integral S'_c(w) rho(w . w_v) y_k(w) dw, so eq. 11 is
      * sigma_s E_v . W; 3 * nc floats a node (NULL with triple) */
     gr_real *sky_wt;
+    /* the Gram matrix of the basis over the Snell window, factored
+     * (LDL^T, nc x nc doubles): the sky's coefficients are its least-
+     * squares fit there (gr_transport_set_sky) */
+    double *gram;
     gr_sh_gaunt_entryf *gaunt;
     size_t n_gaunt;
     gr_real hg_zonal[8];

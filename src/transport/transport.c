@@ -21,12 +21,13 @@
 #include "grotto/optics.h"
 
 #define TR_FIELD_LIMIT ((uint64_t)1 << 28) /* floats of the two fields */
-#define TR_KEY_VERSION 1u
+#define TR_KEY_VERSION 2u /* 2: the volume field normalised by vol_rate */
+#define VOL_S GR_R(1.2)    /* the mean path factor 1 / cos(theta_w) taken out */
 
 /* Floats and bytes of each part of the block. */
 typedef struct tr_layout {
-    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f;
-    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, total;
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d;
+    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, off_gram, total;
 } tr_layout;
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
@@ -77,6 +78,9 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     off = align16(off + (size_t)lo->sun_f * sizeof(float));
     lo->off_wt = off;
     off = align16(off + (size_t)lo->wt_f * sizeof(gr_real));
+    lo->gram_d = nc * nc;
+    lo->off_gram = off;
+    off = align16(off + (size_t)lo->gram_d * sizeof(double));
     lo->total = off;
     return GR_OK;
 }
@@ -163,6 +167,18 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->depth = s->water.depth;
     tr->physical = !s->render.paper_interface;
     tr->underwater = !s->render.above_water_only;
+    /* The volume field falls with depth about as exp(-sigma_t depth s)
+     * with s = 1 / cos(theta_w) in [1, 1.5] over the window, which linear
+     * interpolation between depth levels overestimates (by 7 % in red at
+     * 20 m with 8 levels). Stored times exp(+sigma_t VOL_S depth), the
+     * field varies as exp(-sigma_t depth (s - VOL_S)) between levels,
+     * several times less; the rate is capped so that the factor stays
+     * below e^60 at the floor (float range, turbid water). */
+    {
+        gr_vec3 r = gr_v3_scale(tr->sigma_t, VOL_S);
+        gr_real cap = GR_R(60.0) / gr_maxr(s->water.depth, GR_R(1e-3));
+        tr->vol_rate = gr_v3(gr_minr(r.x, cap), gr_minr(r.y, cap), gr_minr(r.z, cap));
+    }
     gr_transport_extent(s, mesh, ext);
     tr->x0 = ext[0];
     tr->z0 = ext[1];
@@ -189,6 +205,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->gaunt = (gr_sh_gaunt_entryf *)(void *)(base + lo.off_gaunt);
     tr->sun_v = (lo.sun_f > 0) ? (float *)(void *)(base + lo.off_sun) : NULL;
     tr->sky_wt = (lo.wt_f > 0) ? (gr_real *)(void *)(base + lo.off_wt) : NULL;
+    tr->gram = (double *)(void *)(base + lo.off_gram);
     for (n = 0; n < lo.off_gaunt; n++) {
         base[n] = 0;
     }
@@ -243,6 +260,9 @@ uint32_t gr_transport_points(const gr_transport *tr)
 {
     return (uint32_t)((tr->fnx * tr->fnz) + (tr->vnx * tr->vnz * tr->vny));
 }
+
+/* The channel c of a vector. */
+static gr_real ch(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
 
 static gr_real lerp(gr_real a, gr_real b, int i, int n)
 {
@@ -311,7 +331,16 @@ void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
         if (is_floor) {
             out = &tr->floor_e[(size_t)i * 3u * (size_t)nc];
         } else {
+            /* Stored with the mean attenuation from the surface taken
+             * out (see vol_rate), put back exactly along the view ray. */
+            int c = 0;
             out = &tr->vol_e[(size_t)(i - (uint32_t)(tr->fnx * tr->fnz)) * 3u * (size_t)nc];
+            for (c = 0; c < 3; c++) {
+                double f = gr_exp((double)ch(tr->vol_rate, c) * (double)(-p.y));
+                for (k = 0; k < nc; k++) {
+                    acc[(c * nc) + k] *= f;
+                }
+            }
         }
         for (k = 0; k < 3 * nc; k++) {
             out[k] = (float)acc[k];
@@ -348,14 +377,91 @@ static gr_vec3 table_dir(const gr_transport *tr, int i, int j)
     return gr_v3(qx * s, -gr_sqrtf(GR_R(1.0) - (q2 * s * s)), qz * s);
 }
 
+/* LDL^T of the symmetric n x n matrix a (row-major, lower triangle
+ * read), in place: L below the diagonal (unit diagonal implied), D on it.
+ * No square roots, so no libm and the same bits everywhere. */
+static void ldl_factor(double *a, int n)
+{
+    int i = 0, j = 0, k = 0;
+    for (j = 0; j < n; j++) {
+        double d = a[(j * n) + j];
+        for (k = 0; k < j; k++) {
+            d -= a[(j * n) + k] * a[(j * n) + k] * a[(k * n) + k];
+        }
+        a[(j * n) + j] = d;
+        for (i = j + 1; i < n; i++) {
+            double v = a[(i * n) + j];
+            for (k = 0; k < j; k++) {
+                v -= a[(i * n) + k] * a[(j * n) + k] * a[(k * n) + k];
+            }
+            a[(i * n) + j] = v / d;
+        }
+    }
+}
+
+/* x = A^-1 x with A factored by ldl_factor. */
+static void ldl_solve(const double *a, int n, double *x)
+{
+    int i = 0, k = 0;
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < i; k++) {
+            x[i] -= a[(i * n) + k] * x[k];
+        }
+    }
+    for (i = 0; i < n; i++) {
+        x[i] /= a[(i * n) + i];
+    }
+    for (i = n; i-- > 0;) {
+        for (k = i + 1; k < n; k++) {
+            x[i] -= a[(k * n) + i] * x[k];
+        }
+    }
+}
+
+/* Replaces each channel's nc coefficients at v by the fit: A^-1 v. */
+static void fit_coeffs(const gr_transport *tr, gr_real *v)
+{
+    int c = 0, k = 0, nc = tr->nc;
+    double x[GR_TR_MAX_COEFFS];
+    for (c = 0; c < 3; c++) {
+        for (k = 0; k < nc; k++) {
+            x[k] = (double)v[(c * nc) + k];
+        }
+        ldl_solve(tr->gram, nc, x);
+        for (k = 0; k < nc; k++) {
+            v[(c * nc) + k] = (gr_real)x[k];
+        }
+    }
+}
+
+/* ---- the sky's coefficients: a fit over the Snell window ----
+ *
+ * The fields E_f and E_v are zero outside the critical cone (no sky light
+ * comes from there), so the sky function S' may be anything there without
+ * changing the exact integral of S' E. Its SH dot product does change:
+ * with S' projected as zero outside, the window's edge is a step in both
+ * factors, and four bands of a step lose 4-14 % of the light in open
+ * water. So S' is not projected but fitted: its coefficients are those of
+ * the band-limited function G closest to S' in the least-squares sense
+ * OVER THE WINDOW ONLY (G is free outside it). Then sum_k E_k G_k is the
+ * integral of E G exactly (G is in the span), and G = S' on the window up
+ * to the fit's residual: a constant sky is fitted exactly, a smooth one to
+ * a fraction of a per cent, and a field that is only a sliver of the
+ * window (under the rock) is weighed against the right sky there too.
+ * The fit is G = A^-1 b, with b the plain projection over the window and
+ * A_ij = integral over the window of y_i y_j (the Gram matrix, positive
+ * definite: no polynomial vanishes on an open cap), factored once per
+ * sky. The same for the table's product S' rho. The paper's triple
+ * product keeps the plain projection (its Gaunt product assumes it). */
+
 /* W_c,k(w_v) = integral S'_c(w) rho(w . w_v) y_k(w) dw at every node: the
  * sky and the exact phase function together, projected on the basis the
- * volume field E_v is in. Eq. 11 is then exact up to E_v's own band limit
- * (the paper's triple product also truncates rho, which for sea water's
- * forward peak, g ~ 0.9, is far from band-limited). A midpoint rule of
- * 64 x 128 cells over the air's hemisphere, each direction's sky, basis
- * and weight computed once and spread over every node, summed in a fixed
- * order. */
+ * volume field E_v is in, then fitted over the window (above). Eq. 11 is
+ * then exact up to the fit's residual (the paper's triple product also
+ * truncates rho, which for sea water's forward peak, g ~ 0.9, is far from
+ * band-limited). A midpoint rule of 64 x 128 cells over the air's
+ * hemisphere, each direction's sky, basis and weight computed once and
+ * spread over every node, summed in a fixed order. */
 static void scatter_table(gr_transport *tr, const gr_sky *sky)
 {
     const int nt = 64, np = 128, nodes = GR_TR_TABLE * GR_TR_TABLE;
@@ -392,6 +498,9 @@ static void scatter_table(gr_transport *tr, const gr_sky *sky)
                 }
             }
         }
+    }
+    for (q = 0; q < nodes; q++) {
+        fit_coeffs(tr, &tr->sky_wt[(size_t)q * 3u * (size_t)nc]);
     }
 }
 
@@ -443,6 +552,9 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
     for (k = 0; k < 3 * nc; k++) {
         acc[k] = 0.0;
     }
+    for (k = 0; k < nc * nc; k++) {
+        tr->gram[k] = 0.0;
+    }
     for (i = 0; i < nt; i++) {
         gr_real ca = (GR_R(i) + GR_R(0.5)) / (gr_real)nt;
         gr_real sa = gr_sqrtf(GR_R(1.0) - (ca * ca));
@@ -454,6 +566,12 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
             double jac = da * (double)ca /
                          ((double)tr->ior * (double)tr->ior * (double)w.y);
             gr_sh_eval_f(tr->bands, w, y);
+            for (k = 0; k < nc; k++) {
+                int q = 0;
+                for (q = 0; q <= k; q++) {
+                    tr->gram[(k * nc) + q] += (double)y[k] * (double)y[q] * jac;
+                }
+            }
             for (k = 0; k < nc; k++) {
                 double yk = (double)y[k] * jac;
                 acc[k] += (double)L.x * yk;
@@ -469,6 +587,8 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
         gr_sh_product_matrixf(tr->gaunt, tr->n_gaunt, tr->bands, &tr->sky_w[c * nc],
                               &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc]);
     }
+    ldl_factor(tr->gram, nc);
+    fit_coeffs(tr, tr->sky_w);
     if (tr->sky_wt != NULL) {
         scatter_table(tr, sky);
     }
@@ -643,8 +763,6 @@ static gr_real dot_n(const gr_real *a, const gr_real *b, int n)
     return s;
 }
 
-/* The channel c of a vector. */
-static gr_real ch(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
 
 void gr__tr_parts_zero(gr_tr_parts *o)
 {
@@ -659,7 +777,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     gr_real exit = 0, len = 0, lend = 0, dl = 0, ph_sun = 0;
     gr_real rho[GR_TR_MAX_COEFFS], e[3 * GR_TR_MAX_COEFFS], acc[3 * GR_TR_MAX_COEFFS];
     gr_real wsk[GR_TR_MAX_COEFFS];
-    gr_real ksun[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
+    gr_real ksun[3], kvol[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
     int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
     gr_hit h;
 
@@ -681,6 +799,10 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     }
     ph_sun = gr_transport_phase(tr, gr_v3_dot(tr->sun_w, wv));
     for (c = 0; c < 3; c++) {
+        /* The volume field carries exp(+vol_rate depth) (precompute);
+         * the view ray's depth is l |wv.y|, so the step weight folds its
+         * exp(-vol_rate l |wv.y|) into the exact integral of each step. */
+        kvol[c] = ch(sig_t, c) + (ch(tr->vol_rate, c) * -wv.y);
         /* The sun's path to depth z = l |wv.y| is z / sun_w.y long. */
         ksun[c] = ch(sig_t, c) * (GR_R(1.0) + (-wv.y / tr->sun_w.y));
     }
@@ -689,7 +811,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         gr_vec3 p = gr_v3_madd(x, wv, GR_R(0.5) * (l0 + l1));
         vol_interp(tr, p, e);
         for (c = 0; c < 3; c++) {
-            gr_real seg = gr__tr_seg_exp(ch(sig_t, c), l0, l1);
+            gr_real seg = gr__tr_seg_exp(kvol[c], l0, l1);
             for (k = 0; k < nc; k++) {
                 acc[(c * nc) + k] += e[(c * nc) + k] * seg;
             }

@@ -10,8 +10,7 @@
  *   - a box whose only opening is under the water: light still arrives,
  *     and the underwater wall's shadow, which the paper's above-water test
  *     misses;
- *   - the fast path's sky term against the reference where the SH are
- *     exact enough (open water, a constant sky);
+ *   - (the sky's parts against their closed forms: test_closed_form.c);
  *   - determinism of the precompute for any split of the work.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -441,69 +440,6 @@ static void test_underwater_opening(void **state)
     teardown(&paper);
 }
 
-/* Open water under a constant sky: the fields are the same everywhere
- * and smooth enough for 4 bands away from the Snell window's edge; the
- * fast floor term must agree with the reference to a few per cent. */
-static void test_fast_sky_against_reference(void **state)
-{
-    world w;
-    gr_tr_parts o, r;
-    gr_vec3 d = gr_v3_normalize(gr_v3(0.2f, -1.0f, 0.1f));
-    double rel = 0;
-    (void)state;
-    open_sea(&w);
-    w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
-    w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
-    w.s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
-    w.s.render.rays = 4096;
-    setup(&w);
-    gr_transport_pixel(&w.tr, gr_v3(0.0f, 0.0f, 0.0f), d, NULL, NULL, &o);
-    gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), d, 16384, 3, NULL, NULL, &r);
-    rel = fabs((double)o.floor_sky.z - (double)r.floor_sky.z) / (double)r.floor_sky.z;
-    print_message("open water, constant sky: floor-sky fast %.5g reference %.5g (%.2f%%)\n",
-                  (double)o.floor_sky.z, (double)r.floor_sky.z, 100.0 * rel);
-    assert_true(r.floor_sky.z > 0.0f);
-    assert_true(rel < 0.05);
-    teardown(&w);
-}
-
-/* The sky's scattering in open water under a constant sky, g = 0.9 (sea
- * water's forward peak, seen from above as back-scatter): the table of
- * the sky times the exact phase function (the default) must agree with
- * the reference to a few per cent; the paper's triple product, which
- * truncates the phase function to 4 bands too, is printed for the
- * record (docs/transport.md). */
-static void test_scatter_sky_against_reference(void **state)
-{
-    world w, t;
-    gr_tr_parts o, ot, r;
-    gr_vec3 d = gr_v3_normalize(gr_v3(0.3f, -1.0f, 0.2f));
-    double rel = 0, rel_t = 0;
-    (void)state;
-    open_sea(&w);
-    w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
-    w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
-    w.s.water.g = 0.9f;
-    w.s.render.rays = 4096;
-    world_copy(&t, &w);
-    t.s.render.scatter_triple = 1;
-    setup(&w);
-    setup(&t);
-    gr_transport_pixel(&w.tr, gr_v3(0.0f, 0.0f, 0.0f), d, NULL, NULL, &o);
-    gr_transport_pixel(&t.tr, gr_v3(0.0f, 0.0f, 0.0f), d, NULL, NULL, &ot);
-    gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), d, 65536, 5, NULL, NULL, &r);
-    rel = fabs((double)o.scat_sky.z - (double)r.scat_sky.z) / (double)r.scat_sky.z;
-    rel_t = fabs((double)ot.scat_sky.z - (double)r.scat_sky.z) / (double)r.scat_sky.z;
-    print_message("open water, constant sky, g 0.9: scatter-sky reference %.5g, table %.5g "
-                  "(%.2f%%), triple product %.5g (%.1f%%)\n",
-                  (double)r.scat_sky.z, (double)o.scat_sky.z, 100.0 * rel, (double)ot.scat_sky.z,
-                  100.0 * rel_t);
-    assert_true(r.scat_sky.z > 0.0f);
-    assert_true(rel < 0.05);
-    teardown(&w);
-    teardown(&t);
-}
-
 static void test_precompute_split_independent(void **state)
 {
     world a, b;
@@ -548,8 +484,6 @@ int main(void)
         cmocka_unit_test(test_no_scattering_without_sigma_s),
         cmocka_unit_test(test_closed_box_is_dark),
         cmocka_unit_test(test_underwater_opening),
-        cmocka_unit_test(test_fast_sky_against_reference),
-        cmocka_unit_test(test_scatter_sky_against_reference),
         cmocka_unit_test(test_precompute_split_independent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -25,6 +25,7 @@
 #include "bench_int.h"
 #include "cli.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -181,6 +182,64 @@ static double mean_part(const gr_fl_pixel *a, size_t n, int k)
     return (m > 0) ? s / (double)m : 0.0;
 }
 
+/* The water pixels under the rock: the camera ray's point on the mean
+ * surface has rock straight above it (the vault). mask[i] = 1 there. */
+static size_t under_roof(const gr_scene *s, const cli_world *world, int w, int h,
+                         unsigned char *mask)
+{
+    gr_camera cam;
+    gr_error err;
+    size_t n = 0;
+    int x = 0, y = 0;
+    if (gr_camera_init(&cam, &s->camera, w, h, &err) != GR_OK || world->mesh.n_tris == 0) {
+        memset(mask, 0, (size_t)w * (size_t)h);
+        return 0;
+    }
+    for (y = 0; y < h; y++) {
+        for (x = 0; x < w; x++) {
+            gr_ray r = gr_camera_ray(&cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+            unsigned char *m = &mask[(size_t)y * (size_t)w + (size_t)x];
+            *m = 0;
+            if (r.dir.y < GR_R(0.0) && r.org.y > GR_R(0.0)) {
+                gr_real t = -r.org.y / r.dir.y;
+                gr_ray up;
+                up.org = gr_v3(r.org.x + t * r.dir.x, GR_R(1e-3), r.org.z + t * r.dir.z);
+                up.dir = gr_v3(0.0f, 1.0f, 0.0f);
+                up.tmin = GR_R(0.0);
+                up.tmax = FLT_MAX;
+                *m = (unsigned char)gr_bvh_occluded(world->bvh, &up);
+                n += *m;
+            }
+        }
+    }
+    return n;
+}
+
+/* Mean of part k (channels averaged) over the water pixels of mask. */
+static double region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k)
+{
+    double sum = 0.0;
+    size_t i = 0, m = 0;
+    for (i = 0; i < n; i++) {
+        if (a[i].water && mask[i]) {
+            gr_vec3 x = part(&a[i], k);
+            sum += ((double)x.x + (double)x.y + (double)x.z) / 3.0;
+            m++;
+        }
+    }
+    return (m > 0) ? sum / (double)m : 0.0;
+}
+
+/* Parts that the fast path computes with the reference's own code, so
+ * that their "error" is 0 by construction, not a measurement: the
+ * reflection (one ray per pixel in both), the rock under the water (the
+ * same hit and the same rock shading), and the floor's sun light when the
+ * sun is a delta traced at the floor point in both. */
+static int shared_part(const gr_scene *s, int k)
+{
+    return k == 0 || k == 6 || (k == 2 && !(s->sun.angular_radius > 0.0f) && !s->render.sun_grid);
+}
+
 /* The parts of scene s (with its method) at w x h into a fresh array. */
 static gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
                               double *secs, gr_error *err)
@@ -221,6 +280,9 @@ int cli_bench_transport(int argc, char **argv)
     double m_pre1 = 0, m_preA = 0, m_fr1 = 0, m_frA = 0, t_fast = 0, t_ref = 0, t_grid = 0;
     double err_fast[N_PARTS], err_grid[N_PARTS], err_paper[N_PARTS], err_occl[N_PARTS];
     double noise[N_PARTS], mean_ref[N_PARTS], mean_paper[N_PARTS], mean_fast[N_PARTS];
+    double roof_ref[N_PARTS], roof_ref2[N_PARTS], roof_fast[N_PARTS];
+    size_t n_roof = 0;
+    unsigned char *mask = NULL;
     gr_fl_pixel *ref = NULL, *ref2 = NULL, *fast = NULL, *grid = NULL, *paper = NULL,
                 *occl = NULL;
     gr_status st = GR_OK;
@@ -366,6 +428,18 @@ int cli_bench_transport(int argc, char **argv)
             mean_paper[k] = mean_part(paper, n, k);
             mean_fast[k] = mean_part(fast, n, k);
         }
+        mask = (unsigned char *)malloc(n);
+        if (mask == NULL) {
+            st = gr_error_set(&err, GR_ENOMEM, "out of memory");
+        } else {
+            n_roof = under_roof(&s, &world, aw, ah, mask);
+            for (k = 0; k < N_PARTS; k++) {
+                roof_ref[k] = region_mean(ref, mask, n, k);
+                roof_ref2[k] = region_mean(ref2, mask, n, k);
+                roof_fast[k] = region_mean(fast, mask, n, k);
+            }
+        }
+        free(mask);
     }
     free(ref);
     free(ref2);
@@ -401,11 +475,15 @@ int cli_bench_transport(int argc, char **argv)
             printf("\"%s\": {\"rrmse_fast\": %.6g, \"rrmse_sun_grid\": %.6g, "
                    "\"rrmse_paper_interface\": %.6g, \"rrmse_paper_occlusion\": %.6g, "
                    "\"reference_noise\": %.6g, \"mean_reference\": %.6g, "
-                   "\"mean_fast\": %.6g, \"mean_paper_interface\": %.6g}%s",
+                   "\"mean_fast\": %.6g, \"mean_paper_interface\": %.6g, "
+                   "\"under_roof_reference\": %.6g, \"under_roof_reference2\": %.6g, "
+                   "\"under_roof_fast\": %.6g, \"same_code\": %s}%s",
                    part_names[k], err_fast[k], err_grid[k], err_paper[k], err_occl[k], noise[k],
-                   mean_ref[k], mean_fast[k], mean_paper[k], (k + 1 < N_PARTS) ? ", " : "");
+                   mean_ref[k], mean_fast[k], mean_paper[k], roof_ref[k], roof_ref2[k],
+                   roof_fast[k], shared_part(&s, k) ? "true" : "false",
+                   (k + 1 < N_PARTS) ? ", " : "");
         }
-        printf("}}\n");
+        printf("}, \"under_roof_pixels\": %lu}\n", (unsigned long)n_roof);
         return 0;
     }
     printf("grotto bench transport: N %dx%d, K %dx%dx%d, M %d, %d SH bands, %d threads\n",
@@ -428,10 +506,24 @@ int cli_bench_transport(int argc, char **argv)
     printf("  %-13s %10s %10s %10s %10s %10s %12s\n", "part", "fast", "sun grid", "paper n^2",
            "paper occl", "ref noise", "mean (ref)");
     for (k = 0; k < N_PARTS; k++) {
+        if (shared_part(&s, k)) {
+            printf("  %-13s %10s %10s %10.4f %10.4f %10.4f %12.4g\n", part_names[k], "same code",
+                   "same code", err_paper[k], err_occl[k], noise[k], mean_ref[k]);
+            continue;
+        }
         printf("  %-13s %10.4f %10.4f %10.4f %10.4f %10.4f %12.4g\n", part_names[k], err_fast[k],
                err_grid[k], err_paper[k], err_occl[k], noise[k], mean_ref[k]);
     }
-    printf("  (relative RMSE over water pixels against the reference of the default model)\n");
+    printf("  (relative RMSE over water pixels against the reference of the default model;\n"
+           "   'same code': the fast path computes that part as the reference does)\n");
+    printf("  under the rock (%lu water pixels with rock straight above): mean, fast / reference\n"
+           "  (and a second reference seed / the first, its noise):\n",
+           (unsigned long)n_roof);
+    for (k = 1; k < N_PARTS && n_roof > 0; k++) {
+        printf("    %-13s %12.4g %12.4g   %.3f  (%.3f)\n", part_names[k], roof_fast[k],
+               roof_ref[k], (roof_ref[k] > 0.0) ? roof_fast[k] / roof_ref[k] : 0.0,
+               (roof_ref[k] > 0.0) ? roof_ref2[k] / roof_ref[k] : 0.0);
+    }
     printf("  mean over water pixels, paper's interface / physical (both fast):\n");
     for (k = 1; k < N_PARTS; k++) {
         printf("    %-13s %.3f\n", part_names[k],

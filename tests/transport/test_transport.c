@@ -440,6 +440,129 @@ static void test_underwater_opening(void **state)
     teardown(&paper);
 }
 
+/* ---- the sun as a disc: the penumbra of a straight edge ----
+ * A plate at height H above the water covers x > 0; the floor is D deep.
+ * A floor point p sees the air direction a of the sun's disc through
+ * P' = p + (D / w.y) w (w = a refracted) unless P'.x + H a.x / a.y > 0.
+ * The visible fraction of the disc (uniform in solid angle) is computed
+ * here in double by a fine product rule over the disc, with this file's
+ * own Snell, and both methods must match it across the penumbra. */
+static double disc_fraction(const world *w, double px, double depth, double height)
+{
+    const int nu = 400, nv = 400;
+    double n = (double)w->s.water.ior, r = (double)w->s.sun.angular_radius * PI / 180.0;
+    gr_vec3 sf = gr_v3_normalize(w->s.sun.direction);
+    double c[3] = {(double)sf.x, (double)sf.y, (double)sf.z}, e1[3], e2[3], l = 0;
+    double sh = sin(0.5 * r);
+    int i = 0, j = 0, vis = 0;
+    /* any orthonormal pair across c */
+    e1[0] = c[2];
+    e1[1] = 0.0;
+    e1[2] = -c[0];
+    l = sqrt(e1[0] * e1[0] + e1[2] * e1[2]);
+    e1[0] /= l;
+    e1[2] /= l;
+    e2[0] = c[1] * e1[2] - c[2] * e1[1];
+    e2[1] = c[2] * e1[0] - c[0] * e1[2];
+    e2[2] = c[0] * e1[1] - c[1] * e1[0];
+    for (i = 0; i < nu; i++) {
+        /* uniform in solid angle: sin(alpha / 2) = sqrt(u) sin(r / 2) */
+        double s = sqrt((i + 0.5) / nu) * sh, al = 2.0 * asin(s);
+        for (j = 0; j < nv; j++) {
+            double ph = 2.0 * PI * (j + 0.5) / nv, a[3], wx, wy;
+            int k = 0;
+            for (k = 0; k < 3; k++) {
+                a[k] = cos(al) * c[k] + sin(al) * (cos(ph) * e1[k] + sin(ph) * e2[k]);
+            }
+            wx = a[0] / n;
+            wy = sqrt(1.0 - (a[0] * a[0] + a[2] * a[2]) / (n * n));
+            if (px + depth * wx / wy + height * a[0] / a[1] < 0.0) {
+                vis++;
+            }
+        }
+    }
+    return (double)vis / (double)(nu * nv);
+}
+
+static void test_sun_disc_penumbra(void **state)
+{
+    const double D = 2.0, H = 5.0;
+    world w, far;
+    gr_tr_parts o;
+    double x0 = 0, width = 0, lit = 0, dark = 0, norm = 0, worst_fast = 0, worst_ref = 0;
+    int i = 0, inside = 0;
+    (void)state;
+    open_sea(&w);
+    w.s.cave.none = 0;
+    w.s.water.depth = (float)D;
+    w.s.water.floor_albedo = gr_v3(0.5f, 0.5f, 0.5f);
+    w.s.sun.direction = gr_sun_direction_from_angles(60.0f, 90.0f);
+    w.s.sun.angular_radius = 3.0f;
+    quad(&w, gr_v3(0.0f, (float)H, -100.0f), gr_v3(0.0f, 0.0f, 200.0f), gr_v3(100.0f, 0.0f, 0.0f));
+    setup(&w);
+    /* where the disc's centre grazes the edge, and the penumbra's width
+     * from the geometry: the centre's ray moved by +-r at the edge */
+    {
+        /* The sun lies toward +x (azimuth 90), over the plate: its rays at polar angle th
+         * in the air (th' in the water) from p reach the plate's height
+         * shifted by D tan th' + H tan th, so the edge's shadow moves by
+         * that difference between the disc's near and far rims. */
+        gr_vec3 a = w.tr.sun.dir, wv = w.tr.sun_w;
+        double r = 3.0 * PI / 180.0, th = acos((double)a.y), n = (double)w.s.water.ior;
+        double lo = D * tan(asin(sin(th - r) / n)) + H * tan(th - r);
+        double hi = D * tan(asin(sin(th + r) / n)) + H * tan(th + r);
+        assert_true(fabs((double)a.z) < 1e-6 && a.x > 0.0f);
+        x0 = -(D * (double)wv.x / (double)wv.y + H * (double)a.x / (double)a.y);
+        width = hi - lo;
+        lit = -hi; /* x below this sees the whole disc past the edge */
+        dark = -lo; /* x above it, none of it */
+        print_message("penumbra from the disc's geometry: x in [%.4f, %.4f] m (%.4f wide), "
+                      "the centre's edge at %.4f\n",
+                      lit, dark, width, x0);
+    }
+    world_copy(&far, &w);
+    gr_transport_reference(&w.tr, &w.sky, gr_v3((float)(x0 - 2.0 * width), 0.0f, 0.0f),
+                           gr_v3(0.0f, -1.0f, 0.0f), 1024, 1, NULL, NULL, &o);
+    norm = (double)o.floor_sun.y;
+    assert_true(norm > 0.0);
+    for (i = -8; i <= 8; i++) {
+        double x = x0 + 0.6 * width * (double)i / 8.0;
+        double want = disc_fraction(&w, x, D, H);
+        double fast = (double)gr_transport_sun_visible(&w.tr, gr_v3((float)x, (float)-D, 0.0f));
+        double ref = 0;
+        gr_transport_reference(&w.tr, &w.sky, gr_v3((float)x, 0.0f, 0.0f),
+                               gr_v3(0.0f, -1.0f, 0.0f), 4096, (uint64_t)(i + 100), NULL, NULL, &o);
+        ref = (double)o.floor_sun.y / norm;
+        print_message("  x %+.4f: disc visible %.4f, fast %.4f, reference %.4f\n", x, want, fast,
+                      ref);
+        worst_fast = fmax(worst_fast, fabs(fast - want));
+        worst_ref = fmax(worst_ref, fabs(ref - want));
+        inside += (want > 0.0 && want < 1.0);
+    }
+    print_message("  worst |error|: fast %.4f (16 directions), reference %.4f (4096)\n", worst_fast,
+                  worst_ref);
+    /* the oracle's penumbra is as wide as the geometry says: fully lit
+     * and fully dark just outside half the width, neither just inside */
+    assert_true(inside >= 13); /* samples 0.075 widths apart: 13 within half a width */
+    assert_true(disc_fraction(&w, lit - 0.01 * width, D, H) == 1.0);
+    assert_true(disc_fraction(&w, dark + 0.01 * width, D, H) == 0.0);
+    assert_true(disc_fraction(&w, lit + 0.05 * width, D, H) < 1.0);
+    assert_true(disc_fraction(&w, dark - 0.05 * width, D, H) > 0.0);
+    /* 16 directions in 4 rings: a straight edge's fraction to within one
+     * direction and a half (1.5 / 16); the reference to its noise */
+    assert_true(worst_fast <= 1.5 / 16.0);
+    assert_true(worst_ref <= 0.01);
+    /* a delta sun: a step at the centre's edge */
+    w.s.sun.angular_radius = 0.0f;
+    teardown(&w);
+    setup(&w);
+    assert_true(gr_transport_sun_visible(&w.tr, gr_v3((float)(x0 - 0.01 * width), (float)-D, 0.0f)) ==
+                GR_R(1.0));
+    assert_true(gr_transport_sun_visible(&w.tr, gr_v3((float)(x0 + 0.01 * width), (float)-D, 0.0f)) ==
+                GR_R(0.0));
+    teardown(&w);
+}
+
 static void test_precompute_split_independent(void **state)
 {
     world a, b;
@@ -484,6 +607,7 @@ int main(void)
         cmocka_unit_test(test_no_scattering_without_sigma_s),
         cmocka_unit_test(test_closed_box_is_dark),
         cmocka_unit_test(test_underwater_opening),
+        cmocka_unit_test(test_sun_disc_penumbra),
         cmocka_unit_test(test_precompute_split_independent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

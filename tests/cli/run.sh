@@ -334,6 +334,15 @@ cmp -s "$T/c6.ppm" "$T/c7.ppm" && ok || bad "the stale-then-rewritten cache chan
 # The sky does not enter the fields: another sky reuses them silently.
 expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 --set sky.model=constant -o "$T/c8.ppm"
 [ -s "$T/err" ] && bad "a new sky invalidated the cache" || ok
+# The reference never reads the fields: it runs no precompute, so it
+# neither writes a cache nor shows the precompute's progress.
+expect 0 '' -- $G render $Q --method reference --spp 4 --cache "$T/ref.cache" -o "$T/r1.ppm"
+absent "$T/ref.cache"
+if command -v script >/dev/null 2>&1; then
+    script -qec "$G render $T/quick.ini --size 48x36 --method reference --spp 4 -o $T/r2.ppm" \
+        "$T/tty5" >/dev/null 2>&1
+    grep -q 'precompute' "$T/tty5" && bad "--method reference ran the precompute" || ok
+fi
 
 # bench transport: a smoke run (numbers never checked): one JSON object.
 expect 0 '' -- $G bench transport --help

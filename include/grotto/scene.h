@@ -138,6 +138,9 @@ typedef enum gr_method {
     GR_METHOD_REFERENCE        /* the same equations by brute force */
 } gr_method;
 
+/* Largest render.samples: S x S = 256 sub-pixel samples a pixel. */
+#define GR_SAMPLES_MAX 16
+
 typedef struct gr_render_desc {
     gr_method method;
     int threads;          /* 0 = all cores; 1..256 */
@@ -148,6 +151,8 @@ typedef struct gr_render_desc {
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
     int spp;              /* reference: samples per integral, 1..1048576 */
+    int samples;          /* S: S x S sub-pixel samples per pixel, box
+                             filtered, 1..GR_SAMPLES_MAX */
     int extent_auto;      /* 1: the grids' extent from the mesh */
     gr_real extent[4];    /* m: xmin zmin xmax zmax of the floor and
                              volume grids (min < max), unless extent_auto */

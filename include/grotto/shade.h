@@ -10,6 +10,13 @@
  * a per-vertex sky visibility precomputed with a fixed set of rays. Under
  * the water the first light shows nothing yet (transmission is issue 6).
  *
+ * Pixels are areas: with render.samples = S each pixel is the mean of S x S
+ * samples at the centres of its S x S sub-cells (a box filter, no jitter),
+ * taken as pixels of an image S times as wide and as tall: the image is
+ * then that larger image averaged in S x S blocks, to float rounding of the
+ * sum (the samples of pixel (x, y) are the larger image's pixels
+ * (S x + a, S y + b), with the same camera rays and the same random keys).
+ *
  * Memory: the caller owns every array; gr_first_light holds pointers.
  * Threads: gr_fl_render_rows is read-only on the context and writes only
  * its own rows, so rows may be rendered concurrently; the result does not
@@ -63,7 +70,11 @@ typedef struct gr_first_light {
                             * test oracle; same results, much slower) */
     const gr_sky *sky;
     gr_sun sun;
-    gr_camera cam;
+    gr_camera cam;         /* the image's camera: width x height */
+    int samples;           /* S, from render.samples: S x S samples a pixel */
+    gr_camera sub;         /* the camera of the sample grid, S width x
+                            * S height: sample (a, b) of pixel (x, y) is its
+                            * pixel (S x + a, S y + b); equal to cam at S = 1 */
     const gr_waves *waves; /* NULL, or a flat model: a still mirror; else
                             * reflection uses the wavy normal of
                             * gr_waves_sample (set by gr_fl_set_waves) */
@@ -80,10 +91,12 @@ typedef struct gr_first_light {
     gr_aov aov;    /* what the image shows */
 } gr_first_light;
 
-/* Sets up the context for an image of width x height. bvh, if not NULL,
+/* Sets up the context for an image of width x height, with
+ * scene->render.samples samples a side per pixel. bvh, if not NULL,
  * must have been built over mesh. normals and skyvis
  * point at n_verts and 6 * n_verts elements the caller owns. Does not yet
- * run the precompute. GR_OK or GR_EINVAL (bad camera). */
+ * run the precompute. GR_OK, GR_EINVAL (bad camera, render.samples outside
+ * [1, GR_SAMPLES_MAX]) or GR_ERANGE (S width or S height beyond an int). */
 GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
                             const gr_bvh *bvh, const gr_sky *sky, int width, int height,
                             gr_vec3 *normals, gr_real *skyvis, gr_error *err);
@@ -100,7 +113,11 @@ GR_API void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1);
 GR_API void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int reference,
                                 int spp);
 
-/* Renders rows [y0, y1) into img (width and height as given to init). */
+/* Renders rows [y0, y1) into img (width and height as given to init):
+ * each pixel the mean of its S x S camera rays through the sample grid's
+ * pixel centres (one ray through the pixel's centre at S = 1), summed in
+ * row-major order (sub-row b outer, sub-column a inner) and divided by
+ * S * S, in linear radiance of the AOV chosen. */
 GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img);
 
 /* Lets reflection use the wavy normal of waves (at the time of its last
@@ -109,11 +126,16 @@ GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image
  * surface, as in the paper. waves must outlive the context. */
 GR_API void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves);
 
-/* Shades the band gb holds (rows gb->y0 .. gb->y1 of img), from what the
- * rasterizer saw at each pixel: GR_GB_ROCK pixels (triangle id = cave
- * triangle index) as rock, GR_GB_WATER pixels (the surface grid: world
- * position and interpolated wavy normal) as water, and the rest along the
- * camera ray as gr_fl_radiance does (the sea beyond the grid, the sky). */
+/* Shades the band gb holds, from what the rasterizer saw at each sample:
+ * GR_GB_ROCK samples (triangle id = cave triangle index) as rock,
+ * GR_GB_WATER samples (the surface grid: world position and interpolated
+ * wavy normal) as water, and the rest along the camera ray as
+ * gr_fl_radiance does (the sea beyond the grid, the sky). gb is drawn with
+ * the sample grid's camera (fl->sub: S width columns, and rows gb->y0 ..
+ * gb->y1 of its S height rows); the pixels of img whose S sample rows all
+ * lie in the band get the mean of their S x S samples, in the order of
+ * gr_fl_render_rows, so bands should start and end on multiples of S. At
+ * S = 1 the band's rows are img's rows. */
 GR_API void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img);
 
 /* Everything one pixel shows, in parts (what the AOVs pick from). */
@@ -125,7 +147,8 @@ typedef struct gr_fl_pixel {
 } gr_fl_pixel;
 
 /* The parts of pixel (x, y) along the camera ray through its centre (the
- * ray-cast path, as gr_fl_render_rows; for measurements). */
+ * ray-cast path, as gr_fl_render_rows at S = 1; one ray whatever
+ * render.samples; for measurements). */
 GR_API void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out);
 
 /* Radiance along one camera ray (for tests and probes). */

@@ -170,6 +170,7 @@ static const key_def keys[] = {
     KINT("render", "sh_bands", V_INT, render.sh_bands, 1, 8),
     KINT("render", "steps", V_INT, render.steps, 1, 4096),
     KINT("render", "spp", V_INT, render.spp, 1, 1048576),
+    KINT("render", "samples", V_INT, render.samples, 1, GR_SAMPLES_MAX),
     KREAL("render", "extent", V_REAL4, SP_EXTENT, render.extent, -1e6f, 1e6f, 0, 0),
     KENUM("render", "interface", SP_INTERFACE, "physical, paper"),
     KENUM("render", "occlusion", SP_OCCLUSION, "full, above_water"),
@@ -262,18 +263,50 @@ static int find_key(int section, const char *name)
 /* "ior, sigma_a, ..." for the keys of a section. */
 static void known_keys(int section, char *buf, size_t cap)
 {
-    size_t len = 0;
+    char all[512];
+    size_t len = 0, cut = 0;
     int i = 0;
-    buf[0] = '\0';
+    all[0] = '\0';
     for (i = 0; i < N_KEYS; i++) {
         if (strcmp(keys[i].section, sections[section]) == 0) {
-            int n = snprintf(buf + len, cap - len, "%s%s", (len > 0) ? ", " : "", keys[i].name);
-            if (n < 0 || (size_t)n >= cap - len) {
-                return;
+            int n = snprintf(all + len, sizeof all - len, "%s%s", (len > 0) ? ", " : "",
+                             keys[i].name);
+            if (n < 0 || (size_t)n >= sizeof all - len) {
+                break;
             }
             len += (size_t)n;
         }
     }
+    if (cap == 0) {
+        return;
+    }
+    if (len < cap) {
+        memcpy(buf, all, len + 1);
+        return;
+    }
+    /* Too long for the line: the keys that fit, then ", ...". */
+    for (i = 0; (size_t)i + 1 < len; i++) {
+        if (all[i] == ',' && (size_t)i + sizeof ", ..." <= cap) {
+            cut = (size_t)i;
+        }
+    }
+    if (cut > 0) {
+        memcpy(buf, all, cut);
+        memcpy(buf + cut, ", ...", sizeof ", ...");
+    } else {
+        snprintf(buf, cap, "...");
+    }
+}
+
+/* "HEAD (known: KEYS)" for an unknown key of section: the list cut at a
+ * key, ending in ", ...", where the whole line would not fit in a
+ * gr_error. */
+static gr_status unknown_key(gr_error *err, const char *head, int section)
+{
+    char known[sizeof(((gr_error *)0)->msg)];
+    size_t used = strlen(head) + sizeof " (known: )";
+    known_keys(section, known, (used < sizeof known) ? sizeof known - used : 1);
+    return fail(err, GR_EFORMAT, "%s (known: %s)", head, known);
 }
 
 /* The documented range of a key: "[1, 2]", "(0, 179]", "[1, 16384]". */
@@ -871,10 +904,10 @@ static gr_status parse_line(gr_scene *s, pstate *ps, char *raw, size_t n, int li
     }
     ki = find_key(ps->section, key);
     if (ki < 0) {
-        char known[160];
-        known_keys(ps->section, known, sizeof known);
-        return fail(err, GR_EFORMAT, "%s:%d: unknown key '%s' in [%s] (known: %s)", ps->name, line,
-                    key, sections[ps->section], known);
+        char head[sizeof(((gr_error *)0)->msg)];
+        snprintf(head, sizeof head, "%s:%d: unknown key '%s' in [%s]", ps->name, line, key,
+                 sections[ps->section]);
+        return unknown_key(err, head, ps->section);
     }
     k = &keys[ki];
     if (vn == 0) {
@@ -1061,10 +1094,10 @@ gr_status gr_scene_set(gr_scene *s, const char *assignment, gr_error *err)
     }
     ki = find_key(sec, key);
     if (ki < 0) {
-        char known[160];
-        known_keys(sec, known, sizeof known);
-        return fail(err, GR_EFORMAT, "--set %s: unknown key '%s' in [%s] (known: %s)", assignment,
-                    key, sections[sec], known);
+        char head[sizeof(((gr_error *)0)->msg)];
+        snprintf(head, sizeof head, "--set %s: unknown key '%s' in [%s]", assignment, key,
+                 sections[sec]);
+        return unknown_key(err, head, sec);
     }
     if (vn == 0) {
         return fail(err, GR_EFORMAT, "--set %s: missing value", assignment);
@@ -1275,6 +1308,7 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "sh_bands = %d\n", s->render.sh_bands);
     put(&b, "steps = %d\n", s->render.steps);
     put(&b, "spp = %d\n", s->render.spp);
+    put(&b, "samples = %d\n", s->render.samples);
     if (s->render.extent_auto) {
         put(&b, "extent = auto\n");
     } else {

@@ -164,6 +164,7 @@ void gr_scene_default(gr_scene *s)
     s->render.sh_bands = 4;
     s->render.steps = 32;
     s->render.spp = 64;
+    s->render.samples = 1; /* one sample per pixel, at its centre */
     s->render.extent_auto = 1;
     s->render.extent[0] = -16.0f;
     s->render.extent[1] = -16.0f;

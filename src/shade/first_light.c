@@ -25,6 +25,11 @@
  * precomputed, since a mesh's winding may face either way.
  * Self-intersection policy: secondary rays start at the hit point moved
  * GR_FL_EPS along the normal on the side they leave from, with tmin 0.
+ * Pixels are areas (render.samples = S): a pixel is the mean of the S x S
+ * samples at its sub-cell centres, which are the pixels of the sample grid
+ * (an image S times as large, camera fl->sub) with that image's camera
+ * rays and random keys; the sum runs in a fixed order and is divided by
+ * S * S. At S = 1 a pixel is its one sample, as before.
  * Determinism: every pixel is a pure function of the scene; rows are
  * independent, so any split over threads gives the same bits.
  */
@@ -52,8 +57,23 @@ gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *m
     fl->reference = 0;
     fl->spp = 1;
     fl->aov = GR_AOV_BEAUTY;
+    fl->samples = scene->render.samples;
     gr_sun_init(&fl->sun, &scene->sun);
+    if (fl->samples < 1 || fl->samples > GR_SAMPLES_MAX) {
+        return gr_error_set(err, GR_EINVAL, "render.samples = %d: out of range [1, %d]",
+                            fl->samples, GR_SAMPLES_MAX);
+    }
     st = gr_camera_init(&fl->cam, &scene->camera, width, height, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (width > INT_MAX / fl->samples || height > INT_MAX / fl->samples) {
+        return gr_error_set(err, GR_ERANGE,
+                            "render.samples = %d: the sample grid of a %d x %d image is too large",
+                            fl->samples, width, height);
+    }
+    st = gr_camera_init(&fl->sub, &scene->camera, fl->samples * width, fl->samples * height,
+                        err);
     if (st != GR_OK) {
         return st;
     }
@@ -392,28 +412,59 @@ static void put_px(gr_image *img, int x, int y, gr_vec3 c)
     px[2] = c.z;
 }
 
+/* The mean of S x S samples whose sum is sum (S > 1). */
+static gr_vec3 mean_of(gr_vec3 sum, int s)
+{
+    gr_real n = (gr_real)(s * s);
+    return gr_v3(sum.x / n, sum.y / n, sum.z / n);
+}
+
+/* Sample (x, y) of the sample grid (pixel (x, y) at S = 1) from the
+ * G-buffer band gb; row_w samples a row (the key of the random numbers is
+ * the sample's index in the grid). */
+static gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *gb, int x, int y,
+                         uint64_t row_w)
+{
+    size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
+    gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+    uint64_t key = ((uint64_t)y * row_w) + (uint64_t)x;
+    px_parts o;
+    px_zero(&o);
+    if (gb->what[k] == GR_GB_ROCK && gb->id[k] < fl->mesh->n_tris) {
+        o.rock = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
+    } else if (gb->what[k] == GR_GB_WATER && r.org.y > GR_R(0.0)) {
+        gr_vec3 n = gb->nrm[k];
+        if (gb->flags[k] & GR_GB_BACK) {
+            n = gr_v3_scale(n, GR_R(-1.0));
+        }
+        water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir, key, &o);
+    } else {
+        radiance_parts(fl, &r, key, &o);
+    }
+    return pick(fl, &o);
+}
+
 void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
 {
-    int x = 0, y = 0;
-    for (y = gb->y0; y < gb->y1 && y < img->height; y++) {
-        for (x = 0; x < img->width && x < gb->width; x++) {
-            size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
-            gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
-            uint64_t key = ((uint64_t)y * (uint64_t)img->width) + (uint64_t)x;
-            px_parts o;
-            px_zero(&o);
-            if (gb->what[k] == GR_GB_ROCK && gb->id[k] < fl->mesh->n_tris) {
-                o.rock = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
-            } else if (gb->what[k] == GR_GB_WATER && r.org.y > GR_R(0.0)) {
-                gr_vec3 n = gb->nrm[k];
-                if (gb->flags[k] & GR_GB_BACK) {
-                    n = gr_v3_scale(n, GR_R(-1.0));
-                }
-                water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir, key, &o);
-            } else {
-                radiance_parts(fl, &r, key, &o);
+    int x = 0, y = 0, s = fl->samples;
+    uint64_t row_w = (uint64_t)s * (uint64_t)img->width;
+    if (s == 1) {
+        for (y = gb->y0; y < gb->y1 && y < img->height; y++) {
+            for (x = 0; x < img->width && x < gb->width; x++) {
+                put_px(img, x, y, gb_sample(fl, gb, x, y, row_w));
             }
-            put_px(img, x, y, pick(fl, &o));
+        }
+        return;
+    }
+    /* The pixels whose S sample rows are all in the band. */
+    for (y = (gb->y0 + s - 1) / s; y < gb->y1 / s && y < img->height; y++) {
+        for (x = 0; x < img->width && x < gb->width / s; x++) {
+            gr_vec3 sum = gb_sample(fl, gb, s * x, s * y, row_w);
+            int i = 0;
+            for (i = 1; i < s * s; i++) { /* sub-row i / s, sub-column i % s */
+                sum = gr_v3_add(sum, gb_sample(fl, gb, (s * x) + (i % s), (s * y) + (i / s), row_w));
+            }
+            put_px(img, x, y, mean_of(sum, s));
         }
     }
 }
@@ -424,15 +475,32 @@ void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
     radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, out);
 }
 
+/* Sample (x, y) of the sample grid along its camera ray; row_w as for
+ * gb_sample. */
+static gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint64_t row_w)
+{
+    gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+    px_parts o;
+    radiance_parts(fl, &r, ((uint64_t)y * row_w) + (uint64_t)x, &o);
+    return pick(fl, &o);
+}
+
 void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
 {
-    int x = 0, y = 0;
+    int x = 0, y = 0, s = fl->samples;
+    uint64_t row_w = (uint64_t)s * (uint64_t)img->width;
     for (y = y0; y < y1 && y < img->height; y++) {
         for (x = 0; x < img->width; x++) {
-            gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
-            px_parts o;
-            radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)img->width) + (uint64_t)x, &o);
-            put_px(img, x, y, pick(fl, &o));
+            if (s == 1) {
+                put_px(img, x, y, ray_sample(fl, x, y, row_w));
+            } else {
+                gr_vec3 sum = ray_sample(fl, s * x, s * y, row_w);
+                int i = 0;
+                for (i = 1; i < s * s; i++) { /* sub-row i / s, sub-column i % s */
+                    sum = gr_v3_add(sum, ray_sample(fl, (s * x) + (i % s), (s * y) + (i / s), row_w));
+                }
+                put_px(img, x, y, mean_of(sum, s));
+            }
         }
     }
 }

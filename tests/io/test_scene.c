@@ -168,8 +168,20 @@ static void test_error_keys(void **state)
                  "depth, floor_albedo)");
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, extent, interface, "
+                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, samples, extent, interface, "
                  "occlusion, occluded_reflection, sun_visibility, scatter_sky)");
+    {
+        /* A line too long for every key: the list ends at a key, in ", ...". */
+        char text[200], want[300], x[121];
+        memset(x, 'x', 120);
+        x[120] = '\0';
+        snprintf(text, sizeof text, "[render]\n%s = 1\n", x);
+        snprintf(want, sizeof want,
+                 "scene.ini:2: unknown key '%s' in [render] (known: method, threads, seed, "
+                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, ...)",
+                 x);
+        expect_error(text, GR_EFORMAT, want);
+    }
     expect_error("[water]\nior = 1.3\ndepth = 3\nior = 1.3\n", GR_EFORMAT,
                  "scene.ini:4: duplicate key water.ior (first given on line 2)");
     /* The same key in two sections of the file is still a duplicate. */

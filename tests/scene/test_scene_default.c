@@ -58,6 +58,7 @@ static void test_defaults(void **state)
     assert_int_equal(s.cave.none, 0);
     assert_int_equal(s.render.method, GR_METHOD_FAST);
     assert_int_equal(s.render.spp, 64);
+    assert_int_equal(s.render.samples, 1);
     assert_int_equal(s.render.extent_auto, 1);
     assert_int_equal(s.render.paper_interface, 0);
     assert_int_equal(s.render.above_water_only, 0);

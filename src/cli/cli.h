@@ -98,6 +98,8 @@ typedef struct cli_frame {
     void **gb_mem;
     void *bin_mem;            /* gr_raster_bin's memory, sized once */
     size_t bin_size;
+    int sub_w, sub_h;         /* the sample grid: S width x S height */
+    int band_rows;            /* sample rows a raster band (whole pixel rows) */
 } cli_frame;
 
 gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,

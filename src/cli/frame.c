@@ -19,6 +19,15 @@
  *            tests/cli/run.sh checks.
  * Bands are independent and each thread has its own G-buffer, so the image
  * has the same bits for any thread count.
+ * Pixels are areas (render.samples = S): the rasterizer draws the sample
+ * grid, S times as wide and as tall as the image (the camera fl->sub), in
+ * bands of band_rows(S) sample rows, a whole number of pixel rows; each
+ * band is shaded into its pixels, every one the mean of its S x S samples
+ * (gr_fl_shade_gbuffer). So a G-buffer holds at most BAND_ROWS sample rows
+ * (about S times the memory of S = 1, whatever the image's height), and
+ * the bytes are those of the larger image averaged, since bands of any
+ * height give the same G-buffer. The ray caster samples in
+ * gr_fl_render_rows.
  */
 #include "cli.h"
 #include "grotto/raster.h"
@@ -35,6 +44,14 @@
 #define BAND_ROWS 16
 #define GRID_REACH GR_R(400.0) /* m: how far the surface grid reaches */
 #define GRID_PAD GR_R(4.0)     /* m: margin for wave displacement */
+
+/* Sample rows of a raster band at S samples a side: whole pixel rows,
+ * BAND_ROWS sample rows or the fewest pixel rows above (S of them, one
+ * pixel row, for S > BAND_ROWS / 2). */
+static int band_rows(int s)
+{
+    return s * ((BAND_ROWS / s > 1) ? (BAND_ROWS / s) : 1);
+}
 
 gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,
                          int raster, int n_threads, gr_error *err)
@@ -60,6 +77,15 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
     if (st != GR_OK || !raster) {
         return st;
     }
+    f->band_rows = band_rows(s->render.samples);
+    f->sub_w = s->render.samples * s->image.width;
+    f->sub_h = s->render.samples * s->image.height;
+    if (f->sub_w > GR_RASTER_MAX_SIZE || f->sub_h > GR_RASTER_MAX_SIZE) {
+        return gr_error_set(err, GR_ERANGE,
+                            "render.samples = %d: the rasterizer's sample grid, %d x %d, is over "
+                            "%d a side; use fewer samples or --primary raycast",
+                            s->render.samples, f->sub_w, f->sub_h, GR_RASTER_MAX_SIZE);
+    }
     {
         size_t nv = 0, nt = 0;
         f->grid_n = s->waves.grid;
@@ -77,7 +103,7 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
         /* The bins of every frame: the bound depends on the triangle
          * counts only (two entries a triangle at most), which do not
          * change between frames. */
-        f->bin_size = gr_raster_bin_size(s->image.height, BAND_ROWS, 2,
+        f->bin_size = gr_raster_bin_size(f->sub_h, f->band_rows, 2,
                                          (uint64_t)w->mesh.n_tris + (uint64_t)nt);
         f->bin_mem = (f->bin_size > 0) ? cli_alloc16(f->bin_size) : NULL;
     }
@@ -94,12 +120,12 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
         return st;
     }
     for (i = 0; i < f->n_threads && st == GR_OK; i++) {
-        size_t gbs = gr_gbuffer_size(s->image.width, BAND_ROWS);
+        size_t gbs = gr_gbuffer_size(f->sub_w, f->band_rows);
         f->gb_mem[i] = cli_alloc16(gbs);
         if (f->gb_mem[i] == NULL) {
             return gr_error_set(err, GR_ENOMEM, "out of memory for the G-buffer");
         }
-        st = gr_gbuffer_init(&f->gbs[i], s->image.width, BAND_ROWS, f->gb_mem[i], gbs, err);
+        st = gr_gbuffer_init(&f->gbs[i], f->sub_w, f->band_rows, f->gb_mem[i], gbs, err);
     }
     return st;
 }
@@ -161,7 +187,11 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
     gr_raster_frame fr;
     gr_raster_mesh meshes[2];
     gr_raster_bins bins;
-    int n_meshes = 0, n_bands = (img->height + BAND_ROWS - 1) / BAND_ROWS, b = 0, done = 0;
+    /* Raster bands: band_rows sample rows; ray-cast bands: BAND_ROWS pixel
+     * rows. */
+    int n_meshes = 0, b = 0, done = 0;
+    int n_bands = f->raster ? ((f->sub_h + f->band_rows - 1) / f->band_rows)
+                            : ((img->height + BAND_ROWS - 1) / BAND_ROWS);
     gr_status st = GR_OK, band_st = GR_OK;
 
     memset(&bins, 0, sizeof bins);
@@ -169,10 +199,10 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
     gr_fl_set_waves(f->fl, f->waves);
     if (f->raster) {
         gr_real x0 = 0, z0 = 0, x1 = 0, z1 = 0;
-        gr_water_grid_extent(&f->fl->cam, GRID_REACH, &x0, &z0, &x1, &z1);
+        gr_water_grid_extent(&f->fl->sub, GRID_REACH, &x0, &z0, &x1, &z1);
         st = grid_rows(f, x0 - GRID_PAD, z0 - GRID_PAD, x1 + GRID_PAD, z1 + GRID_PAD, err);
         if (st == GR_OK) {
-            st = gr_raster_frame_init(&fr, &f->fl->cam, NULL, err);
+            st = gr_raster_frame_init(&fr, &f->fl->sub, NULL, err);
         }
         if (st != GR_OK) {
             return st;
@@ -195,7 +225,8 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
         n_meshes++;
         /* Once per frame, so each band walks only the triangles that reach
          * it instead of all of them (the same bytes as gr_raster_band). */
-        st = gr_raster_bin(&fr, meshes, n_meshes, BAND_ROWS, f->bin_mem, f->bin_size, &bins, err);
+        st = gr_raster_bin(&fr, meshes, n_meshes, f->band_rows, f->bin_mem, f->bin_size, &bins,
+                           err);
         if (st != GR_OK) {
             return st;
         }

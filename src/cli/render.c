@@ -26,7 +26,7 @@ void cli_help_render(void)
            "                     [--set section.key=value]... [--primary raycast|raster]\n"
            "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
            "                     [--method fast|reference|first_light] [--spp N]\n"
-           "                     [--aov NAME] [--cache FILE]\n"
+           "                     [--aov NAME] [--cache FILE] [--samples S]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -56,7 +56,10 @@ void cli_help_render(void)
            "                  scatter-sky, transmission-sun, transmission-sky, rock or\n"
            "                  water-mask (use .pfm for linear values)\n"
            "  --cache FILE    keep the precomputed fields in FILE: reused when every input\n"
-           "                  they depend on is unchanged, else recomputed and rewritten\n");
+           "                  they depend on is unchanged, else recomputed and rewritten\n"
+           "  --samples S     S x S samples per pixel at the centres of its sub-cells,\n"
+           "                  averaged: a box filter over the pixel (render.samples, 1..16,\n"
+           "                  default 1); the time grows as S x S\n");
 }
 
 void cli_help_scene(void)
@@ -260,7 +263,7 @@ int cli_render(int argc, char **argv)
     const char *out = "grotto.png";
     const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
-    const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL;
+    const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
     cli_transport ct;
     int aov_i = 0;
     int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0;
@@ -294,7 +297,8 @@ int cli_render(int argc, char **argv)
         if (strcmp(a, "-o") == 0 || strcmp(a, "--size") == 0 || strcmp(a, "--threads") == 0 ||
             strcmp(a, "--seed") == 0 || strcmp(a, "--primary") == 0 || strcmp(a, "--time") == 0 ||
             strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0 || strcmp(a, "--method") == 0 ||
-            strcmp(a, "--spp") == 0 || strcmp(a, "--aov") == 0 || strcmp(a, "--cache") == 0) {
+            strcmp(a, "--spp") == 0 || strcmp(a, "--aov") == 0 || strcmp(a, "--cache") == 0 ||
+            strcmp(a, "--samples") == 0) {
             const char *v = NULL;
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
@@ -322,6 +326,8 @@ int cli_render(int argc, char **argv)
                 aov = v;
             } else if (strcmp(a, "--cache") == 0) {
                 cache = v;
+            } else if (strcmp(a, "--samples") == 0) {
+                samples = v;
             } else {
                 fps_s = v;
             }
@@ -431,6 +437,10 @@ int cli_render(int argc, char **argv)
         st = err.code;
     }
     if (st == GR_OK && spp != NULL && !set_override(&scene, "render.spp", spp, "--spp", spp, &err)) {
+        st = err.code;
+    }
+    if (st == GR_OK && samples != NULL &&
+        !set_override(&scene, "render.samples", samples, "--samples", samples, &err)) {
         st = err.code;
     }
     if (st != GR_OK) {

@@ -422,7 +422,7 @@ static gr_vec3 mean_of(gr_vec3 sum, int s)
 /* Sample (x, y) of the sample grid (pixel (x, y) at S = 1) from the
  * G-buffer band gb; row_w samples a row (the key of the random numbers is
  * the sample's index in the grid). */
-static gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *gb, int x, int y,
+static GR_INLINE gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *gb, int x, int y,
                          uint64_t row_w)
 {
     size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
@@ -477,7 +477,7 @@ void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
 
 /* Sample (x, y) of the sample grid along its camera ray; row_w as for
  * gb_sample. */
-static gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint64_t row_w)
+static GR_INLINE gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint64_t row_w)
 {
     gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
     px_parts o;

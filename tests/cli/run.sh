@@ -335,6 +335,145 @@ cmp -s "$T/c6.ppm" "$T/c7.ppm" && ok || bad "the stale-then-rewritten cache chan
 expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 --set sky.model=constant -o "$T/c8.ppm"
 [ -s "$T/err" ] && bad "a new sky invalidated the cache" || ok
 
+# Pixels are areas (--samples S, render.samples): a pixel is the mean of
+# S x S samples at the centres of its sub-cells, which are the pixels of
+# the image S times as wide and as tall, with that image's camera rays and
+# random keys (the reference's too), so --samples S is the larger image
+# averaged in S x S blocks. samples_case renders both; box_check then
+# compares each small image with its big one's block means taken in the
+# renderer's order (sub-row outer, sub-column inner; the float sum divided
+# by S * S) in float32, emulated in python by rounding through struct
+# after every operation (a double holds a sum or a quotient of two floats
+# well enough that rounding it to float gives the float operation's
+# result: 53 >= 2 x 24 + 2 bits). So the tolerance is 0: every value must
+# have the same bits. SAMPLES_SHOW=1 also prints how far the values are
+# from the float64 means (the float rounding of the sum).
+: >"$T/cases"
+# samples_case NAME S "SMALL OPTIONS" "BIG OPTIONS" "COMMON OPTIONS"
+samples_case() {
+    # shellcheck disable=SC2086
+    if $G render $5 $3 --samples $2 -o "$T/ss-$1.pfm" 2>"$T/err" &&
+        $G render $5 $4 -o "$T/sb-$1.pfm" 2>>"$T/err"; then
+        echo "$1 $2 $T/sb-$1.pfm $T/ss-$1.pfm" >>"$T/cases"
+    else
+        bad "--samples $2 ($1): $(head -c 300 "$T/err")"
+    fi
+}
+FL="--quiet --method first_light"
+samples_case fl-raster 4 "--size 12x9" "--size 48x36" "$FL --set waves.model=spectrum"
+samples_case fl-raycast 4 "--size 12x9" "--size 48x36" "$FL --set waves.model=gerstner --primary raycast"
+samples_case fl-16 16 "--size 3x2" "--size 48x32" "$FL"
+samples_case fast-raster 4 "--size 12x9" "--size 48x36" "$T/quick.ini --quiet"
+samples_case fast-raycast 3 "--size 16x12" "--size 48x36" "$T/quick.ini --quiet --primary raycast"
+samples_case fast-waves 3 "--size 16x12" "--size 48x36" "$T/quick.ini --quiet --set waves.model=spectrum --time 2"
+samples_case ref-raster 4 "--size 12x9" "--size 48x36" "$T/quick.ini --quiet --method reference --spp 4"
+samples_case ref-raycast 2 "--size 12x9" "--size 24x18" "$T/quick.ini --quiet --method reference --spp 4 --primary raycast"
+for a in transmission floor-sky reflection water-mask; do
+    samples_case "aov-$a" 4 "--size 12x9" "--size 48x36" "$T/quick.ini --quiet --aov $a"
+done
+python3 - "$T/cases" >"$T/box" <<'PY'
+import os, struct, sys
+def pfm(path):
+    data = open(path, "rb").read()
+    magic, size, scale, px = data.split(b"\n", 3)
+    w, h = map(int, size.split())
+    assert magic == b"PF" and float(scale) < 0
+    v = struct.unpack("<%df" % (3 * w * h), px[:12 * w * h])
+    return w, h, [v[3 * w * (h - 1 - r):3 * w * (h - r)] for r in range(h)]  # top row first
+def f32(x):
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+def check(bigf, smallf, s):
+    bw, bh, big = pfm(bigf)
+    w, h, small = pfm(smallf)
+    if (bw, bh) != (s * w, s * h):
+        return "sizes %dx%d and %dx%d" % (bw, bh, w, h)
+    differ, dabs, drel, nonzero = 0, 0.0, 0.0, 0
+    for y in range(h):
+        for x in range(w):
+            for c in range(3):
+                vals = [big[s * y + i // s][3 * (s * x + i % s) + c] for i in range(s * s)]
+                acc = vals[0]
+                for v in vals[1:]:
+                    acc = f32(acc + v)
+                mean = f32(acc / (s * s)) if s > 1 else acc
+                got = small[y][3 * x + c]
+                differ += struct.pack("<f", got) != struct.pack("<f", mean)
+                nonzero += got != 0
+                m64 = sum(vals) / (s * s)
+                dabs = max(dabs, abs(got - m64))
+                if m64 != 0:
+                    drel = max(drel, abs(got - m64) / abs(m64))
+    if os.environ.get("SAMPLES_SHOW"):
+        sys.stderr.write("samples %d: %d of %d values differ; from the float64 means max abs "
+                         "%.3g, max rel %.3g\n" % (s, differ, 3 * w * h, dabs, drel))
+    if differ:
+        return "%d of %d values are not the block means" % (differ, 3 * w * h)
+    if nonzero == 0:
+        return "an image of zeros proves nothing"
+    return ""
+for line in open(sys.argv[1]):
+    name, s, bigf, smallf = line.split()
+    why = check(bigf, smallf, int(s))
+    print("%s %s" % (name, why or "ok"))
+PY
+[ "$(wc -l <"$T/box")" -eq "$(wc -l <"$T/cases")" ] && ok || bad "box_check did not run: $(cat "$T/box")"
+while read -r name why; do
+    [ "$why" = ok ] && ok || bad "--samples ($name) is not the larger image averaged: $why"
+done <"$T/box"
+# S = 1 is the image of before (the golden images check the bytes too).
+expect 0 '' -- $G render $Q --samples 1 -o "$T/s1.ppm"
+cmp -s "$T/s1.ppm" "$T/q.ppm" && ok || bad "--samples 1 changed the image"
+expect 0 '' -- $G render $SMALL --set render.samples=1 -o "$T/s1c.ppm"
+cmp -s "$T/s1c.ppm" "$T/a.ppm" && ok || bad "render.samples=1 changed the ray-cast image"
+# Any thread count, the same bytes.
+for p in raster raycast; do
+    expect 0 '' -- $G render $Q --samples 3 --primary $p --set waves.model=spectrum --threads 1 -o "$T/st1.ppm"
+    expect 0 '' -- $G render $Q --samples 3 --primary $p --set waves.model=spectrum --threads 2 -o "$T/st2.ppm"
+    cmp -s "$T/st1.ppm" "$T/st2.ppm" && ok || bad "--samples 3 --primary $p: 1 and 2 threads differ"
+done
+cmp -s "$T/st1.ppm" "$T/q.ppm" && bad "--samples 3 changed nothing" || ok
+# 8-bit output is tone mapped from the mean of linear radiance: the PPM is
+# the tone map of the PFM's values (computed here in double; gr_powf may
+# put a value on the other side of a rounding boundary, hence 1 code).
+expect 0 '' -- $G render $Q --samples 4 -o "$T/tm.ppm"
+expect 0 '' -- $G render $Q --samples 4 -o "$T/tm.pfm"
+python3 - "$T/tm.ppm" "$T/tm.pfm" <<'PY' && ok || bad "--samples 4: the PPM is not the tone map of the averaged radiance"
+import struct, sys
+ppm = open(sys.argv[1], "rb").read()
+pfm = open(sys.argv[2], "rb").read()
+magic, size, scale, px = pfm.split(b"\n", 3)
+w, h = map(int, size.split())
+v = struct.unpack("<%df" % (3 * w * h), px[:12 * w * h])
+codes = ppm[len(ppm) - 3 * w * h:]
+worst = 0
+for r in range(h):
+    for i in range(3 * w):
+        x = v[3 * w * (h - 1 - r) + i] * 4.0  # exposure 2 stops
+        x = min(max(x, 0.0), 1.0)
+        y = 12.92 * x if x <= 0.0031308 else 1.055 * x ** (1 / 2.4) - 0.055
+        worst = max(worst, abs(int(y * 255 + 0.5) - codes[3 * w * r + i]))
+sys.exit(0 if worst <= 1 else 1)
+PY
+# The option and the key: range, printed by grotto scene, read back.
+expect 2 '^grotto: --samples 0: out of range \[1, 16\]$' -- $G render $SMALL --samples 0 -o "$T/x.ppm"
+expect 2 '^grotto: --samples 17: out of range \[1, 16\]$' -- $G render $SMALL --samples 17 -o "$T/x.ppm"
+expect 2 "^grotto: --samples x: 'x' is not an integer$" -- $G render $SMALL --samples x -o "$T/x.ppm"
+expect 2 '^grotto: --set render.samples=99: out of range \[1, 16\]$' -- $G render $SMALL --set render.samples=99 -o "$T/x.ppm"
+expect 2 '^grotto: render.samples = 16: the rasterizer.s sample grid, 32000 x 1600, is over 16384 a side' -- \
+    $G render $SMALL --size 2000x100 --samples 16 -o "$T/x.ppm"
+absent "$T/x.ppm"
+# The ray caster has no such limit: 17600 x 16 samples.
+expect 0 '' -- $G render $SMALL --size 1100x1 --samples 16 --primary raycast -o "$T/wide.ppm"
+expect 0 '' -- $G scene
+grep -qx 'samples = 1' "$T/out" && ok || bad "grotto scene does not print samples = 1"
+expect 0 '' -- $G scene --set render.samples=5
+grep -qx 'samples = 5' "$T/out" && ok || bad "grotto scene does not print samples = 5"
+cp "$T/out" "$T/s5.ini"
+expect 0 '' -- $G scene "$T/s5.ini"
+cmp -s "$T/out" "$T/s5.ini" && ok || bad "render.samples does not round-trip"
+expect 0 '' -- $G help render
+grep -q -- '--samples S' "$T/out" && ok || bad "help render does not show --samples"
+
 # bench transport: a smoke run (numbers never checked): one JSON object.
 expect 0 '' -- $G bench transport --help
 grep -q 'usage: grotto bench transport' "$T/out" && ok || bad "bench transport --help shows usage"

@@ -466,8 +466,9 @@ static void horizon_coverage(void **state)
         {
             /* d.y of gr_camera_ray at image point (x, y): fwd.y + sx right.y
              * + sy up.y, sx = (2x/W - 1) aspect t, sy = (1 - 2y/H) t. */
-            double t = fl.cam.tan_half_h, asp = fl.cam.aspect;
-            double ry = fl.cam.right.y, uy = fl.cam.up.y, fy = fl.cam.fwd.y;
+            double t = (double)fl.cam.tan_half_h, asp = (double)fl.cam.aspect;
+            double ry = (double)fl.cam.right.y, uy = (double)fl.cam.up.y;
+            double fy = (double)fl.cam.fwd.y;
             h.b = 2.0 / W * asp * t * ry;
             h.c = -2.0 / H * t * uy;
             h.a = fy - asp * t * ry + t * uy;
@@ -519,15 +520,15 @@ static void triangle_coverage(void **state)
         fl.aov = GR_AOV_WATER_MASK;
         for (k = 0; k < 3; k++) {
             /* The point 6 m along the camera ray of image point k. */
-            double t = fl.cam.tan_half_h, asp = fl.cam.aspect, z = 6.0;
+            double t = (double)fl.cam.tan_half_h, asp = (double)fl.cam.aspect, z = 6.0;
             double sx = (2.0 * cx[k] / W - 1.0) * asp * t, sy = (1.0 - 2.0 * cy[k] / H) * t;
             const gr_camera *c = &fl.cam;
             double p[3], f[3], r[3], u[3];
             int j = 0;
-            p[0] = c->pos.x, p[1] = c->pos.y, p[2] = c->pos.z;
-            f[0] = c->fwd.x, f[1] = c->fwd.y, f[2] = c->fwd.z;
-            r[0] = c->right.x, r[1] = c->right.y, r[2] = c->right.z;
-            u[0] = c->up.x, u[1] = c->up.y, u[2] = c->up.z;
+            p[0] = (double)c->pos.x, p[1] = (double)c->pos.y, p[2] = (double)c->pos.z;
+            f[0] = (double)c->fwd.x, f[1] = (double)c->fwd.y, f[2] = (double)c->fwd.z;
+            r[0] = (double)c->right.x, r[1] = (double)c->right.y, r[2] = (double)c->right.z;
+            u[0] = (double)c->up.x, u[1] = (double)c->up.y, u[2] = (double)c->up.z;
             for (j = 0; j < 3; j++) {
                 p[j] += z * (f[j] + sx * r[j] + sy * u[j]);
             }

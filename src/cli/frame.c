@@ -45,9 +45,9 @@
 #define GRID_REACH GR_R(400.0) /* m: how far the surface grid reaches */
 #define GRID_PAD GR_R(4.0)     /* m: margin for wave displacement */
 
-/* Sample rows of a raster band at S samples a side: whole pixel rows,
- * BAND_ROWS sample rows or the fewest pixel rows above (S of them, one
- * pixel row, for S > BAND_ROWS / 2). */
+/* Sample rows of a raster band at S samples a side: as many whole pixel
+ * rows as BAND_ROWS sample rows hold (16 for S = 1, 2, 4, 8, 16; 15 for 3
+ * and 5), and one pixel row (S sample rows) for S > BAND_ROWS / 2. */
 static int band_rows(int s)
 {
     return s * ((BAND_ROWS / s > 1) ? (BAND_ROWS / s) : 1);

@@ -260,7 +260,8 @@ static int find_key(int section, const char *name)
     return -1;
 }
 
-/* "ior, sigma_a, ..." for the keys of a section. */
+/* "ior, sigma_a, ..." for the keys of a section, in cap bytes (cap >= 1):
+ * when they do not all fit, the keys that do, then ", ...". */
 static void known_keys(int section, char *buf, size_t cap)
 {
     char all[512];

@@ -100,6 +100,9 @@ typedef struct gr_transport {
      * radius (0 for a delta sun) and two unit vectors across it */
     gr_real sun_s2;
     gr_vec3 sun_du, sun_dv;
+    /* the fast path's pattern over the disc (gr_transport_sun_visible):
+     * each direction in the air and refracted into the water */
+    gr_vec3 sun_pat_a[16], sun_pat_w[16];
 } gr_transport;
 
 /* Bytes of the block gr_transport_init lays its fields and tables in, for

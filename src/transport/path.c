@@ -137,13 +137,18 @@ int gr__tr_sun_dir_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 a)
 
 /* Direction j of the fast path's pattern over the disc: 4 rings of equal
  * area (u at their middles) by 4 azimuths, each ring turned a quarter
- * step from the last; j = 0..3 is the outer ring. */
-static gr_vec3 sun_pattern_dir(const gr_transport *tr, int j)
+ * step from the last; j = 0..3 is the outer ring. Set up once
+ * (gr_transport_init), with each direction's refraction. */
+void gr__tr_sun_pattern(gr_transport *tr)
 {
-    int ring = 3 - ((j / 4) & 3), k = j & 3;
-    gr_real u = (GR_R(ring) + GR_R(0.5)) * GR_R(0.25);
-    gr_real v = (GR_R(k) + (GR_R(ring) * GR_R(0.25)) + GR_R(0.125)) * GR_R(0.25);
-    return gr__tr_sun_disc_dir(tr, u, v);
+    int j = 0;
+    for (j = 0; j < GR_TR_SUN_DIRS; j++) {
+        int ring = 3 - ((j / 4) & 3), k = j & 3;
+        gr_real u = (GR_R(ring) + GR_R(0.5)) * GR_R(0.25);
+        gr_real v = (GR_R(k) + (GR_R(ring) * GR_R(0.25)) + GR_R(0.125)) * GR_R(0.25);
+        tr->sun_pat_a[j] = gr__tr_sun_disc_dir(tr, u, v);
+        tr->sun_pat_w[j] = gr__tr_water_dir(tr, tr->sun_pat_a[j]);
+    }
 }
 
 int gr_transport_sun_dir_visible(const gr_transport *tr, gr_vec3 p, int j)
@@ -155,7 +160,11 @@ int gr_transport_sun_dir_visible(const gr_transport *tr, gr_vec3 p, int j)
     if (!(tr->sun_s2 > GR_R(0.0))) {
         return path_clear(tr, p, tr->sun_w, tr->sun.dir, &l);
     }
-    return gr__tr_sun_dir_clear(tr, p, sun_pattern_dir(tr, j % GR_TR_SUN_DIRS));
+    j %= GR_TR_SUN_DIRS;
+    if (!(tr->sun_pat_a[j].y > GR_R(1e-6))) {
+        return 0;
+    }
+    return path_clear(tr, p, tr->sun_pat_w[j], tr->sun_pat_a[j], &l);
 }
 
 gr_real gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p)

@@ -252,6 +252,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         tr->sun_du = gr_v3_normalize(gr_v3_cross(up, tr->sun.dir));
         tr->sun_dv = gr_v3_cross(tr->sun.dir, tr->sun_du);
     }
+    gr__tr_sun_pattern(tr);
     gr_error_clear(err);
     return GR_OK;
 }

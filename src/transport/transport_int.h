@@ -43,5 +43,7 @@ gr_vec3 gr__tr_sun_disc_dir(const gr_transport *tr, gr_real u, gr_real v);
 /* Both segments clear from p toward the sun along the air direction a
  * of its disc? 0 if a is not above the horizon. */
 int gr__tr_sun_dir_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 a);
+/* Fills tr->sun_pat_a and sun_pat_w (after the disc is set up). */
+void gr__tr_sun_pattern(gr_transport *tr);
 
 #endif

@@ -11,7 +11,10 @@ G=$BUILD/grotto
 OUT=docs/img
 CACHE=${TMPDIR:-/tmp}/grotto-pictures.cache
 mkdir -p "$OUT"
-R="$G render --quiet --cache $CACHE"
+# Pixels are areas: 2 x 2 samples each (render.samples), so the edges of
+# the entrance and of the shadows are not stair-stepped.
+S="--samples 2"
+R="$G render --quiet $S --cache $CACHE"
 # The light through the tunnel reaches the floor when the sun is low
 # enough for its refracted beam (47 degrees from the vertical at 12
 # degrees of elevation) to pass the 2.5 m of rock under the water.
@@ -32,12 +35,12 @@ $R $SUN --set image.exposure=9 --set 'camera.position=2 9 -34' --set 'camera.loo
     --aov transmission-sky -o $OUT/grotto-fig9-sky.png
 # The rock under the water casts its shadow (full occlusion, default) or
 # not (the paper's test above the water only): transmitted light.
-$G render --quiet $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
+$G render --quiet $S $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
     --set 'camera.look_at=0 -3 -4' --aov transmission -o $OUT/occlusion-full.png
-$G render --quiet $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
+$G render --quiet $S $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
     --set 'camera.look_at=0 -3 -4' --set render.occlusion=above_water --aov transmission \
     -o $OUT/occlusion-paper.png
 # The open sea (no occluder).
-$G render --quiet demos/open-sea.ini --set image.exposure=0 -o $OUT/open-sea.png
+$G render --quiet $S demos/open-sea.ini --set image.exposure=0 -o $OUT/open-sea.png
 rm -f "$CACHE"
 echo "pictures: written to $OUT"

@@ -15,21 +15,6 @@
 
 #define PI 3.14159265358979323846
 
-/* The Fresnel equations with both indices, in double. */
-static double fresnel_ref(double cos_i, double n_i, double n_t)
-{
-    double sin_i = sqrt(1.0 - cos_i * cos_i);
-    double sin_t = n_i * sin_i / n_t;
-    double cos_t, rs, rp;
-    if (sin_t >= 1.0) {
-        return 1.0;
-    }
-    cos_t = sqrt(1.0 - sin_t * sin_t);
-    rs = (n_i * cos_i - n_t * cos_t) / (n_i * cos_i + n_t * cos_t);
-    rp = (n_i * cos_t - n_t * cos_i) / (n_i * cos_t + n_t * cos_i);
-    return 0.5 * (rs * rs + rp * rp);
-}
-
 static void test_normal_incidence(void **state)
 {
     const float etas[] = { 1.33f, 1.34f, 1.5f, 1.0f / 1.33f, 1.0f };
@@ -53,12 +38,12 @@ static void test_air_to_water(void **state)
         for (deg = 0; deg <= 90; deg += 5) {
             double th = deg * PI / 180.0;
             float c = (float)cos(th);
-            double want = fresnel_ref((double)c, 1.0, (double)etas[k]);
+            double want = gr_test_fresnel((double)c, 1.0, (double)etas[k]);
             gr_test_assert_near((double)gr_fresnel_dielectric(c, etas[k]), want, 2e-6);
         }
         for (deg = 0; deg < 1000; deg++) {
             float c = (float)deg / 999.0f;
-            double want = fresnel_ref((double)c, 1.0, (double)etas[k]);
+            double want = gr_test_fresnel((double)c, 1.0, (double)etas[k]);
             gr_test_assert_near((double)gr_fresnel_dielectric(c, etas[k]), want, 2e-6);
         }
     }
@@ -81,7 +66,7 @@ static void test_water_to_air(void **state)
             /* Near the critical angle R rises steeply: compare against the
              * reference at the float cos actually passed, and with eta the
              * float the function saw. */
-            double want = fresnel_ref((double)c, 1.0, (double)eta);
+            double want = gr_test_fresnel((double)c, 1.0, (double)eta);
             gr_test_assert_near((double)r, want, 5e-5);
         }
     }

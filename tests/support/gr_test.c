@@ -181,3 +181,15 @@ uint64_t gr_test_fnv_word(uint64_t h, uint32_t w)
     }
     return h;
 }
+
+double gr_test_fresnel(double cos_i, double n_i, double n_t)
+{
+    double sin_t = n_i / n_t * sqrt(1.0 - cos_i * cos_i), cos_t = 0, rs = 0, rp = 0;
+    if (sin_t >= 1.0) {
+        return 1.0;
+    }
+    cos_t = sqrt(1.0 - sin_t * sin_t);
+    rs = (n_i * cos_i - n_t * cos_t) / (n_i * cos_i + n_t * cos_t);
+    rp = (n_i * cos_t - n_t * cos_i) / (n_i * cos_t + n_t * cos_i);
+    return 0.5 * (rs * rs + rp * rp);
+}

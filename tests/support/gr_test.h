@@ -73,6 +73,11 @@ gr_vec3 gr_test_unit(double x, double y, double z);
 /* A ray from o along d (not normalised) for t in [tmin, tmax]. */
 gr_ray gr_test_ray(gr_vec3 o, gr_vec3 d, float tmin, float tmax);
 
+/* The tests' own Fresnel equations, in double and independent of the
+ * library's optics: the unpolarised reflectance of light at incidence
+ * cosine cos_i going from index n_i into n_t; 1 beyond the critical angle. */
+double gr_test_fresnel(double cos_i, double n_i, double n_t);
+
 /* ---- reproducible random numbers -------------------------------------------- */
 
 /* Sets the state of the generator below (0 when a program starts). The

@@ -109,22 +109,9 @@ static const double view_phi[N_VIEW] = {0.0, 40.0, 200.0};
 
 /* ---- the oracle: optics and quadrature in double ---- */
 
-/* Unpolarised Fresnel reflectance, incidence cosine cos_i from index n1
- * into n2; 1 beyond the critical angle. */
-static double fresnel(double cos_i, double n1, double n2)
-{
-    double sin_t = n1 / n2 * sqrt(1.0 - cos_i * cos_i), cos_t, rs, rp;
-    if (sin_t >= 1.0) {
-        return 1.0;
-    }
-    cos_t = sqrt(1.0 - sin_t * sin_t);
-    rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
-    rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
-    return 0.5 * (rs * rs + rp * rp);
-}
-
-/* Transmittance at the surface for the air-side cosine c. */
-static double trans(double c, double n) { return 1.0 - fresnel(c, 1.0, n); }
+/* Transmittance at the surface for the air-side cosine c (gr_test_fresnel:
+ * the tests' own Fresnel equations, tests/support). */
+static double trans(double c, double n) { return 1.0 - gr_test_fresnel(c, 1.0, n); }
 
 /* Cosine of the refracted angle for the air-side cosine c. */
 static double snell_cos(double c, double n) { return sqrt(1.0 - (1.0 - c * c) / (n * n)); }
@@ -523,8 +510,8 @@ static void test_oracle_quadrature(void **state)
     }
     assert_true(fabs(m - (pow(2.0, 14.0) - 1.0) / 14.0) <= 1e-10);
     /* Fresnel at normal incidence, and reciprocity across the surface */
-    assert_true(fabs(fresnel(1.0, 1.0, 1.34) - pow(0.34 / 2.34, 2.0)) <= 1e-15);
-    assert_true(fabs(fresnel(0.6, 1.0, 1.34) - fresnel(snell_cos(0.6, 1.34), 1.34, 1.0)) <= 1e-14);
+    assert_true(fabs(gr_test_fresnel(1.0, 1.0, 1.34) - pow(0.34 / 2.34, 2.0)) <= 1e-15);
+    assert_true(fabs(gr_test_fresnel(0.6, 1.0, 1.34) - gr_test_fresnel(snell_cos(0.6, 1.34), 1.34, 1.0)) <= 1e-14);
     gr_scene_default(&s);
     for (di = 0; di < N_DEPTH; di++) {
         for (gi = 0; gi < N_G; gi++) {

@@ -93,19 +93,7 @@ static void setup(world *w)
 
 static void teardown(world *w) { free(w->mem); }
 
-/* ---- the closed form (docs/transport.md, "A check with a closed form") ---- */
-
-static double fresnel(double cos_i, double n1, double n2)
-{
-    double sin_t = n1 / n2 * sqrt(1.0 - cos_i * cos_i), cos_t, rs, rp;
-    if (sin_t >= 1.0) {
-        return 1.0;
-    }
-    cos_t = sqrt(1.0 - sin_t * sin_t);
-    rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
-    rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
-    return 0.5 * (rs * rs + rp * rp);
-}
+/* ---- the sun's closed form (docs/transport.md, "Closed forms: the oracles") ---- */
 
 static double chan(gr_vec3 v, int c) { return (double)((c == 0) ? v.x : (c == 1) ? v.y : v.z); }
 
@@ -124,7 +112,7 @@ static double closed_form(const world *w, const double d[3], int c)
     double sun[3] = {(double)s->sun.direction.x, (double)s->sun.direction.y, (double)s->sun.direction.z};
     double cos_v = -d[1], cos_s = sun[1];
     double mu_v = snell_cos(cos_v, n), mu_s = snell_cos(cos_s, n);
-    double tv = 1.0 - fresnel(cos_v, 1.0, n), ts = 1.0 - fresnel(cos_s, 1.0, n);
+    double tv = 1.0 - gr_test_fresnel(cos_v, 1.0, n), ts = 1.0 - gr_test_fresnel(cos_s, 1.0, n);
     double sa = chan(s->water.sigma_a, c), ss = chan(s->water.sigma_s, c);
     double es = chan(s->sun.radiance, c);
     double st = sa + ss, k = st * (1.0 + mu_v / mu_s), len = (double)s->water.depth / mu_v;

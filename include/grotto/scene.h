@@ -162,6 +162,10 @@ typedef struct gr_render_desc {
                              water only); 0: the underwater path too */
     int black_reflection; /* 1: an occluded reflection is black (the
                              paper); 0: it shows the rock's radiance */
+    int multiple;         /* render.scattering: 1 multiple (light that
+                             scatters any number of times, bounces off the
+                             floor and reflects at the underside of the
+                             surface: the glow), 0 single (the paper's) */
     int scatter_triple;   /* 1: the sky's scattering by the paper's SH
                              triple product (eq. 11, 14); 0: by a table of
                              the sky times the exact phase function per

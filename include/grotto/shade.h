@@ -52,6 +52,7 @@ typedef enum gr_aov {
     GR_AOV_WATER_MASK,
     GR_AOV_TRANS_SUN,    /* floor-sun + scatter-sun (the paper's fig. 9, left) */
     GR_AOV_TRANS_SKY,    /* floor-sky + scatter-sky (fig. 9, right) */
+    GR_AOV_MULTIPLE,     /* the light of two or more interactions (the glow) */
     GR_AOV_COUNT
 } gr_aov;
 

@@ -48,6 +48,9 @@ typedef struct gr_tr_parts {
     gr_vec3 scat_sun;   /* T integral L_s^sun exp(-sigma_t l) */
     gr_vec3 scat_sky;   /* T integral L_s^sky exp(-sigma_t l) */
     gr_vec3 rock_below; /* T L_rock exp(-sigma_t L) for rock under water */
+    gr_vec3 multi;      /* T x the light of two or more interactions under
+                           the water (render.scattering = multiple): the
+                           glow; 0 with single */
 } gr_tr_parts;
 
 typedef struct gr_transport {
@@ -61,6 +64,7 @@ typedef struct gr_transport {
     gr_real g, ior, depth;
     int physical;      /* 1: n^2 radiance and beam narrowing (default) */
     int underwater;    /* 1: the segment under the water is tested too */
+    int multiple;      /* 1: render.scattering = multiple */
     /* per channel, 1/m: vol_e is stored times exp(vol_rate * depth), so
      * that its depth profile is nearly flat between levels */
     gr_vec3 vol_rate;
@@ -154,7 +158,9 @@ GR_API void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_
 /* The same quantities by brute force (--method reference): visibility by
  * a ray at every sample, the sky integrals by stratified Monte Carlo over
  * spp directions, the scattering integral by spp stratified distances
- * along the ray. Deterministic for (seed, key). */
+ * along the ray; with render.scattering = multiple also out->multi, by
+ * spp paths of the light scattered and bounced any number of times
+ * (multiple.c). Deterministic for (seed, key). */
 GR_API void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 d,
                                    int spp, uint64_t key, gr_tr_rock_fn rock_fn,
                                    const void *rock_ctx, gr_tr_parts *out);

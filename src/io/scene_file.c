@@ -86,7 +86,8 @@ typedef enum special {
     SP_OCC_REFL,
     SP_WATER_TYPE, /* water.type: a named preset of sigma_a, sigma_s, g */
     SP_SUN_VIS,
-    SP_SCATTER_SKY
+    SP_SCATTER_SKY,
+    SP_SCATTERING
 } special;
 
 typedef struct key_def {
@@ -177,6 +178,7 @@ static const key_def keys[] = {
     KENUM("render", "occluded_reflection", SP_OCC_REFL, "rock, black"),
     KENUM("render", "sun_visibility", SP_SUN_VIS, "traced, grid"),
     KENUM("render", "scatter_sky", SP_SCATTER_SKY, "table, triple"),
+    KENUM("render", "scattering", SP_SCATTERING, "single, multiple"),
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -559,6 +561,10 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
     case SP_SCATTER_SKY:
         ok = (strcmp(v, "table") == 0 || strcmp(v, "triple") == 0);
         s->render.scatter_triple = (strcmp(v, "triple") == 0);
+        break;
+    case SP_SCATTERING:
+        ok = (strcmp(v, "single") == 0 || strcmp(v, "multiple") == 0);
+        s->render.multiple = (strcmp(v, "multiple") == 0);
         break;
     case SP_SUN_VIS:
         ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0);
@@ -1325,6 +1331,7 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "occluded_reflection = %s\n", s->render.black_reflection ? "black" : "rock");
     put(&b, "sun_visibility = %s\n", s->render.sun_grid ? "grid" : "traced");
     put(&b, "scatter_sky = %s\n", s->render.scatter_triple ? "triple" : "table");
+    put(&b, "scattering = %s\n", s->render.multiple ? "multiple" : "single");
     return b.len;
 }
 

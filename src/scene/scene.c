@@ -175,6 +175,7 @@ void gr_scene_default(gr_scene *s)
     s->render.black_reflection = 0;
     s->render.sun_grid = 0;
     s->render.scatter_triple = 0;
+    s->render.multiple = 0;
 
     /* ==== end of the defaults =========================================== */
 

@@ -266,6 +266,7 @@ static void px_zero(px_parts *o)
 {
     gr_vec3 z = gr_v3(0.0f, 0.0f, 0.0f);
     o->w.refl = o->w.floor_sun = o->w.floor_sky = o->w.scat_sun = o->w.scat_sky = z;
+    o->w.multi = z;
     o->w.rock_below = z;
     o->rock = o->other = z;
     o->water = 0;
@@ -370,7 +371,7 @@ static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
     const gr_tr_parts *w = &o->w;
     gr_vec3 tr = gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky),
                                      gr_v3_add(w->scat_sun, w->scat_sky)),
-                           w->rock_below);
+                           gr_v3_add(w->rock_below, w->multi));
     switch (fl->aov) {
     case GR_AOV_REFLECTION:
         return w->refl;
@@ -392,6 +393,8 @@ static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
         return gr_v3_add(w->floor_sun, w->scat_sun);
     case GR_AOV_TRANS_SKY:
         return gr_v3_add(w->floor_sky, w->scat_sky);
+    case GR_AOV_MULTIPLE:
+        return w->multi;
     default:
         return gr_v3_add(gr_v3_add(gr_v3_add(w->refl, tr), o->rock), o->other);
     }
@@ -508,7 +511,7 @@ void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
 static const char *const aov_names[GR_AOV_COUNT] = {
     "beauty",      "reflection",  "transmission", "floor-sun", "floor-sky",
     "scatter-sun", "scatter-sky", "rock",         "water-mask", "transmission-sun",
-    "transmission-sky"};
+    "transmission-sky", "multiple"};
 
 const char *gr_aov_name(gr_aov a)
 {

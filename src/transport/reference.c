@@ -156,6 +156,15 @@ void gr_transport_reference(const gr_transport *tr, const gr_sky *sky, gr_vec3 x
     out->scat_sun = gr_v3_scale(gr_v3_mul(gr_v3_mul(sun, tr->sigma_s), tr->sun_e), exit);
     out->scat_sky = gr_v3_scale(gr_v3_mul(skys, tr->sigma_s), exit);
 
+    if (tr->multiple) {
+        /* The light of two or more interactions, by spp paths. */
+        gr_vec3 m = gr_v3(0.0f, 0.0f, 0.0f);
+        uint64_t hm = gr_hash64(base ^ 0x6d756c74ull);
+        for (s = 0; s < spp; s++) {
+            m = gr_v3_add(m, gr__tr_multi(tr, sky, x, wv, gr_hash64(hm + (uint64_t)s) << 12));
+        }
+        out->multi = gr_v3_scale(m, exit / (gr_real)spp);
+    }
     att = gr_v3_scale(gr_v3(gr_expf(-sig_t.x * lend), gr_expf(-sig_t.y * lend),
                             gr_expf(-sig_t.z * lend)),
                       exit);

@@ -167,6 +167,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->depth = s->water.depth;
     tr->physical = !s->render.paper_interface;
     tr->underwater = !s->render.above_water_only;
+    tr->multiple = s->render.multiple;
     /* The volume field falls with depth about as exp(-sigma_t depth s)
      * with s = 1 / cos(theta_w) in [1, 1.5] over the window, which linear
      * interpolation between depth levels overestimates (by 7 % in red at
@@ -769,6 +770,7 @@ void gr__tr_parts_zero(gr_tr_parts *o)
 {
     gr_vec3 z = gr_v3(0.0f, 0.0f, 0.0f);
     o->refl = o->floor_sun = o->floor_sky = o->scat_sun = o->scat_sky = o->rock_below = z;
+    o->multi = z;
 }
 
 void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock_fn rock_fn,

@@ -45,5 +45,9 @@ gr_vec3 gr__tr_sun_disc_dir(const gr_transport *tr, gr_real u, gr_real v);
 int gr__tr_sun_dir_clear(const gr_transport *tr, gr_vec3 p, gr_vec3 a);
 /* Fills tr->sun_pat_a and sun_pat_w (after the disc is set up). */
 void gr__tr_sun_pattern(gr_transport *tr);
+/* One path's estimate of the multiply scattered light at the surface
+ * point x against the refracted view direction wv (multiple.c), before
+ * the eye-side factor; h keys its random numbers. */
+gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 wv, uint64_t h);
 
 #endif

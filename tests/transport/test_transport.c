@@ -551,6 +551,73 @@ static void test_sun_disc_penumbra(void **state)
     teardown(&w);
 }
 
+/* ---- multiple scattering: radiative equilibrium ----
+ * Water that absorbs nothing over a white (albedo 1) Lambertian floor,
+ * under a constant sky L on the whole upper hemisphere, no sun: the sky is
+ * a black body at radiance L, and nothing else emits or absorbs, so the
+ * field in the water is in equilibrium, n^2 L in every direction at every
+ * point (the isotropic field is a solution: scattering and the white floor
+ * keep it isotropic, and at the surface T n^2 L from above plus R n^2 L
+ * reflected from below, T + R = 1, give n^2 L again; and light leaks out
+ * through the surface, so the solution is unique). Leaving the water it is
+ * L again: the transmitted parts together are T(theta_v) L, exactly, for
+ * any sigma_s, g and depth. An oracle for all of multiple scattering at
+ * once: scattering to every order, floor bounces, Fresnel and total
+ * internal reflection under the surface, and their bookkeeping against
+ * the single-scattering parts. */
+static void test_multiple_equilibrium(void **state)
+{
+    static const float gs[2] = {0.0f, 0.9f};
+    static const double eq_views[3][3] = {{0.0, -1.0, 0.0}, {0.4, -1.0, 0.1}, {-1.2, -1.0, 0.5}};
+    enum { KEYS = 16, SPP = 16384 };
+    int gi = 0, v = 0, c = 0, k = 0;
+    (void)state;
+    for (gi = 0; gi < 2; gi++) {
+        world w;
+        open_sea(&w);
+        w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+        w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
+        w.s.water.sigma_a = gr_v3(0.0f, 0.0f, 0.0f);
+        w.s.water.sigma_s = gr_v3(0.2f, 0.5f, 1.0f);
+        w.s.water.g = gs[gi];
+        w.s.water.depth = 2.0f;
+        w.s.water.floor_albedo = gr_v3(1.0f, 1.0f, 1.0f);
+        w.s.render.multiple = 1;
+        setup(&w);
+        for (v = 0; v < 3; v++) {
+            double d[3], sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, single = 0;
+            gr_vec3 df;
+            unit(eq_views[v], d, &df);
+            for (k = 0; k < KEYS; k++) {
+                gr_tr_parts o;
+                gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), df, SPP,
+                                       (uint64_t)(77 + k), NULL, NULL, &o);
+                for (c = 0; c < 3; c++) {
+                    double t = chan(o.floor_sky, c) + chan(o.scat_sky, c) + chan(o.multi, c);
+                    assert_true(chan(o.floor_sun, c) == 0.0 && chan(o.scat_sun, c) == 0.0);
+                    sum[c] += t;
+                    sum2[c] += t * t;
+                }
+                single += chan(o.floor_sky, 1) + chan(o.scat_sky, 1);
+            }
+            for (c = 0; c < 3; c++) {
+                double want = 1.0 - gr_test_fresnel(-d[1], 1.0, (double)w.s.water.ior);
+                double m = sum[c] / KEYS, sd = sqrt(fmax(0.0, (sum2[c] - KEYS * m * m) / (KEYS - 1)));
+                double se = sd / sqrt((double)KEYS);
+                print_message("equilibrium, g %.1f, view %d, channel %d: transmitted %.5f, "
+                              "T L %.5f (%+.2f%%, standard error %.2f%%; single scattering "
+                              "alone %.3f)\n",
+                              (double)gs[gi], v, c, m, want, 100.0 * (m - want) / want,
+                              100.0 * se / want, single / KEYS);
+                /* within 4 standard errors, and the error itself small */
+                assert_true(fabs(m - want) <= 4.0 * se + 1e-4 * want);
+                assert_true(se <= 0.015 * want);
+            }
+        }
+        teardown(&w);
+    }
+}
+
 static void test_precompute_split_independent(void **state)
 {
     world a, b;
@@ -596,6 +663,7 @@ int main(void)
         cmocka_unit_test(test_closed_box_is_dark),
         cmocka_unit_test(test_underwater_opening),
         cmocka_unit_test(test_sun_disc_penumbra),
+        cmocka_unit_test(test_multiple_equilibrium),
         cmocka_unit_test(test_precompute_split_independent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

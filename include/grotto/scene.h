@@ -148,6 +148,10 @@ typedef struct gr_render_desc {
     int floor_grid[2];    /* N: floor points along x and z, 2..1024 */
     int volume_grid[3];   /* K: volume points along x, z and depth, 2..1024 */
     int rays;             /* M: rays per precomputed point, 1..1048576 */
+    int ms_grid[3];       /* multiple scattering (fast path): nodes along x,
+                             z and depth over the volume grid's extent,
+                             2..256 */
+    int ms_paths;         /* paths traced from each of those nodes */
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
     int spp;              /* reference: samples per integral, 1..1048576 */

@@ -79,6 +79,16 @@ typedef struct gr_transport {
      * 1) at the volume points, interpolated in between (filled by
      * gr_transport_sun_grid for the scene's sun); NULL: traced */
     float *sun_v;
+    /* render.scattering = multiple, the fast path (gr_transport_ms, per
+     * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent
+     * and depth levels, per node the in-scattered light of two or more
+     * interactions toward the refracted view w_v, J = a + b q_x + c q_z
+     * per channel, q = n (w_v.x, w_v.z) (9 floats: a, b, c as RGB), and
+     * per node of the bottom level the floor's irradiance by that light
+     * (3 floats); a weight per node, 0 inside the rock, 1 in the water
+     * (interpolation skips the rock). NULL with single. */
+    int ms_nx, ms_nz, ms_ny, ms_paths;
+    float *ms_j, *ms_floor, *ms_w, *ms_wf;
     /* per sky (gr_transport_set_sky): the sky's SH seen from under the
      * water and its product matrix per channel */
     gr_real sky_w[3 * GR_TR_MAX_COEFFS];
@@ -136,6 +146,16 @@ GR_API void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1);
  * volume points [i0, i1) of [0, vnx * vnz * vny); independent per point.
  * Depends on the sun, so it is not part of the cache. */
 GR_API void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1);
+
+/* With render.scattering = multiple: the number of work items of
+ * gr_transport_ms (volume nodes, then the floor's), 0 with single. */
+GR_API uint32_t gr_transport_ms_points(const gr_transport *tr);
+
+/* Fills items [i0, i1) of the multiple-scattering grid for this sky and
+ * the scene's sun: ms_paths paths from each node, traced as the
+ * reference's (multiple.c). Independent per item, so ranges may run
+ * concurrently; the same bits for any split. */
+GR_API void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1);
 
 /* Projects the sky as seen from under the water (eq. 7 and 11 need it)
  * and builds its product matrices. Call after init and whenever the sky

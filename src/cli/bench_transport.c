@@ -34,11 +34,11 @@
 #include <omp.h>
 #endif
 
-#define N_PARTS 7
+#define N_PARTS 8
 
 static const char *const part_names[N_PARTS] = {"reflection", "transmission", "floor-sun",
                                                 "floor-sky",  "scatter-sun",  "scatter-sky",
-                                                "rock-below"};
+                                                "rock-below", "multiple"};
 
 static gr_vec3 part(const gr_fl_pixel *p, int k)
 {
@@ -49,7 +49,7 @@ static gr_vec3 part(const gr_fl_pixel *p, int k)
     case 1:
         return gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky),
                                    gr_v3_add(w->scat_sun, w->scat_sky)),
-                         w->rock_below);
+                         gr_v3_add(w->rock_below, w->multi));
     case 2:
         return w->floor_sun;
     case 3:
@@ -58,8 +58,10 @@ static gr_vec3 part(const gr_fl_pixel *p, int k)
         return w->scat_sun;
     case 5:
         return w->scat_sky;
-    default:
+    case 6:
         return w->rock_below;
+    default:
+        return w->multi;
     }
 }
 

@@ -115,6 +115,7 @@ typedef struct cli_transport {
     gr_transport tr;
     void *mem;
     double precompute_s; /* seconds spent precomputing; 0 if loaded */
+    double ms_s;         /* seconds spent on the multiple-scattering grid */
     int loaded;          /* 1: the fields came from the cache file */
 } cli_transport;
 

@@ -113,6 +113,28 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
     }
     (void)n_threads;
     gr_transport_set_sky(&ct->tr, &w->sky);
+    if (gr_transport_ms_points(&ct->tr) > 0) {
+        /* The multiply scattered light at the grid's nodes: per sky and
+         * sun, so never cached. */
+        int n = (int)gr_transport_ms_points(&ct->tr), i = 0;
+        cli_progress prog;
+        double t0 = cli_now();
+        cli_progress_begin(&prog, "multiple scattering", quiet);
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
+#endif
+        for (i = 0; i < n; i++) {
+            gr_transport_ms(&ct->tr, &w->sky, (uint32_t)i, (uint32_t)i + 1u);
+            if ((i & 15) == 0) {
+#if GR_OPENMP
+#pragma omp critical(grotto_progress)
+#endif
+                cli_progress_update(&prog, (double)i / (double)n);
+            }
+        }
+        cli_progress_end(&prog);
+        ct->ms_s = cli_now() - t0;
+    }
     return GR_OK;
 }
 

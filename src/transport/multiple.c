@@ -106,10 +106,12 @@ static gr_vec3 balance(gr_vec3 *f, gr_vec3 *pd)
     return gr_v3_scale(*f, GR_R(3.0) / (pd->x + pd->y + pd->z));
 }
 
-/* One path's estimate of the multiply scattered radiance arriving at the
- * surface point x against the refracted view direction wv (before the
- * eye-side factor). */
-gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 wv, uint64_t h)
+/* The path from pos along dir after n0 interactions, its throughput f0
+ * so far: the light it gathers (next-event estimates from its
+ * (n0 + 1)-th interaction on, so that with n0 = 0 only the second and
+ * later interactions gather: the first's share is single scattering). */
+static gr_vec3 trace(const gr_transport *tr, const gr_sky *sky, gr_vec3 pos, gr_vec3 dir, int n0,
+                     gr_vec3 f0, uint64_t h)
 {
     /* f: the path's throughput per channel so far without the free
      * flights' densities; pd: the density of its free flights had each
@@ -117,13 +119,11 @@ gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_ve
      * to stay in range); beta = f / mean(pd), the balance heuristic over
      * the channels for the whole path (hero-wavelength style), which
      * bounds the weights by 3 where per-flight weights would compound. */
-    gr_vec3 f = gr_v3(1.0f, 1.0f, 1.0f), pd = gr_v3(1.0f, 1.0f, 1.0f), beta = f;
+    gr_vec3 f = f0, pd = gr_v3(1.0f, 1.0f, 1.0f), beta = f;
     gr_vec3 sum = gr_v3(0.0f, 0.0f, 0.0f), sig = tr->sigma_t;
     int hero = (int)(rnd(h, 255, 9) * GR_R(3.0));
-    gr_vec3 pos = x, dir = wv;
     gr_vec3 ra = tr->scene->cave.albedo;
-    int ev = 0, n = 0;
-    pos.y = GR_R(0.0);
+    int ev = 0, n = n0;
     for (ev = 0; ev < MS_MAX_EVENTS; ev++) {
         gr_real tb = 0, t = GR_TR_FAR;
         int kind = 0, hit = 0; /* boundary met: 1 floor, 2 surface */
@@ -238,4 +238,132 @@ gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_ve
         }
     }
     return sum;
+}
+
+gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 wv, uint64_t h)
+{
+    x.y = GR_R(0.0);
+    return trace(tr, sky, x, wv, 0, gr_v3(1.0f, 1.0f, 1.0f), h);
+}
+
+/* ---- the fast path's multiple scattering: estimates at grid nodes ----
+ *
+ * What the fast path needs of the multiply scattered light is, along the
+ * refracted view ray, the light of two or more interactions scattered
+ * toward the eye, J(p, w_v) = sigma_s integral L_d(p, w) rho(w . w_v) dw
+ * (L_d: radiance that has met the water, the floor or the rock at least
+ * once), and at the floor the irradiance E_d of L_d. Both are smooth in p
+ * (many scatterings blur them) except at walls, and J is smooth in w_v
+ * over the narrow cone of refracted views. So they are estimated at the
+ * nodes of a coarse grid by the reference's own paths (trace above, with
+ * the node as the path's first interaction), once per sky and sun, and
+ * interpolated per pixel; J as a + b q_x + c q_z over the cone (q the
+ * view's horizontal part over its largest, a least-squares fit: the view
+ * directions sampled uniformly over the disc of q, on which 1, q_x and q_z
+ * are orthogonal, E[q_x^2] = 1/4). Nodes inside the rock (most of six axis
+ * rays meet a triangle from behind: the cave's triangles face open space)
+ * get weight 0 and lend nothing to their neighbours. */
+
+uint32_t gr_transport_ms_points(const gr_transport *tr)
+{
+    if (tr->ms_j == NULL) {
+        return 0u;
+    }
+    return (uint32_t)(tr->ms_nx * tr->ms_nz * (tr->ms_ny + 1));
+}
+
+static gr_real ms_lerp(gr_real a, gr_real b, int i, int n)
+{
+    return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
+}
+
+/* 1 if p is inside the rock: of the six axis rays that meet a triangle,
+ * more meet it from behind than from the front. */
+static int inside_rock(const gr_transport *tr, gr_vec3 p)
+{
+    static const gr_real ax[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    int k = 0, back = 0, front = 0;
+    for (k = 0; k < 6; k++) {
+        gr_vec3 d = gr_v3(ax[k][0], ax[k][1], ax[k][2]);
+        gr_hit h;
+        if (gr__tr_closest(tr, p, d, GR_TR_FAR, &h)) {
+            const uint32_t *ix = &tr->mesh->idx[3u * h.prim];
+            gr_vec3 v0 = tr->mesh->verts[ix[0]];
+            gr_vec3 n = gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
+                                    gr_v3_sub(tr->mesh->verts[ix[2]], v0));
+            if (gr_v3_dot(n, d) > GR_R(0.0)) {
+                back++;
+            } else {
+                front++;
+            }
+        }
+    }
+    return back > front;
+}
+
+void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1)
+{
+    uint32_t i = 0, n = gr_transport_ms_points(tr);
+    uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
+    uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x6d736e6full);
+    int np = tr->ms_paths;
+    for (i = i0; i < i1 && i < n; i++) {
+        uint32_t r = (i < nv) ? (i % plane) : (i - nv);
+        int is_floor = (i >= nv), lev = is_floor ? (tr->ms_ny - 1) : (int)(i / plane), j = 0;
+        gr_vec3 p = gr_v3(ms_lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->ms_nx), tr->ms_nx),
+                          -tr->depth * (gr_real)lev / (gr_real)(tr->ms_ny - 1),
+                          ms_lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->ms_nx), tr->ms_nz));
+        gr_vec3 a = gr_v3(0.0f, 0.0f, 0.0f), b = a, c = a;
+        uint64_t hn = gr_hash64(key + i);
+        float w = 0.0f;
+        /* just inside the water: paths start under the surface and
+         * above the floor */
+        p.y = gr_clampr(p.y, -tr->depth + GR_TR_EPS, -GR_TR_EPS);
+        if (!(tr->mesh != NULL && tr->mesh->n_tris > 0 && inside_rock(tr, p))) {
+            w = 1.0f;
+            for (j = 0; j < np; j++) {
+                uint64_t hj = gr_hash64(hn + (uint64_t)j) << 12;
+                if (is_floor) {
+                    /* cosine-weighted about up: E = pi E[L] */
+                    gr_real u = rnd(hj, 250, 0);
+                    gr_vec3 d = around(gr_v3(0.0f, 1.0f, 0.0f), gr_sqrtf(GR_R(1.0) - u), rnd(hj, 250, 1));
+                    a = gr_v3_add(a, trace(tr, sky, p, d, 1, gr_v3(GR_PIF, GR_PIF, GR_PIF), hj));
+                } else {
+                    /* a view direction, q stratified over the unit disc;
+                     * the path leaves p scattered from it by HG */
+                    gr_real q = gr_sqrtf((GR_R(j) + rnd(hj, 250, 0)) / (gr_real)np);
+                    gr_real ph = GR_R(2.0) * GR_PIF * rnd(hj, 250, 1);
+                    gr_real qx = q * gr_cosf(ph), qz = q * gr_sinf(ph), s = GR_R(1.0) / tr->ior;
+                    gr_vec3 wv = gr_v3(qx * s, -gr_sqrtf(GR_R(1.0) - (q * q * s * s)), qz * s);
+                    gr_vec3 d = around(wv, gr_phase_hg_sample(rnd(hj, 250, 2), tr->g), rnd(hj, 250, 3));
+                    gr_vec3 l = trace(tr, sky, p, d, 1, tr->sigma_s, hj);
+                    a = gr_v3_add(a, l);
+                    b = gr_v3_madd(b, l, qx);
+                    c = gr_v3_madd(c, l, qz);
+                }
+            }
+            a = gr_v3_scale(a, GR_R(1.0) / (gr_real)np);
+            b = gr_v3_scale(b, GR_R(4.0) / (gr_real)np);
+            c = gr_v3_scale(c, GR_R(4.0) / (gr_real)np);
+        }
+        if (is_floor) {
+            float *o = &tr->ms_floor[(size_t)r * 3u];
+            o[0] = (float)a.x;
+            o[1] = (float)a.y;
+            o[2] = (float)a.z;
+            tr->ms_wf[r] = w;
+        } else {
+            float *o = &tr->ms_j[(size_t)i * 9u];
+            o[0] = (float)a.x;
+            o[1] = (float)a.y;
+            o[2] = (float)a.z;
+            o[3] = (float)b.x;
+            o[4] = (float)b.y;
+            o[5] = (float)b.z;
+            o[6] = (float)c.x;
+            o[7] = (float)c.y;
+            o[8] = (float)c.z;
+            tr->ms_w[i] = w;
+        }
+    }
 }

@@ -26,8 +26,9 @@
 
 /* Floats and bytes of each part of the block. */
 typedef struct tr_layout {
-    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d;
-    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, off_gram, total;
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d, ms_v, ms_f;
+    size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, off_gram, off_ms,
+        total;
 } tr_layout;
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
@@ -81,6 +82,12 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     lo->gram_d = nc * nc;
     lo->off_gram = off;
     off = align16(off + (size_t)lo->gram_d * sizeof(double));
+    if (s->render.multiple) {
+        lo->ms_f = (uint64_t)s->render.ms_grid[0] * (uint64_t)s->render.ms_grid[1];
+        lo->ms_v = lo->ms_f * (uint64_t)s->render.ms_grid[2];
+    }
+    lo->off_ms = off;
+    off = align16(off + (size_t)(lo->ms_v * 10u + lo->ms_f * 4u) * sizeof(float));
     lo->total = off;
     return GR_OK;
 }
@@ -207,6 +214,22 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->sun_v = (lo.sun_f > 0) ? (float *)(void *)(base + lo.off_sun) : NULL;
     tr->sky_wt = (lo.wt_f > 0) ? (gr_real *)(void *)(base + lo.off_wt) : NULL;
     tr->gram = (double *)(void *)(base + lo.off_gram);
+    tr->ms_nx = s->render.ms_grid[0];
+    tr->ms_nz = s->render.ms_grid[1];
+    tr->ms_ny = s->render.ms_grid[2];
+    tr->ms_paths = s->render.ms_paths;
+    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = NULL;
+    if (lo.ms_v > 0) {
+        float *m = (float *)(void *)(base + lo.off_ms);
+        size_t k = 0;
+        tr->ms_j = m;
+        tr->ms_floor = m + (size_t)lo.ms_v * 9u;
+        tr->ms_w = tr->ms_floor + (size_t)lo.ms_f * 3u;
+        tr->ms_wf = tr->ms_w + (size_t)lo.ms_v;
+        for (k = 0; k < (size_t)(lo.ms_v * 10u + lo.ms_f * 4u); k++) {
+            m[k] = 0.0f;
+        }
+    }
     for (n = 0; n < lo.off_gaunt; n++) {
         base[n] = 0;
     }
@@ -736,6 +759,62 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
     return a + (fy * (c - a));
 }
 
+/* The multiple-scattering grid at p: its 9 values (a, b, c of J), the
+ * nodes inside the rock left out and the others' trilinear weights
+ * renormalised (0 where all eight are rock). */
+static void ms_interp(const gr_transport *tr, gr_vec3 p, gr_real *out)
+{
+    int ix = 0, iz = 0, iy = 0, k = 0, q = 0;
+    gr_real fx = 0, fz = 0, fy = 0, wsum = 0;
+    size_t plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz;
+    cell(p.x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
+    cell(p.z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
+    cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &iy, &fy);
+    for (k = 0; k < 9; k++) {
+        out[k] = GR_R(0.0);
+    }
+    for (q = 0; q < 8; q++) {
+        int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
+        size_t n = ((size_t)(iy + dy) * plane) + (size_t)((iz + dz) * tr->ms_nx) + (size_t)(ix + dx);
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
+                    (dy ? fy : GR_R(1.0) - fy) * tr->ms_w[n];
+        const float *v = &tr->ms_j[n * 9u];
+        if (!(w > GR_R(0.0))) {
+            continue;
+        }
+        wsum += w;
+        for (k = 0; k < 9; k++) {
+            out[k] += w * v[k];
+        }
+    }
+    for (k = 0; k < 9 && wsum > GR_R(0.0); k++) {
+        out[k] /= wsum;
+    }
+}
+
+/* The floor's irradiance by the multiply scattered light at (x, z),
+ * likewise. */
+static gr_vec3 ms_floor_at(const gr_transport *tr, gr_real x, gr_real z)
+{
+    int ix = 0, iz = 0, q = 0;
+    gr_real fx = 0, fz = 0, wsum = 0;
+    gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
+    cell(x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
+    cell(z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
+    for (q = 0; q < 4; q++) {
+        int dx = q & 1, dz = q >> 1;
+        size_t n = (size_t)((iz + dz) * tr->ms_nx) + (size_t)(ix + dx);
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) * tr->ms_wf[n];
+        const float *v = &tr->ms_floor[n * 3u];
+        if (!(w > GR_R(0.0))) {
+            continue;
+        }
+        wsum += w;
+        e = gr_v3_add(e, gr_v3(w * v[0], w * v[1], w * v[2]));
+    }
+    return (wsum > GR_R(0.0)) ? gr_v3_scale(e, GR_R(1.0) / wsum) : e;
+}
+
 int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len)
 {
     gr_real c = -d.y;
@@ -781,6 +860,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     gr_real rho[GR_TR_MAX_COEFFS], e[3 * GR_TR_MAX_COEFFS], acc[3 * GR_TR_MAX_COEFFS];
     gr_real wsk[GR_TR_MAX_COEFFS];
     gr_real ksun[3], kvol[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
+    gr_real ms_acc[3] = {0, 0, 0}, ms_qx = 0, ms_qz = 0;
     int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
     gr_hit h;
 
@@ -801,6 +881,8 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         gr_sh_zonal_rotate_f(tr->bands, tr->hg_zonal, wv, rho);
     }
     ph_sun = gr_transport_phase(tr, gr_v3_dot(tr->sun_w, wv));
+    ms_qx = wv.x * tr->ior;
+    ms_qz = wv.z * tr->ior;
     for (c = 0; c < 3; c++) {
         /* The volume field carries exp(+vol_rate depth) (precompute);
          * the view ray's depth is l |wv.y|, so the step weight folds its
@@ -817,6 +899,16 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             gr_real seg = gr__tr_seg_exp(kvol[c], l0, l1);
             for (k = 0; k < nc; k++) {
                 acc[(c * nc) + k] += e[(c * nc) + k] * seg;
+            }
+        }
+        if (tr->ms_j != NULL) {
+            /* the light of two or more interactions scattered toward the
+             * eye: J(w_v) = a + b q_x + c q_z from the grid */
+            gr_real mj[9];
+            ms_interp(tr, p, mj);
+            for (c = 0; c < 3; c++) {
+                gr_real j = mj[c] + (ms_qx * mj[3 + c]) + (ms_qz * mj[6 + c]);
+                ms_acc[c] += j * gr__tr_seg_exp(ch(sig_t, c), l0, l1);
             }
         }
         /* Eq. 10 with the exponentials integrated exactly over the step;
@@ -852,6 +944,15 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
                             gr_expf(-sig_t.z * lend));
         gr_vec3 bottom = gr_v3_madd(x, wv, lend);
         att = gr_v3_scale(att, exit);
+        if (tr->ms_j != NULL) {
+            out->multi = v3_pos(gr_v3_scale(gr_v3(ms_acc[0], ms_acc[1], ms_acc[2]), exit));
+            if (!hit) {
+                /* the floor lit by that light: f_r E_d */
+                gr_vec3 fr = gr_v3_scale(tr->scene->water.floor_albedo, GR_R(1.0) / GR_PIF);
+                out->multi = gr_v3_add(out->multi, gr_v3_mul(gr_v3_mul(fr, att),
+                                                             ms_floor_at(tr, bottom.x, bottom.z)));
+            }
+        }
         if (hit) {
             if (rock_fn != NULL) {
                 out->rock_below = gr_v3_mul(att, rock_fn(rock_ctx, bottom, &h, wv));

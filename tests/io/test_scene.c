@@ -168,8 +168,9 @@ static void test_error_keys(void **state)
                  "depth, floor_albedo)");
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, samples, extent, interface, "
-                 "occlusion, occluded_reflection, sun_visibility, scatter_sky)");
+                 "floor_grid, volume_grid, rays, ms_grid, ms_paths, sh_bands, steps, spp, samples, "
+                 "extent, interface, occlusion, occluded_reflection, sun_visibility, scatter_sky, "
+                 "scattering)");
     {
         /* A line too long for every key: the list ends at a key, in ", ...". */
         char text[200], want[300], x[121];
@@ -178,7 +179,7 @@ static void test_error_keys(void **state)
         snprintf(text, sizeof text, "[render]\n%s = 1\n", x);
         snprintf(want, sizeof want,
                  "scene.ini:2: unknown key '%s' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, sh_bands, steps, spp, ...)",
+                 "floor_grid, volume_grid, rays, ms_grid, ms_paths, ...)",
                  x);
         expect_error(text, GR_EFORMAT, want);
     }

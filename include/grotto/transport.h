@@ -86,8 +86,12 @@ typedef struct gr_transport {
      * per channel, q = n (w_v.x, w_v.z) (9 floats: a, b, c as RGB), and
      * per node of the bottom level the floor's irradiance by that light
      * (3 floats); a weight per node, 0 inside the rock, 1 in the water
-     * (interpolation skips the rock). NULL with single. */
-    int ms_nx, ms_nz, ms_ny, ms_paths;
+     * (interpolation skips the rock); GR_TR_MS_BATCHES buffers of the
+     * same (J and floor) that the photon batches fill, summed in order.
+     * NULL with single. sky_irr: the sky's irradiance on the surface. */
+    int ms_nx, ms_nz, ms_ny, ms_photons;
+    float *ms_acc;
+    gr_vec3 sky_irr;
     float *ms_j, *ms_floor, *ms_w, *ms_wf;
     /* per sky (gr_transport_set_sky): the sky's SH seen from under the
      * water and its product matrix per channel */
@@ -147,15 +151,20 @@ GR_API void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1);
  * Depends on the sun, so it is not part of the cache. */
 GR_API void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1);
 
+#define GR_TR_MS_BATCHES 16
+
 /* With render.scattering = multiple: the number of work items of
- * gr_transport_ms (volume nodes, then the floor's), 0 with single. */
+ * gr_transport_ms (GR_TR_MS_BATCHES photon batches, then one item per
+ * node for its weight), 0 with single. */
 GR_API uint32_t gr_transport_ms_points(const gr_transport *tr);
 
-/* Fills items [i0, i1) of the multiple-scattering grid for this sky and
- * the scene's sun: ms_paths paths from each node, traced as the
- * reference's (multiple.c). Independent per item, so ranges may run
- * concurrently; the same bits for any split. */
+/* Items [i0, i1) of the multiple-scattering grid for this sky and the
+ * scene's sun (after gr_transport_set_sky): photon batches traced into
+ * their own buffers, and the nodes' weights (multiple.c). Independent per
+ * item, so ranges may run concurrently; then gr_transport_ms_finish once.
+ * The same bits for any split. */
 GR_API void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1);
+GR_API void gr_transport_ms_finish(gr_transport *tr);
 
 /* Projects the sky as seen from under the water (eq. 7 and 11 need it)
  * and builds its product matrices. Call after init and whenever the sky

@@ -132,6 +132,7 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
                 cli_progress_update(&prog, (double)i / (double)n);
             }
         }
+        gr_transport_ms_finish(&ct->tr);
         cli_progress_end(&prog);
         ct->ms_s = cli_now() - t0;
     }

@@ -246,30 +246,53 @@ gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_ve
     return trace(tr, sky, x, wv, 0, gr_v3(1.0f, 1.0f, 1.0f), h);
 }
 
-/* ---- the fast path's multiple scattering: estimates at grid nodes ----
+/* ---- the fast path's multiple scattering: photons splatted on a grid ----
  *
  * What the fast path needs of the multiply scattered light is, along the
  * refracted view ray, the light of two or more interactions scattered
  * toward the eye, J(p, w_v) = sigma_s integral L_d(p, w) rho(w . w_v) dw
  * (L_d: radiance that has met the water, the floor or the rock at least
  * once), and at the floor the irradiance E_d of L_d. Both are smooth in p
- * (many scatterings blur them) except at walls, and J is smooth in w_v
- * over the narrow cone of refracted views. So they are estimated at the
- * nodes of a coarse grid by the reference's own paths (trace above, with
- * the node as the path's first interaction), once per sky and sun, and
- * interpolated per pixel; J as a + b q_x + c q_z over the cone (q the
- * view's horizontal part over its largest, a least-squares fit: the view
- * directions sampled uniformly over the disc of q, on which 1, q_x and q_z
- * are orthogonal, E[q_x^2] = 1/4). Nodes inside the rock (most of six axis
- * rays meet a triangle from behind: the cave's triangles face open space)
- * get weight 0 and lend nothing to their neighbours. */
+ * (many scatterings blur them) but for walls, and J is smooth in w_v over
+ * the narrow cone of refracted views. They are estimated once per sky and
+ * sun on a coarse grid by tracing photons from the sky and the sun into
+ * the water (so they go where the light goes: through the cave's openings
+ * and nowhere else) and splatting every interaction from the second on
+ * into the eight surrounding nodes with trilinear weights (a density
+ * estimate with the hat kernel of the grid): by the collision estimator,
+ * E[sum Phi g(p, d) / sigma_t] = integral integral L g dw dV, so a
+ * collision at p adds Phi sigma_s / sigma_t rho(-d . w_v) hat(p) / V to a
+ * node of volume V, and a floor hit Phi hat(P) / A to its floor node.
+ * J's dependence on w_v is kept as a + b q_x + c q_z over the disc of q =
+ * n (w_v.x, w_v.z), the least-squares fit (1, q_x, q_z are orthogonal on
+ * the disc, E[q_x^2] = 1/4), from a 7-point rule exact to degree 5 (the
+ * centre, weight 1/4, and six points at radius sqrt(2/3), 1/8 each).
+ * Each photon carries one channel (red, green, blue in turn) and samples
+ * with that channel's sigma_t; absorption scales its power; Russian
+ * roulette ends it. The photons are split into GR_TR_MS_BATCHES batches
+ * of fixed membership, each splatting into its own buffer, summed in
+ * batch order: the same bits for any thread count. Nodes inside the rock
+ * (most of six axis rays meet a triangle from behind: the cave's
+ * triangles face open space) get weight 0 and lend nothing to their
+ * neighbours when the pixels read the grid. Photons start on the surface
+ * over the grid's extent grown by a margin (light that enters the water
+ * beside the grid still scatters into it). */
+
+/* Photons start on the surface over two rectangles about the grid's
+ * extent, half of them each: grown by MS_NEAR (where most of the light
+ * that reaches the grid enters) and by MS_FAR (blue light in clear water
+ * travels a hundred metres and more sideways before it is absorbed: with
+ * 60 m the open sea's glow came out 9 % short, with 200 m within 0.2 %),
+ * each photon weighed by the mixture's density at its start. */
+#define MS_NEAR GR_R(20.0)  /* m */
+#define MS_FAR GR_R(200.0)  /* m */
 
 uint32_t gr_transport_ms_points(const gr_transport *tr)
 {
     if (tr->ms_j == NULL) {
         return 0u;
     }
-    return (uint32_t)(tr->ms_nx * tr->ms_nz * (tr->ms_ny + 1));
+    return (uint32_t)GR_TR_MS_BATCHES + (uint32_t)(tr->ms_nx * tr->ms_nz * (tr->ms_ny + 1));
 }
 
 static gr_real ms_lerp(gr_real a, gr_real b, int i, int n)
@@ -301,69 +324,281 @@ static int inside_rock(const gr_transport *tr, gr_vec3 p)
     return back > front;
 }
 
+/* The grid coordinate of v in [a, b] with n nodes, or -1 outside. */
+static int ms_cell(gr_real v, gr_real a, gr_real b, int n, gr_real *f)
+{
+    gr_real t = (v - a) / (b - a) * (gr_real)(n - 1);
+    int i = 0;
+    if (!(t >= GR_R(0.0)) || !(t <= (gr_real)(n - 1))) {
+        return -1;
+    }
+    i = (int)t;
+    if (i > n - 2) {
+        i = n - 2;
+    }
+    *f = t - (gr_real)i;
+    return i;
+}
+
+/* The node volume's share at the grid's faces: half a cell. */
+static gr_real ms_span(int i, int n) { return (i == 0 || i == n - 1) ? GR_R(0.5) : GR_R(1.0); }
+
+/* Splats a collision at p (power phi of channel ch, the photon going
+ * along d) into batch buffer acc. */
+static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, int ch, gr_real phi)
+{
+    static const gr_real qx[7] = {0.0f, 0.8164966f, 0.4082483f, -0.4082483f, -0.8164966f,
+                                  -0.4082483f, 0.4082483f};
+    static const gr_real qz[7] = {0.0f, 0.0f, 0.7071068f, 0.7071068f, 0.0f, -0.7071068f, -0.7071068f};
+    gr_real fx = 0, fz = 0, fy = 0, A = 0, B = 0, C = 0, s = GR_R(1.0) / tr->ior;
+    int ix = ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &fx);
+    int iz = ms_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &fz);
+    int iy = ms_cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &fy);
+    int k = 0, q = 0;
+    gr_real hv = ((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1)) *
+                 ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1)) * (tr->depth / (gr_real)(tr->ms_ny - 1));
+    size_t plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz;
+    if (ix < 0 || iz < 0 || iy < 0) {
+        return;
+    }
+    for (k = 0; k < 7; k++) {
+        gr_real q2 = (qx[k] * qx[k]) + (qz[k] * qz[k]);
+        gr_vec3 wv = gr_v3(qx[k] * s, -gr_sqrtf(GR_R(1.0) - (q2 * s * s)), qz[k] * s);
+        /* light going along d, toward the eye along -wv: the cosine
+         * between the propagation directions is d . -wv */
+        gr_real f = gr_transport_phase(tr, -gr_v3_dot(d, wv)) * ((k == 0) ? GR_R(0.25) : GR_R(0.125));
+        A += f;
+        B += f * qx[k];
+        C += f * qz[k];
+    }
+    B *= GR_R(4.0);
+    C *= GR_R(4.0);
+    for (q = 0; q < 8; q++) {
+        int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
+        int nx = ix + dx, nz = iz + dz, ny = iy + dy;
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) * (dy ? fy : GR_R(1.0) - fy);
+        gr_real v = hv * ms_span(nx, tr->ms_nx) * ms_span(nz, tr->ms_nz) * ms_span(ny, tr->ms_ny);
+        float *o = &acc[(((size_t)ny * plane) + (size_t)(nz * tr->ms_nx) + (size_t)nx) * 9u];
+        gr_real e = phi * w / v;
+        o[ch] += (float)(e * A);
+        o[3 + ch] += (float)(e * B);
+        o[6 + ch] += (float)(e * C);
+    }
+}
+
+/* Splats a floor hit at p (power phi of channel ch) into the floor's part
+ * of acc (after the nv * 9 floats of J). */
+static void splat_floor(const gr_transport *tr, float *acc, gr_vec3 p, int ch, gr_real phi)
+{
+    gr_real fx = 0, fz = 0;
+    int ix = ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &fx);
+    int iz = ms_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &fz);
+    int q = 0;
+    gr_real ha = ((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1)) *
+                 ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1));
+    float *fl = acc + (size_t)tr->ms_nx * (size_t)tr->ms_nz * (size_t)tr->ms_ny * 9u;
+    if (ix < 0 || iz < 0) {
+        return;
+    }
+    for (q = 0; q < 4; q++) {
+        int dx = q & 1, dz = q >> 1, nx = ix + dx, nz = iz + dz;
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz);
+        gr_real a = ha * ms_span(nx, tr->ms_nx) * ms_span(nz, tr->ms_nz);
+        fl[((size_t)(nz * tr->ms_nx) + (size_t)nx) * 3u + (size_t)ch] += (float)(phi * w / a);
+    }
+}
+
+static gr_real chv(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
+
+/* One photon of channel ch: from the surface point x0 (y = 0) going
+ * along d (down, in the water) with power phi. */
+static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, int ch, gr_real phi,
+                   uint64_t h)
+{
+    gr_real st = chv(tr->sigma_t, ch), ss = chv(tr->sigma_s, ch), phi0 = phi;
+    gr_real fa = chv(tr->scene->water.floor_albedo, ch), ra = chv(tr->scene->cave.albedo, ch);
+    int ev = 0, n = 0;
+    for (ev = 0; ev < MS_MAX_EVENTS && phi > GR_R(0.0); ev++) {
+        gr_real tb = 0, t = GR_TR_FAR;
+        int floor = 0, hit = 0;
+        gr_hit hh;
+        if (d.y < GR_R(0.0)) {
+            tb = (pos.y + tr->depth) / -d.y;
+            floor = 1;
+        } else {
+            tb = -pos.y / gr_maxr(d.y, GR_R(1e-12));
+        }
+        hit = gr__tr_closest(tr, pos, d, tb, &hh);
+        if (hit) {
+            tb = hh.t;
+        }
+        if (st > GR_R(0.0)) {
+            t = -gr_logf(GR_R(1.0) - rnd(h, ev, 0)) / st;
+        }
+        if (t < tb) {
+            pos = gr_v3_madd(pos, d, t);
+            n++;
+            if (n >= 2) {
+                splat_j(tr, acc, pos, d, ch, phi * ss / st);
+            }
+            phi *= ss / st;
+            d = around(d, gr_phase_hg_sample(rnd(h, ev, 5), tr->g), rnd(h, ev, 6));
+        } else {
+            gr_vec3 p = gr_v3_madd(pos, d, tb);
+            if (hit || floor) {
+                gr_vec3 nn = gr_v3(0.0f, 1.0f, 0.0f);
+                gr_real alb = fa;
+                if (hit) {
+                    const uint32_t *ix = &tr->mesh->idx[3u * hh.prim];
+                    gr_vec3 v0 = tr->mesh->verts[ix[0]];
+                    nn = gr_v3_normalize(gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
+                                                     gr_v3_sub(tr->mesh->verts[ix[2]], v0)));
+                    if (gr_v3_dot(nn, d) > GR_R(0.0)) {
+                        nn = gr_v3_scale(nn, GR_R(-1.0));
+                    }
+                    alb = ra;
+                } else {
+                    n++;
+                    if (n >= 2) {
+                        splat_floor(tr, acc, p, ch, phi);
+                    }
+                    n--;
+                }
+                n++;
+                p = gr_v3_madd(p, nn, GR_TR_EPS);
+                if (!(alb > GR_R(0.0)) || p.y > -GR_TR_EPS) {
+                    break;
+                }
+                phi *= alb;
+                d = around(nn, gr_sqrtf(GR_R(1.0) - rnd(h, ev, 5)), rnd(h, ev, 6));
+                pos = p;
+            } else {
+                gr_real r = gr_fresnel_dielectric(d.y, GR_R(1.0) / tr->ior);
+                if (!(rnd(h, ev, 7) < r)) {
+                    break;
+                }
+                d.y = -d.y;
+                pos = p;
+                pos.y = -GR_TR_EPS;
+            }
+        }
+        if (n >= 3) {
+            gr_real q = gr_minr(GR_R(1.0), phi / phi0);
+            if (!(rnd(h, ev, 8) < q)) {
+                break;
+            }
+            phi /= q;
+        }
+    }
+}
+
 void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1)
 {
     uint32_t i = 0, n = gr_transport_ms_points(tr);
     uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
+    size_t per = (size_t)nv * 9u + (size_t)plane * 3u;
     uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x6d736e6full);
-    int np = tr->ms_paths;
+    gr_real nw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_NEAR), nh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_NEAR);
+    gr_real fw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_FAR), fh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_FAR);
+    gr_vec3 esun = gr_v3(0.0f, 0.0f, 0.0f);
+    gr_real lsky = 0, lsun = 0, psun = 0;
+    if (tr->sun_up) {
+        esun = gr_v3_scale(tr->sun.irradiance, tr->sun.dir.y);
+    }
+    lsky = tr->sky_irr.x + tr->sky_irr.y + tr->sky_irr.z;
+    lsun = esun.x + esun.y + esun.z;
+    psun = (lsky + lsun > GR_R(0.0)) ? lsun / (lsky + lsun) : GR_R(0.0);
     for (i = i0; i < i1 && i < n; i++) {
-        uint32_t r = (i < nv) ? (i % plane) : (i - nv);
-        int is_floor = (i >= nv), lev = is_floor ? (tr->ms_ny - 1) : (int)(i / plane), j = 0;
-        gr_vec3 p = gr_v3(ms_lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->ms_nx), tr->ms_nx),
-                          -tr->depth * (gr_real)lev / (gr_real)(tr->ms_ny - 1),
-                          ms_lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->ms_nx), tr->ms_nz));
-        gr_vec3 a = gr_v3(0.0f, 0.0f, 0.0f), b = a, c = a;
-        uint64_t hn = gr_hash64(key + i);
-        float w = 0.0f;
-        /* just inside the water: paths start under the surface and
-         * above the floor */
-        p.y = gr_clampr(p.y, -tr->depth + GR_TR_EPS, -GR_TR_EPS);
-        if (!(tr->mesh != NULL && tr->mesh->n_tris > 0 && inside_rock(tr, p))) {
-            w = 1.0f;
-            for (j = 0; j < np; j++) {
-                uint64_t hj = gr_hash64(hn + (uint64_t)j) << 12;
-                if (is_floor) {
-                    /* cosine-weighted about up: E = pi E[L] */
-                    gr_real u = rnd(hj, 250, 0);
-                    gr_vec3 d = around(gr_v3(0.0f, 1.0f, 0.0f), gr_sqrtf(GR_R(1.0) - u), rnd(hj, 250, 1));
-                    a = gr_v3_add(a, trace(tr, sky, p, d, 1, gr_v3(GR_PIF, GR_PIF, GR_PIF), hj));
+        if (i < (uint32_t)GR_TR_MS_BATCHES) {
+            /* batch i: photons j = i, i + B, i + 2B, ... */
+            float *acc = &tr->ms_acc[(size_t)i * per];
+            uint32_t j = 0, np = (uint32_t)tr->ms_photons;
+            size_t k = 0;
+            for (k = 0; k < per; k++) {
+                acc[k] = 0.0f;
+            }
+            for (j = i; j < np; j += (uint32_t)GR_TR_MS_BATCHES) {
+                uint64_t hj = gr_hash64(key + j) << 12;
+                int ch = (int)(j % 3u);
+                gr_real u = rnd(hj, 254, 0), phi = 0;
+                int near = (rnd(hj, 254, 5) < GR_R(0.5));
+                gr_real m = near ? MS_NEAR : MS_FAR, ww = near ? nw : fw, hgt = near ? nh : fh;
+                gr_vec3 x = gr_v3(tr->x0 - m + (ww * rnd(hj, 254, 1)), GR_R(0.0),
+                                  tr->z0 - m + (hgt * rnd(hj, 254, 2)));
+                gr_real pdf = GR_R(0.5) / (fw * fh);
+                gr_vec3 a, top;
+                if (x.x >= tr->x0 - MS_NEAR && x.x <= tr->x1 + MS_NEAR && x.z >= tr->z0 - MS_NEAR &&
+                    x.z <= tr->z1 + MS_NEAR) {
+                    pdf += GR_R(0.5) / (nw * nh);
+                }
+                if (u < psun) {
+                    /* the sun: power E_sun cos A / (N p_sun) through the
+                     * surface, T of it into the water */
+                    a = gr__tr_sun_disc_dir(tr, rnd(hj, 254, 3), rnd(hj, 254, 4));
+                    phi = chv(esun, ch) / psun;
                 } else {
-                    /* a view direction, q stratified over the unit disc;
-                     * the path leaves p scattered from it by HG */
-                    gr_real q = gr_sqrtf((GR_R(j) + rnd(hj, 250, 0)) / (gr_real)np);
-                    gr_real ph = GR_R(2.0) * GR_PIF * rnd(hj, 250, 1);
-                    gr_real qx = q * gr_cosf(ph), qz = q * gr_sinf(ph), s = GR_R(1.0) / tr->ior;
-                    gr_vec3 wv = gr_v3(qx * s, -gr_sqrtf(GR_R(1.0) - (q * q * s * s)), qz * s);
-                    gr_vec3 d = around(wv, gr_phase_hg_sample(rnd(hj, 250, 2), tr->g), rnd(hj, 250, 3));
-                    gr_vec3 l = trace(tr, sky, p, d, 1, tr->sigma_s, hj);
-                    a = gr_v3_add(a, l);
-                    b = gr_v3_madd(b, l, qx);
-                    c = gr_v3_madd(c, l, qz);
+                    /* the sky: cosine-weighted directions, power
+                     * pi L(a) A / (N (1 - p_sun)) */
+                    gr_real c2 = rnd(hj, 254, 3), ph = GR_R(2.0) * GR_PIF * rnd(hj, 254, 4);
+                    gr_real ca = gr_sqrtf(GR_R(1.0) - c2), sa = gr_sqrtf(c2);
+                    a = gr_v3(sa * gr_cosf(ph), ca, sa * gr_sinf(ph));
+                    phi = GR_PIF * chv(gr_sky_radiance(sky, a), ch) / (GR_R(1.0) - psun);
+                }
+                if (!(a.y > GR_R(1e-6)) || !(phi > GR_R(0.0))) {
+                    continue;
+                }
+                top = x;
+                top.y = GR_TR_EPS;
+                if (gr__tr_occluded(tr, top, a, GR_TR_FAR)) {
+                    continue;
+                }
+                /* 3: each channel gets a third of the photons */
+                phi *= GR_R(3.0) / ((gr_real)np * pdf);
+                phi *= GR_R(1.0) - gr_fresnel_dielectric(a.y, tr->ior);
+                {
+                    gr_vec3 w = gr__tr_water_dir(tr, a);
+                    photon(tr, acc, x, gr_v3_scale(w, GR_R(-1.0)), ch, phi, hj);
                 }
             }
-            a = gr_v3_scale(a, GR_R(1.0) / (gr_real)np);
-            b = gr_v3_scale(b, GR_R(4.0) / (gr_real)np);
-            c = gr_v3_scale(c, GR_R(4.0) / (gr_real)np);
-        }
-        if (is_floor) {
-            float *o = &tr->ms_floor[(size_t)r * 3u];
-            o[0] = (float)a.x;
-            o[1] = (float)a.y;
-            o[2] = (float)a.z;
-            tr->ms_wf[r] = w;
         } else {
-            float *o = &tr->ms_j[(size_t)i * 9u];
-            o[0] = (float)a.x;
-            o[1] = (float)a.y;
-            o[2] = (float)a.z;
-            o[3] = (float)b.x;
-            o[4] = (float)b.y;
-            o[5] = (float)b.z;
-            o[6] = (float)c.x;
-            o[7] = (float)c.y;
-            o[8] = (float)c.z;
-            tr->ms_w[i] = w;
+            /* a node's weight: 0 inside the rock */
+            uint32_t m = i - (uint32_t)GR_TR_MS_BATCHES;
+            uint32_t r = (m < nv) ? (m % plane) : (m - nv);
+            int lev = (m >= nv) ? (tr->ms_ny - 1) : (int)(m / plane);
+            gr_vec3 p = gr_v3(ms_lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->ms_nx), tr->ms_nx),
+                              -tr->depth * (gr_real)lev / (gr_real)(tr->ms_ny - 1),
+                              ms_lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->ms_nx), tr->ms_nz));
+            float w = 1.0f;
+            p.y = gr_clampr(p.y, -tr->depth + GR_TR_EPS, -GR_TR_EPS);
+            if (tr->mesh != NULL && tr->mesh->n_tris > 0 && inside_rock(tr, p)) {
+                w = 0.0f;
+            }
+            if (m < nv) {
+                tr->ms_w[m] = w;
+            } else {
+                tr->ms_wf[r] = w;
+            }
+        }
+    }
+}
+
+void gr_transport_ms_finish(gr_transport *tr)
+{
+    uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
+    size_t per = (size_t)nv * 9u + (size_t)plane * 3u, k = 0;
+    int b = 0;
+    if (tr->ms_j == NULL) {
+        return;
+    }
+    for (k = 0; k < per; k++) {
+        float s = 0.0f;
+        for (b = 0; b < GR_TR_MS_BATCHES; b++) {
+            s += tr->ms_acc[((size_t)b * per) + k];
+        }
+        if (k < (size_t)nv * 9u) {
+            tr->ms_j[k] = s;
+        } else {
+            tr->ms_floor[k - (size_t)nv * 9u] = s;
         }
     }
 }

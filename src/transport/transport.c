@@ -87,7 +87,9 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
         lo->ms_v = lo->ms_f * (uint64_t)s->render.ms_grid[2];
     }
     lo->off_ms = off;
-    off = align16(off + (size_t)(lo->ms_v * 10u + lo->ms_f * 4u) * sizeof(float));
+    off = align16(off + (size_t)((lo->ms_v * 10u + lo->ms_f * 4u) +
+                                 (lo->ms_v * 9u + lo->ms_f * 3u) * GR_TR_MS_BATCHES) *
+                            sizeof(float));
     lo->total = off;
     return GR_OK;
 }
@@ -217,8 +219,8 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->ms_nx = s->render.ms_grid[0];
     tr->ms_nz = s->render.ms_grid[1];
     tr->ms_ny = s->render.ms_grid[2];
-    tr->ms_paths = s->render.ms_paths;
-    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = NULL;
+    tr->ms_photons = s->render.ms_photons;
+    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = tr->ms_acc = NULL;
     if (lo.ms_v > 0) {
         float *m = (float *)(void *)(base + lo.off_ms);
         size_t k = 0;
@@ -226,6 +228,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         tr->ms_floor = m + (size_t)lo.ms_v * 9u;
         tr->ms_w = tr->ms_floor + (size_t)lo.ms_f * 3u;
         tr->ms_wf = tr->ms_w + (size_t)lo.ms_v;
+        tr->ms_acc = tr->ms_wf + (size_t)lo.ms_f;
         for (k = 0; k < (size_t)(lo.ms_v * 10u + lo.ms_f * 4u); k++) {
             m[k] = 0.0f;
         }
@@ -570,7 +573,7 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
      * on the open hemisphere), so 128 x 256 cells are ample for 8 bands. */
     const int nt = 128, np = 256;
     int i = 0, j = 0, k = 0, c = 0, nc = tr->nc;
-    double acc[3 * GR_TR_MAX_COEFFS];
+    double acc[3 * GR_TR_MAX_COEFFS], irr[3] = {0.0, 0.0, 0.0};
     gr_real y[GR_TR_MAX_COEFFS];
     double da = (1.0 / (double)nt) * (2.0 * 3.14159265358979323846 / (double)np);
 
@@ -590,6 +593,9 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
             gr_vec3 L = gr_sky_radiance(sky, a);
             double jac = da * (double)ca /
                          ((double)tr->ior * (double)tr->ior * (double)w.y);
+            irr[0] += (double)L.x * da * (double)ca;
+            irr[1] += (double)L.y * da * (double)ca;
+            irr[2] += (double)L.z * da * (double)ca;
             gr_sh_eval_f(tr->bands, w, y);
             for (k = 0; k < nc; k++) {
                 int q = 0;
@@ -605,6 +611,7 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
             }
         }
     }
+    tr->sky_irr = gr_v3((gr_real)irr[0], (gr_real)irr[1], (gr_real)irr[2]);
     for (k = 0; k < 3 * nc; k++) {
         tr->sky_w[k] = (gr_real)acc[k];
     }

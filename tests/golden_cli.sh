@@ -4,7 +4,9 @@
 # tests/golden/float/<name>.ppm. GR_GOLDEN_UPDATE=1 (make golden) rewrites
 # them. On a mismatch the actual image goes to build/golden/<name>_actual.ppm.
 # make cross-check runs it with an aarch64 build under qemu (RUN): the same
-# bytes on another architecture.
+# bytes on another architecture. Every case gives a numeric image.exposure
+# (tests/golden/quick.ini has one): the exposures the images were made
+# with before image.exposure = auto became the default.
 set -u
 BUILD=${BUILD:-build}
 RUN=${RUN:-}
@@ -31,17 +33,17 @@ while IFS='|' read -r name args; do
         fail=1
     fi
 done <<'CASES'
-calm-grotto|demos/calm-grotto.ini --time 2 --method first_light
-rough-sea|demos/rough-sea.ini --time 5 --method first_light
-rough-sea-raycast|demos/rough-sea.ini --time 5 --primary raycast --method first_light
-builtin|--method first_light
-paper|demos/paper.ini --method first_light
-open-sea|demos/open-sea.ini --method first_light
+calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first_light
+rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light
+rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light
+builtin|--set image.exposure=2 --method first_light
+paper|demos/paper.ini --set image.exposure=2 --method first_light
+open-sea|demos/open-sea.ini --set image.exposure=-1 --method first_light
 fast-grotto|tests/golden/quick.ini
 fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black --set render.scatter_sky=triple
 fast-grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid
 reference-grotto|tests/golden/quick.ini --method reference --spp 8
-fast-open-sea|demos/open-sea.ini --set render.rays=48 --set render.steps=8
-fast-rough-sea|demos/rough-sea.ini --time 5 --set render.rays=48 --set render.steps=8
+fast-open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8
+fast-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --set render.rays=48 --set render.steps=8
 CASES
 exit $fail

@@ -125,6 +125,18 @@ GR_API gr_status gr_pfm_encode(const gr_image *img, const gr_allocator *a, unsig
 GR_API gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
                                unsigned char **out, size_t *size, gr_error *err);
 
+/* The same with a tone curve for the 8-bit formats (gr_image_to_srgb8_tone;
+ * the functions above are these with GR_TONE_CLAMP). PFM ignores both the
+ * exposure and the tone. */
+GR_API gr_status gr_image_write_tone(const char *path, const gr_image *img, float exposure_stops,
+                                     gr_tone tone, gr_error *err);
+GR_API gr_status gr_ppm_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                                    const gr_allocator *a, unsigned char **out, size_t *size,
+                                    gr_error *err);
+GR_API gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                                    const gr_allocator *a, unsigned char **out, size_t *size,
+                                    gr_error *err);
+
 /* Writes bytes to path atomically (temporary file in the same directory,
  * fflush + fsync, rename). On failure the temporary file is removed and
  * any existing file at path is untouched. */

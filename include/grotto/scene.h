@@ -29,7 +29,13 @@ typedef struct gr_camera_desc {
 
 typedef struct gr_image_desc {
     int width, height; /* pixels, 1..16384 each */
-    gr_real exposure;  /* stops; 8-bit output is radiance * 2^exposure */
+    gr_real exposure;  /* stops, [-64, 64]; 8-bit output is radiance *
+                          2^exposure (unless exposure_auto) */
+    int exposure_auto; /* 1: the exposure of each image (of an animation's
+                          first frame) is gr_image_auto_exposure's, and
+                          exposure is 0 */
+    int tone;          /* a gr_tone (grotto/image.h): GR_TONE_CLAMP or
+                          GR_TONE_FILMIC, applied after the exposure */
 } gr_image_desc;
 
 typedef struct gr_sun_desc {

@@ -32,7 +32,9 @@ void cli_help_render(void)
            "\n"
            "  -o FILE         output image; the extension picks the format: .png (8-bit,\n"
            "                  tone mapped), .ppm (8-bit P6, tone mapped) or .pfm (linear\n"
-           "                  float radiance); default grotto.png\n"
+           "                  float radiance); default grotto.png. 8-bit output is\n"
+           "                  exposed by image.exposure: auto (default; from the first\n"
+           "                  image's own radiance) or stops, e.g. --set image.exposure=2\n"
            "  --size WxH      image size in pixels (image.width, image.height)\n"
            "  --threads N     threads, 0 = all cores (render.threads)\n"
            "  --seed N        seed of the deterministic sampling (render.seed)\n"
@@ -266,7 +268,8 @@ int cli_render(int argc, char **argv)
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
     cli_transport ct;
     int aov_i = 0;
-    int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0;
+    int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0;
+    float stops = 0.0f;
     long f_first = 0, f_last = 0, f = 0;
     double t0 = 0.0, fps = 25.0;
     gr_scene scene;
@@ -505,6 +508,11 @@ int cli_render(int argc, char **argv)
         if (frames_s == NULL) {
             f_first = f_last = 0;
         }
+        /* A number is used as it is; auto is computed on the first frame
+         * rendered (frame A of --frames A:B) and kept for the others, so a
+         * sequence does not flicker (docs/scene.md). */
+        stops = (float)scene.image.exposure;
+        have_stops = !scene.image.exposure_auto || has_ext(out, ".pfm");
         for (f = f_first; f <= f_last && code == 0; f++) {
             char name[GR_PATH_MAX];
             double t = (frames_s != NULL) ? ((double)f / fps) : t0;
@@ -520,7 +528,18 @@ int cli_render(int argc, char **argv)
                 code = cli_fail(st, err.msg);
                 break;
             }
-            st = gr_image_write(name, &img, (float)scene.image.exposure, &err);
+            if (!have_stops) {
+                /* The water mask is 0 or 1: shown as it is. */
+                if (fl.aov != GR_AOV_WATER_MASK) {
+                    (void)gr_image_auto_exposure(&img, &stops);
+                }
+                have_stops = 1;
+                if (prog.enabled) {
+                    fprintf(stderr, "grotto: exposure auto: %.2f stops%s\n", (double)stops,
+                            (frames_s != NULL) ? ", from the first frame, for every frame" : "");
+                }
+            }
+            st = gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err);
             if (st != GR_OK) {
                 /* The input was fine; failing to write the output is a
                  * runtime failure. */

@@ -1,8 +1,9 @@
 /*
  * tonemap.c - linear radiance to 8-bit sRGB.
  *
- * Per channel: v * 2^exposure, clamped to [0, 1] (NaN and negatives to 0,
- * +inf to 1), the sRGB transfer function of IEC 61966-2-1:1999 section 4.7
+ * Per channel: x = v * 2^exposure, through the tone curve (clamp: x clamped
+ * to [0, 1], NaN and negatives to 0, +inf to 1; filmic: a shoulder above
+ * GR_FILMIC_KNEE, see gr_tone_curve), the sRGB transfer function of IEC 61966-2-1:1999 section 4.7
  * (12.92 x for x <= 0.0031308, else 1.055 x^(1/2.4) - 0.055), then
  * floor(y * 255 + 0.5). Everything is computed in float with grotto's own
  * gr_powf, so the bytes are the same on every compiler and architecture
@@ -65,15 +66,39 @@ float gr_exposure_scale(float stops)
     }
 }
 
-uint8_t gr_tonemap_srgb8(float v, float exposure_scale)
+float gr_tone_curve(float x, gr_tone tone)
 {
-    float x = v * exposure_scale;
+    const float k = GR_FILMIC_KNEE;
+    /* c = (w - k) / (1 - k): the white point in units of t. */
+    const float c = (GR_FILMIC_WHITE - GR_FILMIC_KNEE) / (1.0f - GR_FILMIC_KNEE);
+    float t = 0.0f, g = 0.0f;
+    if (!(x > 0.0f)) {
+        return 0.0f; /* zero, negative, or NaN */
+    }
+    if (tone != GR_TONE_FILMIC || x <= k) {
+        return (x < 1.0f) ? x : 1.0f;
+    }
+    if (x >= GR_FILMIC_WHITE) {
+        return 1.0f; /* includes +inf */
+    }
+    /* The shoulder: g(t) = t (1 + t / c^2) / (1 + t), an extended Reinhard
+     * curve in t = (x - k) / (1 - k): g(0) = 0, g'(0) = 1 (no kink at the
+     * knee), g' > 0, g(c) = 1. t < c, so g < 1 up to rounding. */
+    t = (x - k) / (1.0f - k);
+    g = (t * (1.0f + (t / (c * c)))) / (1.0f + t);
+    x = k + ((1.0f - k) * g);
+    return (x < 1.0f) ? x : 1.0f;
+}
+
+/* The sRGB encoding and rounding of an already tone-mapped x in [0, 1]. */
+static uint8_t encode8(float x)
+{
     float y = 0.0f;
     if (!(x > 0.0f)) {
-        return 0; /* zero, negative, or NaN */
+        return 0;
     }
     if (x >= 1.0f) {
-        return 255; /* includes +inf */
+        return 255;
     }
     if (x <= 0.0031308f) {
         y = 12.92f * x;
@@ -88,7 +113,18 @@ uint8_t gr_tonemap_srgb8(float v, float exposure_scale)
     return (uint8_t)(int)y; /* truncation = floor, y > 0 */
 }
 
-void gr_image_to_srgb8(const gr_image *img, float exposure_stops, uint8_t *out)
+uint8_t gr_tonemap_srgb8_tone(float v, float exposure_scale, gr_tone tone)
+{
+    return encode8(gr_tone_curve(v * exposure_scale, tone));
+}
+
+uint8_t gr_tonemap_srgb8(float v, float exposure_scale)
+{
+    return gr_tonemap_srgb8_tone(v, exposure_scale, GR_TONE_CLAMP);
+}
+
+void gr_image_to_srgb8_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                            uint8_t *out)
 {
     float s = 0.0f;
     size_t n = 0, i = 0;
@@ -99,6 +135,11 @@ void gr_image_to_srgb8(const gr_image *img, float exposure_stops, uint8_t *out)
     n = (size_t)img->width * (size_t)img->height * 3u;
     s = gr_exposure_scale(exposure_stops);
     for (i = 0; i < n; i++) {
-        out[i] = gr_tonemap_srgb8(img->rgb[i], s);
+        out[i] = gr_tonemap_srgb8_tone(img->rgb[i], s, tone);
     }
+}
+
+void gr_image_to_srgb8(const gr_image *img, float exposure_stops, uint8_t *out)
+{
+    gr_image_to_srgb8_tone(img, exposure_stops, GR_TONE_CLAMP, out);
 }

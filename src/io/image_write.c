@@ -6,7 +6,7 @@
  * Formats:
  *  - PPM P6 (Netpbm, https://netpbm.sourceforge.net/doc/ppm.html):
  *    "P6\n<w> <h>\n255\n" then w*h RGB byte triples, rows top to bottom,
- *    tone mapped by gr_image_to_srgb8 (so the bytes are sRGB-encoded).
+ *    tone mapped by gr_image_to_srgb8_tone (so the bytes are sRGB-encoded).
  *  - PFM (Debevec, https://www.pauldebevec.com/Research/HDR/PFM/):
  *    "PF\n<w> <h>\n-1\n" then 3 little-endian IEEE floats a pixel, rows
  *    BOTTOM to top as the format requires. The floats are the image's
@@ -75,8 +75,9 @@ static size_t header(char *buf, const char *tag, int w, int h, const char *last)
     return (n > 0 && n < 64) ? (size_t)n : 0;
 }
 
-gr_status gr_ppm_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
-                        unsigned char **out, size_t *size, gr_error *err)
+gr_status gr_ppm_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                             const gr_allocator *a, unsigned char **out, size_t *size,
+                             gr_error *err)
 {
     char head[64];
     size_t n = 0, hl = 0;
@@ -95,10 +96,16 @@ gr_status gr_ppm_encode(const gr_image *img, float exposure_stops, const gr_allo
         return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PPM");
     }
     memcpy(buf, head, hl);
-    gr_image_to_srgb8(img, exposure_stops, buf + hl);
+    gr_image_to_srgb8_tone(img, exposure_stops, tone, buf + hl);
     *out = buf;
     *size = hl + n;
     return GR_OK;
+}
+
+gr_status gr_ppm_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
+                        unsigned char **out, size_t *size, gr_error *err)
+{
+    return gr_ppm_encode_tone(img, exposure_stops, GR_TONE_CLAMP, a, out, size, err);
 }
 
 gr_status gr_pfm_encode(const gr_image *img, const gr_allocator *a, unsigned char **out,
@@ -461,8 +468,9 @@ int gr_png_available(void)
     return 1;
 }
 
-gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
-                        unsigned char **out, size_t *size, gr_error *err)
+gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                             const gr_allocator *a, unsigned char **out, size_t *size,
+                             gr_error *err)
 {
     size_t n = 0;
     uint8_t *px = NULL;
@@ -486,7 +494,7 @@ gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allo
     if (px == NULL) {
         return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
     }
-    gr_image_to_srgb8(img, exposure_stops, px);
+    gr_image_to_srgb8_tone(img, exposure_stops, tone, px);
     sink.a = a;
     sink.buf = NULL;
     sink.size = 0;
@@ -519,11 +527,13 @@ int gr_png_available(void)
     return 0;
 }
 
-gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
-                        unsigned char **out, size_t *size, gr_error *err)
+gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                             const gr_allocator *a, unsigned char **out, size_t *size,
+                             gr_error *err)
 {
     (void)img;
     (void)exposure_stops;
+    (void)tone;
     (void)a;
     *out = NULL;
     *size = 0;
@@ -531,6 +541,12 @@ gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allo
 }
 
 #endif /* GR_PNG */
+
+gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
+                        unsigned char **out, size_t *size, gr_error *err)
+{
+    return gr_png_encode_tone(img, exposure_stops, GR_TONE_CLAMP, a, out, size, err);
+}
 
 /* ---- by extension -------------------------------------------------------- */
 
@@ -549,8 +565,8 @@ static int ext_is(const char *ext, const char *want)
     return ext[i] == '\0';
 }
 
-gr_status gr_image_write(const char *path, const gr_image *img, float exposure_stops,
-                         gr_error *err)
+gr_status gr_image_write_tone(const char *path, const gr_image *img, float exposure_stops,
+                              gr_tone tone, gr_error *err)
 {
     const char *ext = NULL, *p = NULL;
     unsigned char *buf = NULL;
@@ -573,14 +589,14 @@ gr_status gr_image_write(const char *path, const gr_image *img, float exposure_s
                             "%s: no image format extension (use .png, .ppm or .pfm)", path);
     }
     if (ext_is(ext, ".ppm")) {
-        st = gr_ppm_encode(img, exposure_stops, NULL, &buf, &size, err);
+        st = gr_ppm_encode_tone(img, exposure_stops, tone, NULL, &buf, &size, err);
     } else if (ext_is(ext, ".pfm")) {
         st = gr_pfm_encode(img, NULL, &buf, &size, err);
     } else if (ext_is(ext, ".png")) {
         if (!gr_png_available()) {
             return gr_error_set(err, GR_EINVAL, "%s: " NO_PNG_MSG, path);
         }
-        st = gr_png_encode(img, exposure_stops, NULL, &buf, &size, err);
+        st = gr_png_encode_tone(img, exposure_stops, tone, NULL, &buf, &size, err);
     } else {
         char shown[24];
         size_t n = strlen(ext);
@@ -607,4 +623,10 @@ gr_status gr_image_write(const char *path, const gr_image *img, float exposure_s
     st = gr_write_file_atomic(path, buf, size, err);
     gr__free(NULL, buf, size);
     return st;
+}
+
+gr_status gr_image_write(const char *path, const gr_image *img, float exposure_stops,
+                         gr_error *err)
+{
+    return gr_image_write_tone(path, img, exposure_stops, GR_TONE_CLAMP, err);
 }

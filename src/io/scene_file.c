@@ -86,7 +86,9 @@ typedef enum special {
     SP_OCC_REFL,
     SP_WATER_TYPE, /* water.type: a named preset of sigma_a, sigma_s, g */
     SP_SUN_VIS,
-    SP_SCATTER_SKY
+    SP_SCATTER_SKY,
+    SP_EXPOSURE, /* image.exposure: auto, or a number of stops */
+    SP_TONE
 } special;
 
 typedef struct key_def {
@@ -119,7 +121,8 @@ static const key_def keys[] = {
      * count to 2^28 (the documented limit) without a cross-key check. */
     KINT("image", "width", V_INT, image.width, 1, 16384),
     KINT("image", "height", V_INT, image.height, 1, 16384),
-    KREAL("image", "exposure", V_REAL, SP_NONE, image.exposure, -64.0f, 64.0f, 0, 0),
+    KREAL("image", "exposure", V_REAL, SP_EXPOSURE, image.exposure, -64.0f, 64.0f, 0, 0),
+    KENUM("image", "tone", SP_TONE, "clamp, filmic"),
 
     KREAL("sun", "direction", V_DIR, SP_SUN_DIR, sun.direction, -1e6f, 1e6f, 0, 0),
     KREAL("sun", "elevation", V_REAL, SP_SUN_ELEV, sun.elevation, -90.0f, 90.0f, 0, 0),
@@ -568,6 +571,10 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
         ok = (strcmp(v, "rock") == 0 || strcmp(v, "black") == 0);
         s->render.black_reflection = (strcmp(v, "black") == 0);
         break;
+    case SP_TONE:
+        ok = (strcmp(v, "clamp") == 0 || strcmp(v, "filmic") == 0);
+        s->image.tone = (strcmp(v, "filmic") == 0) ? GR_TONE_FILMIC : GR_TONE_CLAMP;
+        break;
     default:
         ok = 0;
         break;
@@ -647,7 +654,7 @@ static gr_status set_gerstner(gr_scene *s, char *v, vmsg *m)
 
 /* Converts, checks and stores one value (trimmed, non-empty) into *s.
  * line: the file line, or -1 for gr_scene_set (kept for the path keys). */
-static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, int line, vmsg *m)
+static gr_status apply_one(gr_scene *s, const key_def *k, const char *value, int line, vmsg *m)
 {
     char buf[LINE_LIMIT + 1];
     char *toks[4];
@@ -698,6 +705,13 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
 
     if (k->sp == SP_EXTENT && strcmp(buf, "auto") == 0) {
         s->render.extent_auto = 1;
+        return GR_OK;
+    }
+    if (k->sp == SP_EXPOSURE && strcmp(buf, "auto") == 0) {
+        /* The number is unused while auto; 0 keeps the struct canonical
+         * (the printed scene reads back to the same bits). */
+        s->image.exposure_auto = 1;
+        s->image.exposure = 0.0f;
         return GR_OK;
     }
     if (split_tokens(buf, toks, 4, &n, m) != GR_OK) {
@@ -788,6 +802,9 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
     if (k->kind == V_REAL) {
         gr_real *dst = (gr_real *)(void *)((char *)s + k->off);
         *dst = r[0];
+        if (k->sp == SP_EXPOSURE) {
+            s->image.exposure_auto = 0;
+        }
         if (k->sp == SP_SUN_ELEV || k->sp == SP_SUN_AZIM) {
             /* Either angle switches the sun to the angle form; the other
              * angle keeps its value (derived from the direction if that
@@ -830,6 +847,18 @@ static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, i
         }
     }
     return GR_OK;
+}
+
+static gr_status apply_value(gr_scene *s, const key_def *k, const char *value, int line, vmsg *m)
+{
+    gr_status st = apply_one(s, k, value, line, m);
+    if (st == GR_EFORMAT && k->sp == SP_EXPOSURE) {
+        /* Not a number (a name, two numbers, nan, ...): say what is
+         * accepted, auto being the other form. */
+        return vfail(m, GR_EFORMAT, 0, "'%.64s' is not auto or a number of stops in [-64, 64]",
+                     value);
+    }
+    return st;
 }
 
 /* ---- the file parser ------------------------------------------------------ */
@@ -1198,10 +1227,16 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put_vec(&b, "up", s->camera.up);
     put_real(&b, "vfov", s->camera.vfov);
 
-    put(&b, "\n# image: pixels; exposure in stops (8-bit output = radiance * 2^exposure)\n");
+    put(&b, "\n# image: pixels; exposure: auto (from the image's own radiance) or stops\n"
+            "# (8-bit output = radiance * 2^exposure); tone: clamp or filmic (a shoulder)\n");
     put(&b, "[image]\n");
     put(&b, "width = %d\nheight = %d\n", s->image.width, s->image.height);
-    put_real(&b, "exposure", s->image.exposure);
+    if (s->image.exposure_auto) {
+        put(&b, "exposure = auto\n");
+    } else {
+        put_real(&b, "exposure", s->image.exposure);
+    }
+    put(&b, "tone = %s\n", (s->image.tone == GR_TONE_FILMIC) ? "filmic" : "clamp");
 
     put(&b, "\n# sun: degrees (or direction = x y z toward the sun); radiance is L^sun,\n"
             "# the irradiance normal to the beam; angular_radius 0 = a delta sun\n");

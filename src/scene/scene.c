@@ -13,6 +13,7 @@
  * with memcmp and the parser's round trip can be checked bit for bit.
  */
 #include "grotto/scene.h"
+#include "grotto/image.h"
 #include "grotto/optics.h"
 
 /* Degrees to radians in float: GR_PIF / 180 without a double constant. */
@@ -64,7 +65,9 @@ void gr_scene_default(gr_scene *s)
     /* [image] */
     s->image.width = 640;
     s->image.height = 480;
-    s->image.exposure = 2.0f; /* stops: the cave is dark; the entrance saturates */
+    s->image.exposure = 0.0f;  /* unused while exposure_auto */
+    s->image.exposure_auto = 1; /* each picture exposed from its own radiance */
+    s->image.tone = GR_TONE_CLAMP;
 
     /* [sun]: azimuth 180 gives the direction a +z component, so the sun
      * stands over the open sea in front of the cliff and lights the water

@@ -173,7 +173,9 @@ static void check_golden(const char *name, const gr_image *img, float exposure)
     fail();
 }
 
-static void golden_case(const char *name, const char *scene_path)
+/* exposure: the stops each golden image was made with (numbers, not the
+ * default auto: 2 was the default before, open-sea.ini said -1). */
+static void golden_case(const char *name, const char *scene_path, float exposure)
 {
     world w;
     gr_image a, b;
@@ -183,7 +185,7 @@ static void golden_case(const char *name, const char *scene_path)
     /* Row and vertex order must not matter (threads split them freely),
      * and the BVH must give the exhaustive loops' bits. */
     assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * W * H);
-    check_golden(name, &a, (float)w.scene.image.exposure);
+    check_golden(name, &a, exposure);
     free(a.rgb);
     free(b.rgb);
     unload(&w);
@@ -192,19 +194,19 @@ static void golden_case(const char *name, const char *scene_path)
 static void golden_builtin(void **state)
 {
     (void)state;
-    golden_case("builtin", NULL);
+    golden_case("builtin", NULL, 2.0f);
 }
 
 static void golden_paper(void **state)
 {
     (void)state;
-    golden_case("paper", "demos/paper.ini");
+    golden_case("paper", "demos/paper.ini", 2.0f);
 }
 
 static void golden_open_sea(void **state)
 {
     (void)state;
-    golden_case("open-sea", "demos/open-sea.ini");
+    golden_case("open-sea", "demos/open-sea.ini", -1.0f);
 }
 
 /* The golden check must be able to fail: a one-pixel change is caught. */
@@ -227,7 +229,7 @@ static void golden_detects_one_pixel(void **state)
         float *px = &a.rgb[3 * ((H / 2) * W + W / 2)];
         *px = (*px > 0.01f) ? 0.0f : 1000.0f;
     }
-    assert_int_equal(gr_ppm_encode(&a, (float)w.scene.image.exposure, NULL, &ppm, &n, &err), GR_OK);
+    assert_int_equal(gr_ppm_encode(&a, 2.0f, NULL, &ppm, &n, &err), GR_OK);
     gold = gr_test_read_file(GOLDEN_DIR "/builtin.ppm", &gn);
     assert_non_null(gold);
     assert_int_equal(gn, n);

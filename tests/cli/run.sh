@@ -444,7 +444,7 @@ cmp -s "$T/st1.ppm" "$T/q.ppm" && bad "--samples 3 changed nothing" || ok
 # 8-bit output is tone mapped from the mean of linear radiance: the PPM is
 # the tone map of the PFM's values (computed here in double; gr_powf may
 # put a value on the other side of a rounding boundary, hence 1 code).
-expect 0 '' -- $G render $Q --samples 4 -o "$T/tm.ppm"
+expect 0 '' -- $G render $Q --samples 4 --set image.exposure=2 -o "$T/tm.ppm"
 expect 0 '' -- $G render $Q --samples 4 -o "$T/tm.pfm"
 python3 - "$T/tm.ppm" "$T/tm.pfm" <<'PY' && ok || bad "--samples 4: the PPM is not the tone map of the averaged radiance"
 import struct, sys
@@ -482,6 +482,112 @@ expect 0 '' -- $G scene "$T/s5.ini"
 cmp -s "$T/out" "$T/s5.ini" && ok || bad "render.samples does not round-trip"
 expect 0 '' -- $G help render
 grep -q -- '--samples S' "$T/out" && ok || bad "help render does not show --samples"
+
+# Exposure (docs/scene.md, image.exposure and image.tone). exposure.py is
+# the documented rule written again in python (double, libm): the auto
+# exposure of a PFM, and the tone map of a PFM at given stops compared with
+# a PPM (at most 1 code apart: gr_powf and gr_log may put a value on the
+# other side of a rounding boundary).
+cat >"$T/exposure.py" <<'PY'
+import math, struct, sys
+def pfm(path):
+    data = open(path, "rb").read()
+    magic, size, scale, px = data.split(b"\n", 3)
+    w, h = map(int, size.split())
+    v = struct.unpack("<%df" % (3 * w * h), px[:12 * w * h])
+    return w, h, [x for r in range(h) for x in v[3 * w * (h - 1 - r):3 * w * (h - r)]]  # top row first
+def auto(path):
+    w, h, v = pfm(path)
+    logs = []
+    for i in range(w * h):
+        p = v[3 * i:3 * i + 3]
+        if not all(math.isfinite(c) for c in p):
+            continue
+        y = 0.2126 * max(p[0], 0.0) + 0.7152 * max(p[1], 0.0) + 0.0722 * max(p[2], 0.0)
+        if y > 0:
+            logs.append(math.log(y))
+    s = math.log2(0.18) - sum(logs) / len(logs) / math.log(2) if logs else 0.0
+    return min(max(s, -64.0), 64.0)
+def curve(x, tone):
+    if not x > 0:
+        return 0.0
+    if tone == "filmic" and x > 0.5:
+        if x >= 16:
+            return 1.0
+        t, c = (x - 0.5) / 0.5, (16 - 0.5) / 0.5
+        x = 0.5 + 0.5 * t * (1 + t / (c * c)) / (1 + t)
+    return min(x, 1.0)
+def worst(ppmf, pfmf, stops, tone):
+    w, h, v = pfm(pfmf)
+    codes = open(ppmf, "rb").read()[-3 * w * h:]
+    k = 2.0 ** stops
+    m = 0
+    for i in range(3 * w * h):
+        x = curve(v[i] * k, tone)
+        y = 12.92 * x if x <= 0.0031308 else 1.055 * x ** (1 / 2.4) - 0.055
+        m = max(m, abs(int(y * 255 + 0.5) - codes[i]))
+    return m
+cmd = sys.argv[1]
+if cmd == "auto":
+    print("%.9g" % auto(sys.argv[2]))
+else:  # worst PPM PFM STOPS TONE
+    print(worst(sys.argv[2], sys.argv[3], float(sys.argv[4]), sys.argv[5]))
+PY
+X="python3 $T/exposure.py"
+# The default is auto, and a scene prints it back; a number is kept.
+expect 0 '' -- $G scene
+grep -qx 'exposure = auto' "$T/out" && ok || bad "grotto scene does not print exposure = auto"
+grep -qx 'tone = clamp' "$T/out" && ok || bad "grotto scene does not print tone = clamp"
+expect 0 '' -- $G scene --set image.exposure=-1.5 --set image.tone=filmic
+grep -qx 'exposure = -1.5' "$T/out" && ok || bad "grotto scene does not print exposure = -1.5"
+grep -qx 'tone = filmic' "$T/out" && ok || bad "grotto scene does not print tone = filmic"
+cp "$T/out" "$T/ex.ini"
+expect 0 '' -- $G scene "$T/ex.ini" --set image.exposure=auto
+grep -qx 'exposure = auto' "$T/out" && ok || bad "--set image.exposure=auto does not print auto"
+expect 2 "^grotto: --set image.exposure=bright: 'bright' is not auto or a number of stops in \[-64, 64\]$" -- \
+    $G scene --set image.exposure=bright
+expect 2 "^grotto: --set image.tone=x: unknown value 'x' \(known: clamp, filmic\)$" -- $G scene --set image.tone=x
+# PFM output is unscaled radiance whatever the exposure and the tone.
+expect 0 '' -- $G render $SMALL -o "$T/ea.pfm"
+expect 0 '' -- $G render $SMALL --set image.exposure=5 --set image.tone=filmic -o "$T/e5.pfm"
+cmp -s "$T/ea.pfm" "$T/e5.pfm" && ok || bad "the exposure or the tone changed a PFM"
+# auto: the PPM is the PFM's tone map at the stops of the documented rule;
+# the same bytes for any thread count; a numeric exposure of those stops
+# is another image only through rounding (not checked), 2 stops is not it.
+expect 0 '' -- $G render $SMALL --threads 1 -o "$T/ea.ppm"
+expect 0 '' -- $G render $SMALL --threads 2 -o "$T/ea2.ppm"
+cmp -s "$T/ea.ppm" "$T/ea2.ppm" && ok || bad "auto exposure: 1 and 2 threads differ"
+sa=$($X auto "$T/ea.pfm")
+[ "$($X worst "$T/ea.ppm" "$T/ea.pfm" "$sa" clamp)" -le 1 ] && ok ||
+    bad "auto exposure: the PPM is not the PFM at $sa stops"
+[ "$($X worst "$T/ea.ppm" "$T/ea.pfm" 2 clamp)" -gt 1 ] && ok ||
+    bad "auto exposure ($sa stops) gives the image of 2 stops"
+# filmic: the PPM is the PFM through the shoulder (7 stops: the entrance
+# and the vault's highlights are far above the knee, so clamp differs).
+expect 0 '' -- $G render $SMALL --set image.exposure=7 --set image.tone=filmic -o "$T/ef.ppm"
+[ "$($X worst "$T/ef.ppm" "$T/ea.pfm" 7 filmic)" -le 1 ] && ok || bad "filmic: the PPM is not the PFM's tone map"
+[ "$($X worst "$T/ef.ppm" "$T/ea.pfm" 7 clamp)" -gt 1 ] && ok || bad "filmic at 7 stops is clamp"
+# An animation is exposed once, on its first frame: with waves 2 m high
+# the two frames' own auto exposures are a stop apart, and frame 1 of
+# --frames 0:1 has frame 0's (frame 1 rendered alone has its own).
+WAVY="demos/open-sea.ini --size 48x36 --quiet --method first_light --set waves.model=gerstner --set waves.gerstner=180,30,2,0.5,0 --fps 0.45"
+expect 0 '' -- $G render $WAVY --frames 0:1 -o "$T/an.pfm"
+expect 0 '' -- $G render $WAVY --frames 0:1 -o "$T/an.ppm"
+expect 0 '' -- $G render $WAVY --frames 1:1 -o "$T/one.ppm"
+s0=$($X auto "$T/an-0000.pfm")
+s1=$($X auto "$T/an-0001.pfm")
+python3 -c "import sys; sys.exit(0 if abs($s0 - $s1) > 0.5 else 1)" && ok ||
+    bad "the wavy frames' exposures ($s0, $s1) are too close to tell apart"
+[ "$($X worst "$T/an-0000.ppm" "$T/an-0000.pfm" "$s0" clamp)" -le 1 ] && ok || bad "frame 0 is not at its auto exposure $s0"
+[ "$($X worst "$T/an-0001.ppm" "$T/an-0001.pfm" "$s0" clamp)" -le 1 ] && ok ||
+    bad "frame 1 of --frames 0:1 is not at frame 0's exposure $s0"
+[ "$($X worst "$T/one-0001.ppm" "$T/an-0001.pfm" "$s1" clamp)" -le 1 ] && ok ||
+    bad "frame 1 alone is not at its own exposure $s1"
+cmp -s "$T/one-0001.ppm" "$T/an-0001.ppm" && bad "--frames 0:1 re-exposed frame 1" || ok
+# The water mask is written as it is (0 or 1), not at middle grey.
+expect 0 '' -- $G render $SMALL --aov water-mask -o "$T/wm.ppm"
+python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); sys.exit(0 if sorted(set(d[-3 * 48 * 36:])) == [0, 255] else 1)' \
+    "$T/wm.ppm" && ok || bad "--aov water-mask with auto exposure is not 0 and 255"
 
 # bench transport: a smoke run (numbers never checked): one JSON object.
 expect 0 '' -- $G bench transport --help

@@ -2,7 +2,10 @@
  * test_tonemap.c - gr_tonemap_srgb8, gr_exposure_scale, gr_image_to_srgb8:
  * known values of the sRGB curve (IEC 61966-2-1), the knee at 0.0031308,
  * clamping and special values, monotonicity over a fine sweep, and exact
- * powers of two for integer exposure stops.
+ * powers of two for integer exposure stops; the tone curves (clamp is the
+ * old tone map to the bit; filmic is the identity up to the knee, then a
+ * shoulder: continuous, slope 1 at the knee, rising, white at the white
+ * point, and the documented formula within float rounding).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -159,6 +162,120 @@ static void test_image(void **state)
     assert_int_equal(out[0], 7);
 }
 
+/* The documented filmic curve in double. */
+static double filmic_ref(double x)
+{
+    const double k = 0.5, w = 16.0, c = (w - k) / (1.0 - k);
+    double t = 0.0;
+    if (!(x > 0.0)) {
+        return 0.0;
+    }
+    if (x <= k) {
+        return x;
+    }
+    if (x >= w) {
+        return 1.0;
+    }
+    t = (x - k) / (1.0 - k);
+    return k + (1.0 - k) * (t * (1.0 + t / (c * c)) / (1.0 + t));
+}
+
+static void test_tone_clamp(void **state)
+{
+    float x = 0.0f;
+    int i = 0;
+    (void)state;
+    assert_true(GR_TONE_CLAMP == 0);
+    /* gr_tonemap_srgb8 is the clamp curve, to the bit, everywhere. */
+    for (i = 0; i <= 1 << 16; i++) {
+        float v = (float)i / (float)(1 << 14); /* [0, 4] */
+        assert_int_equal(gr_tonemap_srgb8_tone(v, 1.0f, GR_TONE_CLAMP), gr_tonemap_srgb8(v, 1.0f));
+        assert_int_equal(gr_tonemap_srgb8_tone(v, 0.37f, GR_TONE_CLAMP),
+                         gr_tonemap_srgb8(v, 0.37f));
+    }
+    for (x = 1e-30f; x < 1e30f; x *= 3.7f) {
+        assert_int_equal(gr_tonemap_srgb8_tone(x, 1.0f, GR_TONE_CLAMP), gr_tonemap_srgb8(x, 1.0f));
+        assert_true(gr_tone_curve(x, GR_TONE_CLAMP) == ((x < 1.0f) ? x : 1.0f));
+    }
+    assert_true(gr_tone_curve(NAN, GR_TONE_CLAMP) == 0.0f);
+    assert_true(gr_tone_curve(-1.0f, GR_TONE_CLAMP) == 0.0f);
+    assert_true(gr_tone_curve(INFINITY, GR_TONE_CLAMP) == 1.0f);
+}
+
+static void test_tone_filmic(void **state)
+{
+    float prev = 0.0f;
+    int i = 0;
+    (void)state;
+    /* Up to the knee filmic is clamp, to the bit (codes 0 to 188). */
+    for (i = 0; i <= 1 << 16; i++) {
+        float v = (float)i / (float)(1 << 17); /* [0, 0.5] */
+        assert_true(gr_tone_curve(v, GR_TONE_FILMIC) == v);
+        assert_int_equal(gr_tonemap_srgb8_tone(v, 1.0f, GR_TONE_FILMIC), gr_tonemap_srgb8(v, 1.0f));
+    }
+    assert_int_equal(gr_tonemap_srgb8_tone(0.5f, 1.0f, GR_TONE_FILMIC), 188);
+    /* Special values. */
+    assert_true(gr_tone_curve(NAN, GR_TONE_FILMIC) == 0.0f);
+    assert_true(gr_tone_curve(-3.0f, GR_TONE_FILMIC) == 0.0f);
+    assert_true(gr_tone_curve(INFINITY, GR_TONE_FILMIC) == 1.0f);
+    assert_true(gr_tone_curve(GR_FILMIC_WHITE, GR_TONE_FILMIC) == 1.0f);
+    assert_true(gr_tone_curve(1e30f, GR_TONE_FILMIC) == 1.0f);
+    assert_int_equal(gr_tonemap_srgb8_tone(INFINITY, 1.0f, GR_TONE_FILMIC), 255);
+    assert_int_equal(gr_tonemap_srgb8_tone(NAN, 1.0f, GR_TONE_FILMIC), 0);
+    /* Above the knee: the formula (float rounding: a few ulps of 1), below
+     * 1 up to the white point, never decreasing, and the highlights that
+     * clamp makes white are kept apart: 1, 2, 4 and 8 are 225, 241, 248, 252. */
+    for (i = 0; i <= 1 << 16; i++) {
+        float x = 0.5f + (15.5f * (float)i / (float)(1 << 16)); /* [0.5, 16] */
+        float y = gr_tone_curve(x, GR_TONE_FILMIC);
+        if (!(fabs((double)y - filmic_ref((double)x)) <= 4e-7)) {
+            fail_msg("filmic(%.9g) = %.9g, want %.9g", (double)x, (double)y, filmic_ref(x));
+        }
+        assert_true(y >= prev);
+        assert_true(x >= GR_FILMIC_WHITE || y < 1.0f);
+        prev = y;
+    }
+    assert_int_equal(gr_tonemap_srgb8_tone(1.0f, 1.0f, GR_TONE_FILMIC), 225);
+    assert_int_equal(gr_tonemap_srgb8_tone(2.0f, 1.0f, GR_TONE_FILMIC), 241);
+    assert_int_equal(gr_tonemap_srgb8_tone(4.0f, 1.0f, GR_TONE_FILMIC), 248);
+    assert_int_equal(gr_tonemap_srgb8_tone(8.0f, 1.0f, GR_TONE_FILMIC), 252);
+    /* No kink at the knee: the slope just above it is 1 (the second
+     * derivative there is -2 (1 - 1/c^2) / (1 - k), about -4, so the chord
+     * over h has the slope 1 - 2h, within 3h of 1). */
+    {
+        double h = 1.0 / 1024.0;
+        double slope = (filmic_ref(0.5 + h) - 0.5) / h;
+        float y = gr_tone_curve(0.5f + (float)h, GR_TONE_FILMIC);
+        assert_true(fabs(slope - 1.0) < 3.0 * h);
+        assert_true(fabs(((double)y - 0.5) / h - 1.0) < 3.0 * h);
+    }
+}
+
+static void test_image_tone(void **state)
+{
+    float px[2 * 2 * 3] = {0.0f, 0.5f, 1.0f, 0.25f, 2.0f, NAN, -1.0f, 0.125f, 0.0625f, 1e9f, 0.0f, 3.0f};
+    uint8_t out[12];
+    gr_image img;
+    int i = 0;
+    (void)state;
+    img.width = 2;
+    img.height = 2;
+    img.rgb = px;
+    gr_image_to_srgb8_tone(&img, 1.0f, GR_TONE_FILMIC, out);
+    for (i = 0; i < 12; i++) {
+        assert_int_equal(out[i], gr_tonemap_srgb8_tone(px[i], 2.0f, GR_TONE_FILMIC));
+    }
+    assert_int_equal(out[1], 225); /* 0.5 at +1 stop is 1: not white */
+    assert_int_equal(out[9], 255);
+    gr_image_to_srgb8_tone(&img, 1.0f, GR_TONE_CLAMP, out);
+    for (i = 0; i < 12; i++) {
+        assert_int_equal(out[i], gr_tonemap_srgb8(px[i], 2.0f));
+    }
+    memset(out, 7, sizeof out);
+    gr_image_to_srgb8_tone(NULL, 0.0f, GR_TONE_FILMIC, out);
+    assert_int_equal(out[0], 7);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -168,6 +285,9 @@ int main(void)
         cmocka_unit_test(test_monotonic),
         cmocka_unit_test(test_exposure_scale),
         cmocka_unit_test(test_image),
+        cmocka_unit_test(test_tone_clamp),
+        cmocka_unit_test(test_tone_filmic),
+        cmocka_unit_test(test_image_tone),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

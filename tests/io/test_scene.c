@@ -133,6 +133,9 @@ static void assert_round_trip(const gr_scene *s)
     back.render.seed = 99u;
     back.cave.builtin = 0;
     back.cave.none = 1;
+    back.image.exposure_auto = !s->image.exposure_auto;
+    back.image.exposure = 3.0f;
+    back.image.tone = (s->image.tone == GR_TONE_FILMIC) ? GR_TONE_CLAMP : GR_TONE_FILMIC;
     if (gr_scene_parse(buf, n, "formatted", &back, &err) != GR_OK) {
         fail_msg("%s\n%s", err.msg, buf);
     }
@@ -354,6 +357,70 @@ static void test_error_enums_and_paths(void **state)
 
 /* The [waves] keys of issue 5: the Gerstner tuples, the power-of-two
  * resolution, the calm box. */
+/* image.exposure: auto (the default) or a number of stops; image.tone:
+ * clamp (the default) or filmic. */
+static void test_image_keys(void **state)
+{
+    gr_scene s;
+    gr_error err;
+    (void)state;
+    gr_scene_default(&s);
+    assert_int_equal(s.image.exposure_auto, 1);
+    assert_true(s.image.exposure == 0.0f);
+    assert_int_equal(s.image.tone, GR_TONE_CLAMP);
+    assert_int_equal(parse_str("[image]\nexposure = 2.5\ntone = filmic\n", &s, &err), GR_OK);
+    assert_int_equal(s.image.exposure_auto, 0);
+    assert_true(s.image.exposure == 2.5f);
+    assert_int_equal(s.image.tone, GR_TONE_FILMIC);
+    assert_round_trip(&s);
+    /* auto after a number: the number is reset, so the struct is the
+     * default's again, and a number after auto switches auto off. */
+    set_ok(&s, "image.exposure=auto");
+    set_ok(&s, "image.tone=clamp");
+    {
+        gr_scene def;
+        gr_scene_default(&def);
+        assert_scene_same(&s, &def);
+    }
+    assert_round_trip(&s);
+    set_ok(&s, "image.exposure=-64");
+    assert_int_equal(s.image.exposure_auto, 0);
+    assert_true(s.image.exposure == -64.0f);
+    assert_round_trip(&s);
+    assert_int_equal(parse_str("[image]\nexposure = auto\n", &s, &err), GR_OK);
+    assert_int_equal(s.image.exposure_auto, 1);
+    /* What is not auto or a number says both; a number out of range or
+     * too large says so. */
+    expect_error("[image]\nexposure = bright\n", GR_EFORMAT,
+                 "scene.ini:2: image.exposure: 'bright' is not auto or a number of stops in "
+                 "[-64, 64]");
+    expect_error("[image]\nexposure = Auto\n", GR_EFORMAT,
+                 "scene.ini:2: image.exposure: 'Auto' is not auto or a number of stops in "
+                 "[-64, 64]");
+    expect_error("[image]\nexposure = 1 2\n", GR_EFORMAT,
+                 "scene.ini:2: image.exposure: '1 2' is not auto or a number of stops in "
+                 "[-64, 64]");
+    expect_error("[image]\nexposure = nan\n", GR_EFORMAT,
+                 "scene.ini:2: image.exposure: 'nan' is not auto or a number of stops in "
+                 "[-64, 64]");
+    expect_error("[image]\nexposure = -64.5\n", GR_ERANGE,
+                 "scene.ini:2: image.exposure = -64.5: out of range [-64, 64]");
+    expect_error("[image]\nexposure = 1e39\n", GR_ERANGE,
+                 "scene.ini:2: image.exposure: '1e39' is too large for a float");
+    expect_error("[image]\ntone = reinhard\n", GR_EFORMAT,
+                 "scene.ini:2: image.tone: unknown value 'reinhard' (known: clamp, filmic)");
+    expect_error("[image]\nexposure = auto\nexposure = 1\n", GR_EFORMAT,
+                 "scene.ini:3: duplicate key image.exposure (first given on line 2)");
+    expect_set_error("image.exposure=bright", GR_EFORMAT,
+                     "--set image.exposure=bright: 'bright' is not auto or a number of stops in "
+                     "[-64, 64]");
+    expect_set_error("image.tone=x", GR_EFORMAT,
+                     "--set image.tone=x: unknown value 'x' (known: clamp, filmic)");
+    expect_error("[image]\nwhite = 1\n", GR_EFORMAT,
+                 "scene.ini:2: unknown key 'white' in [image] (known: width, height, exposure, "
+                 "tone)");
+}
+
 static void test_waves_keys(void **state)
 {
     gr_scene s;
@@ -913,6 +980,7 @@ int main(void)
         cmocka_unit_test(test_error_integers),
         cmocka_unit_test(test_error_ranges),
         cmocka_unit_test(test_error_enums_and_paths),
+        cmocka_unit_test(test_image_keys),
         cmocka_unit_test(test_waves_keys),
         cmocka_unit_test(test_error_sun_forms),
         cmocka_unit_test(test_error_bytes),

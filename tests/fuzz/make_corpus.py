@@ -67,7 +67,7 @@ SCENE_WORDS = ["[camera]", "[image]", "[sun]", "[sky]", "[water]", "[waves]", "[
                "choppy", "calm", "calm_box", "calm_blend", "mesh", "albedo", "ambient",
                "method", "threads", "seed", "floor_grid", "volume_grid", "rays", "sh_bands",
                "steps", "spp", "extent", "interface", "occlusion", "occluded_reflection",
-               "sun_visibility", "analytic", "constant", "flat", "phillips", "jonswap",
+               "sun_visibility", "tone", "clamp", "filmic", "analytic", "constant", "flat", "phillips", "jonswap",
                "builtin", "none", "fast", "reference", "first_light", "auto", "physical",
                "paper", "full", "above_water", "rock", "black", "traced", "jerlov-IA",
                "clear-ocean", "pure", "nan", "inf", "-0", "1e38", "1e-40", "1e-20", "1e-45", "4294967296",
@@ -81,7 +81,8 @@ put("set", "many.txt",
     "sky.model=constant\nsky.color=0.2 0.3 0.5\nwater.type=jerlov-II\nwaves.model=gerstner\n"
     "waves.gerstner=0 10 0.1 0.5 0;90 4 0.05 0.4 10\nwaves.calm_box=-1 -1 1 1\n"
     "cave.mesh=none\nrender.rays=16\nrender.extent=auto\nrender.volume_grid=4 4 4\n"
-    "sun.direction=0 1 -1\nsun.azimuth=20\n")
+    "sun.direction=0 1 -1\nsun.azimuth=20\nimage.exposure=auto\nimage.exposure=-2.5\n"
+    "image.tone=filmic\n")
 put("set", "paths.txt", "sky.envmap=\"a b.hdr\"\ncave.mesh=builtin\ncave.mesh=\"none\"\n"
     "render.seed=4294967295\nwaves.resolution=128\n")
 put("set", "bad.txt", "water.ior=abc\nnosection=1\nsun.=1\n.x=1\nrender.rays=0\nwater.g=1\n")

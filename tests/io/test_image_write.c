@@ -100,6 +100,60 @@ static void test_ppm_bytes(void **state)
     free(out);
 }
 
+/* The tone variants: clamp is the plain encoder to the byte; filmic keeps
+ * 2.0 and 1.0 (at +0 stops) apart instead of both white; every format
+ * written by extension with filmic is its encoder's bytes, and PFM is the
+ * same whatever the exposure and the tone. */
+static void test_tone_encoders(void **state)
+{
+    gr_image img = tiny();
+    unsigned char *a = NULL, *b = NULL;
+    size_t an = 0, bn = 0;
+    gr_error err;
+    char path[128];
+    static const char *ext[] = {"ppm", "pfm", "png"};
+    int i = 0;
+    (void)state;
+    assert_int_equal(gr_ppm_encode(&img, 0.5f, NULL, &a, &an, &err), GR_OK);
+    assert_int_equal(gr_ppm_encode_tone(&img, 0.5f, GR_TONE_CLAMP, NULL, &b, &bn, &err), GR_OK);
+    assert_int_equal(an, bn);
+    assert_memory_equal(a, b, an);
+    free(b);
+    assert_int_equal(gr_ppm_encode_tone(&img, 0.0f, GR_TONE_FILMIC, NULL, &b, &bn, &err), GR_OK);
+    assert_int_equal(bn, an);
+    assert_int_equal(b[11 + 2], 225); /* 1.0 */
+    assert_int_equal(b[11 + 4], 241); /* 2.0 */
+    assert_int_equal(b[11 + 9], 255); /* +inf */
+    assert_int_equal(b[11 + 1], 188); /* 0.5: the knee, as clamp */
+    free(a);
+    free(b);
+    assert_int_equal(gr_ppm_encode_tone(NULL, 0.0f, GR_TONE_FILMIC, NULL, &b, &bn, &err),
+                     GR_EINVAL);
+    for (i = 0; i < 3; i++) {
+        if (i == 2 && !gr_png_available()) {
+            continue;
+        }
+        snprintf(path, sizeof path, "%s/tone.%s", gr_test_tmpdir(), ext[i]);
+        assert_int_equal(gr_image_write_tone(path, &img, 1.5f, GR_TONE_FILMIC, &err), GR_OK);
+        a = gr_test_read_file(path, &an);
+        assert_non_null(a);
+        if (i == 0) {
+            assert_int_equal(gr_ppm_encode_tone(&img, 1.5f, GR_TONE_FILMIC, NULL, &b, &bn, &err),
+                             GR_OK);
+        } else if (i == 1) {
+            assert_int_equal(gr_pfm_encode(&img, NULL, &b, &bn, &err), GR_OK);
+        } else {
+            assert_int_equal(gr_png_encode_tone(&img, 1.5f, GR_TONE_FILMIC, NULL, &b, &bn, &err),
+                             GR_OK);
+        }
+        assert_int_equal(an, bn);
+        assert_memory_equal(a, b, an);
+        free(a);
+        free(b);
+    }
+    assert_no_temporaries(gr_test_tmpdir());
+}
+
 static void test_pfm_bytes(void **state)
 {
     float px[6] = {1.0f, -2.0f, 0.5f, 3.0f, 0.0f, 1e-3f};
@@ -456,6 +510,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ppm_bytes),
+        cmocka_unit_test(test_tone_encoders),
         cmocka_unit_test(test_pfm_bytes),
         cmocka_unit_test(test_bad_images),
         cmocka_unit_test(test_png_round_trip),

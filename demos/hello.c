@@ -1,6 +1,7 @@
 /*
  * hello.c - the smallest program built on the installed library: renders
- * the built-in Blue Grotto scene at 160x120 and writes it as a PPM.
+ * the built-in Blue Grotto scene at 160x120 and writes it as a PPM, exposed
+ * as the scene says (by default automatically, from the image itself).
  *
  *   cc hello.c $(pkg-config --cflags --libs grotto) -o hello && ./hello out.ppm
  */
@@ -26,6 +27,7 @@ int main(int argc, char **argv)
     uint32_t *idx = NULL;
     gr_real *skyvis = NULL;
     int code = 1;
+    float stops = 0.0f;
 
     if (argc != 2) {
         fprintf(stderr, "usage: hello OUT.ppm\n");
@@ -56,11 +58,18 @@ int main(int argc, char **argv)
     }
     gr_fl_prepare_range(&fl, 0, mesh.n_verts);
     gr_fl_render_rows(&fl, 0, img.height, &img);
-    if (gr_image_write(argv[1], &img, scene.image.exposure, &err) != GR_OK) {
+    /* image.exposure = auto (the default): the exposure that shows the
+     * image's log-average luminance as middle grey. */
+    stops = scene.image.exposure;
+    if (scene.image.exposure_auto) {
+        (void)gr_image_auto_exposure(&img, &stops);
+    }
+    if (gr_image_write_tone(argv[1], &img, stops, (gr_tone)scene.image.tone, &err) != GR_OK) {
         fprintf(stderr, "hello: %s\n", err.msg);
         goto done;
     }
-    printf("hello: wrote %s (%dx%d)\n", argv[1], img.width, img.height);
+    printf("hello: wrote %s (%dx%d, exposure %.2f stops)\n", argv[1], img.width, img.height,
+           (double)stops);
     code = 0;
 done:
     free(verts);

@@ -14,6 +14,9 @@ mkdir -p "$OUT"
 # Pixels are areas: 2 x 2 samples each (render.samples), so the edges of
 # the entrance and of the shadows are not stair-stepped.
 S="--samples 2"
+# Every picture gives its exposure in stops: the default, auto, shows the
+# log-average luminance as middle grey, which in these high-contrast views
+# washes the lit vault out (docs/scene.md, [image]).
 R="$G render --quiet $S --cache $CACHE"
 # The light through the tunnel reaches the floor when the sun is low
 # enough for its refracted beam (47 degrees from the vertical at 12

@@ -32,7 +32,7 @@ static void near(double got, double want, double tol)
 static void near_f(float got, double want)
 {
     float w = fabsf((float)want);
-    near(got, want, (double)(nextafterf(w, INFINITY) - w));
+    near((double)got, want, (double)(nextafterf(w, INFINITY) - w));
 }
 
 static gr_image image(float *px, int w, int h)
@@ -63,7 +63,8 @@ static double oracle(const float *px, size_t n, size_t *count)
     size_t i = 0;
     *count = 0;
     for (i = 0; i < n; i++) {
-        double r = px[3 * i], g = px[3 * i + 1], b = px[3 * i + 2], y = 0.0;
+        double r = (double)px[3 * i], g = (double)px[3 * i + 1], b = (double)px[3 * i + 2];
+        double y = 0.0;
         if (!isfinite(r) || !isfinite(g) || !isfinite(b)) {
             continue;
         }
@@ -121,7 +122,7 @@ static void test_weights(void **state)
         float stops = 99.0f;
         px[c] = (float)(0.18 / w[c]);
         assert_int_equal(gr_image_auto_exposure(&img, &stops), 1);
-        near(stops, log2(0.18 / (w[c] * (double)px[c])), 1e-7);
+        near((double)stops, log2(0.18 / (w[c] * (double)px[c])), 1e-7);
     }
 }
 
@@ -231,7 +232,7 @@ static void test_scale_and_oracle(void **state)
         }
         assert_int_equal(gr_image_auto_exposure(&si, &sk), (size_t)(W * H - 1));
         /* s0 and sk each rounded to a float: 2 ulps of the larger. */
-        near(sk, (double)s0 - k, 2.0 * (double)(nextafterf(24.0f, INFINITY) - 24.0f));
+        near((double)sk, (double)s0 - k, 2.0 * (double)(nextafterf(24.0f, INFINITY) - 24.0f));
     }
 }
 

@@ -229,7 +229,7 @@ static void test_tone_filmic(void **state)
         float x = 0.5f + (15.5f * (float)i / (float)(1 << 16)); /* [0.5, 16] */
         float y = gr_tone_curve(x, GR_TONE_FILMIC);
         if (!(fabs((double)y - filmic_ref((double)x)) <= 4e-7)) {
-            fail_msg("filmic(%.9g) = %.9g, want %.9g", (double)x, (double)y, filmic_ref(x));
+            fail_msg("filmic(%.9g) = %.9g, want %.9g", (double)x, (double)y, filmic_ref((double)x));
         }
         assert_true(y >= prev);
         assert_true(x >= GR_FILMIC_WHITE || y < 1.0f);

@@ -4,9 +4,11 @@
 # tests/golden/float/<name>.ppm. GR_GOLDEN_UPDATE=1 (make golden) rewrites
 # them. On a mismatch the actual image goes to build/golden/<name>_actual.ppm.
 # make cross-check runs it with an aarch64 build under qemu (RUN): the same
-# bytes on another architecture. Every case gives a numeric image.exposure
-# (tests/golden/quick.ini has one): the exposures the images were made
-# with before image.exposure = auto became the default.
+# bytes on another architecture. Every case but the last gives a numeric
+# image.exposure (tests/golden/quick.ini has one): the exposures the images
+# were made with before image.exposure = auto became the default. The last
+# is the default auto exposure with the filmic curve, so that the
+# cross-check covers both on another architecture too.
 set -u
 BUILD=${BUILD:-build}
 RUN=${RUN:-}
@@ -45,5 +47,6 @@ fast-grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid
 reference-grotto|tests/golden/quick.ini --method reference --spp 8
 fast-open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8
 fast-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --set render.rays=48 --set render.steps=8
+builtin-auto-filmic|--method first_light --set image.tone=filmic
 CASES
 exit $fail

@@ -55,8 +55,8 @@ void cli_help_render(void)
            "  --spp N         reference: samples per integral (render.spp, default 64)\n"
            "  --aov NAME      write one part instead of the image: reflection,\n"
            "                  transmission, floor-sun, floor-sky, scatter-sun,\n"
-           "                  scatter-sky, transmission-sun, transmission-sky, rock or\n"
-           "                  water-mask (use .pfm for linear values)\n"
+           "                  scatter-sky, transmission-sun, transmission-sky, rock,\n"
+           "                  water-mask or multiple (use .pfm for linear values)\n"
            "  --cache FILE    keep the precomputed fields in FILE: reused when every input\n"
            "                  they depend on is unchanged, else recomputed and rewritten\n"
            "  --samples S     S x S samples per pixel at the centres of its sub-cells,\n"
@@ -356,7 +356,7 @@ int cli_render(int argc, char **argv)
         if (aov_i < 0) {
             return cli_usage("--aov '%s': expected beauty, reflection, transmission, floor-sun, "
                              "floor-sky, scatter-sun, scatter-sky, transmission-sun, "
-                             "transmission-sky, rock or water-mask",
+                             "transmission-sky, rock, water-mask or multiple",
                              aov);
         }
     }

@@ -284,9 +284,23 @@ expect 0 '' -- $G render $Q --set render.interface=paper --set render.occlusion=
     --set render.occluded_reflection=black --set render.scatter_sky=triple -o "$T/qp.ppm"
 cmp -s "$T/q.ppm" "$T/qp.ppm" && bad "the paper's options change nothing" || ok
 for a in beauty reflection transmission floor-sun floor-sky scatter-sun scatter-sky \
-         transmission-sun transmission-sky rock water-mask; do
+         transmission-sun transmission-sky rock water-mask multiple; do
     expect 0 '' -- $G render $Q --aov $a -o "$T/aov-$a.pfm"
 done
+# Multiple scattering: nothing with single, light with multiple, in both
+# methods (the reference's paths, the fast path's photons).
+nonzero_pfm() { python3 -c "import struct,sys;b=open(sys.argv[1],'rb').read();h=b.split(b'\n',3);w,hh=map(int,h[1].split());v=struct.unpack(('<' if float(h[2])<0 else '>')+'%df'%(3*w*hh),h[3][:12*w*hh]);sys.exit(0 if max(v)>0 else 1)" "$1"; }
+if command -v python3 >/dev/null 2>&1; then
+    nonzero_pfm "$T/aov-multiple.pfm" && bad "--aov multiple is not black with single scattering" || ok
+    expect 0 '' -- $G render $Q --set render.scattering=multiple --method reference --spp 4 \
+        --aov multiple -o "$T/ms-ref.pfm"
+    nonzero_pfm "$T/ms-ref.pfm" && ok || bad "the reference's multiple scattering is black"
+    expect 0 '' -- $G render $Q --set render.scattering=multiple --set render.ms_photons=20000 \
+        --aov multiple -o "$T/ms-fast.pfm"
+    nonzero_pfm "$T/ms-fast.pfm" && ok || bad "the fast path's multiple scattering is black"
+fi
+expect 2 '^grotto: .*render.scattering.*single, multiple' -- $G render $Q --set render.scattering=glow \
+    -o "$T/x.ppm"
 expect 0 '' -- $G render $Q --aov beauty -o "$T/qb.ppm"
 cmp -s "$T/q.ppm" "$T/qb.ppm" && ok || bad "--aov beauty is not the image"
 expect 2 '^grotto: --aov .glow.: expected' -- $G render $Q --aov glow -o "$T/x.ppm"

@@ -207,19 +207,22 @@ static void test_reference_converges(void **state)
  * 1/sqrt(spp), so 16 times the samples gives 0.25 times the spread; the
  * check allows 0.35 (the spread of a spread measured on 32 seeds is
  * about 1/sqrt(64) = 12 %). With g = 0 and g = 0.9, a sky and a sun
- * (with a disc, so its directions are sampled too) together. A part
- * that is exact (no spread at 256 spp) must stay exact. */
-static void part_values(const gr_tr_parts *o, double v[4])
+ * (with a disc, so its directions are sampled too) together, and the
+ * multiply scattered part (its spp paths). A part that is exact (no
+ * spread at 256 spp) must stay exact. */
+static void part_values(const gr_tr_parts *o, double v[5])
 {
     v[0] = (double)o->floor_sky.z;
     v[1] = (double)o->floor_sun.z;
     v[2] = (double)o->scat_sky.z;
     v[3] = (double)o->scat_sun.z;
+    v[4] = (double)o->multi.z;
 }
 
 static void test_reference_spread_falls(void **state)
 {
-    static const char *names[4] = {"floor-sky", "floor-sun", "scatter-sky", "scatter-sun"};
+    static const char *names[5] = {"floor-sky", "floor-sun", "scatter-sky", "scatter-sun",
+                                   "multiple"};
     static const float gs[2] = {0.0f, 0.9f};
     static const int spp[2] = {256, 4096};
     enum { SEEDS = 32 };
@@ -227,7 +230,7 @@ static void test_reference_spread_falls(void **state)
     (void)state;
     for (gi = 0; gi < 2; gi++) {
         world w;
-        double sd[2][4];
+        double sd[2][5];
         gr_vec3 d = gr_v3_normalize(gr_v3(0.3f, -1.0f, 0.2f));
         open_sea(&w);
         w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
@@ -235,21 +238,22 @@ static void test_reference_spread_falls(void **state)
         w.s.water.depth = 5.0f;
         w.s.water.g = gs[gi];
         w.s.sun.angular_radius = 2.0f;
+        w.s.render.multiple = 1;
         setup(&w);
         for (k = 0; k < 2; k++) {
-            double sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
+            double sum[5] = {0, 0, 0, 0, 0}, sum2[5] = {0, 0, 0, 0, 0};
             for (i = 0; i < SEEDS; i++) {
                 gr_tr_parts o;
-                double v[4];
+                double v[5];
                 gr_transport_reference(&w.tr, &w.sky, gr_v3(0.0f, 0.0f, 0.0f), d, spp[k],
                                        (uint64_t)(1000 * k + i), NULL, NULL, &o);
                 part_values(&o, v);
-                for (q = 0; q < 4; q++) {
+                for (q = 0; q < 5; q++) {
                     sum[q] += v[q];
                     sum2[q] += v[q] * v[q];
                 }
             }
-            for (q = 0; q < 4; q++) {
+            for (q = 0; q < 5; q++) {
                 double m = sum[q] / SEEDS, var = (sum2[q] - SEEDS * m * m) / (SEEDS - 1);
                 assert_true(m > 0.0);
                 sd[k][q] = (var > 0.0) ? sqrt(var) : 0.0;
@@ -259,7 +263,7 @@ static void test_reference_spread_falls(void **state)
                 }
             }
         }
-        for (q = 0; q < 4; q++) {
+        for (q = 0; q < 5; q++) {
             print_message("reference, g %.1f, %-11s: sd %.3g at 256 spp, %.3g at 4096 (ratio %.3f; "
                           "ideal 0.25)\n",
                           (double)gs[gi], names[q], sd[0][q], sd[1][q],

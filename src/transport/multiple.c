@@ -106,6 +106,50 @@ static gr_vec3 balance(gr_vec3 *f, gr_vec3 *pd)
     return gr_v3_scale(*f, GR_R(3.0) / (pd->x + pd->y + pd->z));
 }
 
+/* What a path from pos along dir meets first without scattering: the
+ * rock (returns 2, *h filled), the floor (1) or the surface (0), at *tb. */
+static int boundary(const gr_transport *tr, gr_vec3 pos, gr_vec3 dir, gr_real *tb, gr_hit *h)
+{
+    int kind = 0;
+    if (dir.y < GR_R(0.0)) {
+        *tb = (pos.y + tr->depth) / -dir.y;
+        kind = 1;
+    } else {
+        *tb = -pos.y / gr_maxr(dir.y, GR_R(1e-12));
+    }
+    if (gr__tr_closest(tr, pos, dir, *tb, h)) {
+        *tb = h->t;
+        kind = 2;
+    }
+    return kind;
+}
+
+/* The unit geometric normal of triangle prim (the side the cave's winding
+ * faces: open space), and whether dir meets it from behind. */
+static gr_vec3 tri_normal(const gr_transport *tr, uint32_t prim, gr_vec3 dir, int *behind)
+{
+    const uint32_t *ix = &tr->mesh->idx[3u * prim];
+    gr_vec3 v0 = tr->mesh->verts[ix[0]];
+    gr_vec3 n = gr_v3_normalize(gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
+                                            gr_v3_sub(tr->mesh->verts[ix[2]], v0)));
+    *behind = (gr_v3_dot(n, dir) > GR_R(0.0));
+    return n;
+}
+
+/* At the surface from below: reflected with the Fresnel probability
+ * (always beyond the critical angle; returns 1, pos and dir turned back
+ * down) or out of the water (0). */
+static int surface_bounce(const gr_transport *tr, gr_vec3 p, gr_real u, gr_vec3 *pos, gr_vec3 *dir)
+{
+    if (!(u < gr_fresnel_dielectric(dir->y, GR_R(1.0) / tr->ior))) {
+        return 0;
+    }
+    dir->y = -dir->y;
+    *pos = p;
+    pos->y = -GR_TR_EPS;
+    return 1;
+}
+
 /* The path from pos along dir after n0 interactions, its throughput f0
  * so far: the light it gathers (next-event estimates from its
  * (n0 + 1)-th interaction on, so that with n0 = 0 only the second and
@@ -126,19 +170,8 @@ static gr_vec3 trace(const gr_transport *tr, const gr_sky *sky, gr_vec3 pos, gr_
     int ev = 0, n = n0;
     for (ev = 0; ev < MS_MAX_EVENTS; ev++) {
         gr_real tb = 0, t = GR_TR_FAR;
-        int kind = 0, hit = 0; /* boundary met: 1 floor, 2 surface */
         gr_hit hh;
-        if (dir.y < GR_R(0.0)) {
-            tb = (pos.y + tr->depth) / -dir.y;
-            kind = 1;
-        } else {
-            tb = -pos.y / gr_maxr(dir.y, GR_R(1e-12));
-            kind = 2;
-        }
-        hit = gr__tr_closest(tr, pos, dir, tb, &hh);
-        if (hit) {
-            tb = hh.t;
-        }
+        int kind = boundary(tr, pos, dir, &tb, &hh), hit = (kind == 2);
         {
             /* the free flight, with the hero channel's sigma_t */
             gr_real sj = (hero == 0) ? sig.x : ((hero == 1) ? sig.y : sig.z);
@@ -177,11 +210,9 @@ static gr_vec3 trace(const gr_transport *tr, const gr_sky *sky, gr_vec3 pos, gr_
                  * path) or the floor (up) */
                 gr_vec3 nn = gr_v3(0.0f, 1.0f, 0.0f), alb = tr->scene->water.floor_albedo;
                 if (hit) {
-                    const uint32_t *ix = &tr->mesh->idx[3u * hh.prim];
-                    gr_vec3 v0 = tr->mesh->verts[ix[0]];
-                    nn = gr_v3_normalize(gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
-                                                     gr_v3_sub(tr->mesh->verts[ix[2]], v0)));
-                    if (gr_v3_dot(nn, dir) > GR_R(0.0)) {
+                    int behind = 0;
+                    nn = tri_normal(tr, hh.prim, dir, &behind);
+                    if (behind) {
                         nn = gr_v3_scale(nn, GR_R(-1.0));
                     }
                     alb = ra;
@@ -216,16 +247,8 @@ static gr_vec3 trace(const gr_transport *tr, const gr_sky *sky, gr_vec3 pos, gr_
                     dir = around(nn, gr_sqrtf(GR_R(1.0) - u), rnd(h, ev, 6));
                 }
                 pos = p;
-            } else {
-                /* the surface from below: Fresnel reflection (total
-                 * beyond the critical angle) or out of the water */
-                gr_real r = gr_fresnel_dielectric(dir.y, GR_R(1.0) / tr->ior);
-                if (!(rnd(h, ev, 7) < r)) {
-                    break;
-                }
-                dir.y = -dir.y;
-                pos = p;
-                pos.y = -GR_TR_EPS;
+            } else if (!surface_bounce(tr, p, rnd(h, ev, 7), &pos, &dir)) {
+                break; /* out of the water */
             }
         }
         if (n >= 3) {
@@ -310,15 +333,10 @@ static int inside_rock(const gr_transport *tr, gr_vec3 p)
         gr_vec3 d = gr_v3(ax[k][0], ax[k][1], ax[k][2]);
         gr_hit h;
         if (gr__tr_closest(tr, p, d, GR_TR_FAR, &h)) {
-            const uint32_t *ix = &tr->mesh->idx[3u * h.prim];
-            gr_vec3 v0 = tr->mesh->verts[ix[0]];
-            gr_vec3 n = gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
-                                    gr_v3_sub(tr->mesh->verts[ix[2]], v0));
-            if (gr_v3_dot(n, d) > GR_R(0.0)) {
-                back++;
-            } else {
-                front++;
-            }
+            int behind = 0;
+            (void)tri_normal(tr, h.prim, d, &behind);
+            back += behind;
+            front += !behind;
         }
     }
     return back > front;
@@ -420,18 +438,8 @@ static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, i
     int ev = 0, n = 0;
     for (ev = 0; ev < MS_MAX_EVENTS && phi > GR_R(0.0); ev++) {
         gr_real tb = 0, t = GR_TR_FAR;
-        int floor = 0, hit = 0;
         gr_hit hh;
-        if (d.y < GR_R(0.0)) {
-            tb = (pos.y + tr->depth) / -d.y;
-            floor = 1;
-        } else {
-            tb = -pos.y / gr_maxr(d.y, GR_R(1e-12));
-        }
-        hit = gr__tr_closest(tr, pos, d, tb, &hh);
-        if (hit) {
-            tb = hh.t;
-        }
+        int kind = boundary(tr, pos, d, &tb, &hh);
         if (st > GR_R(0.0)) {
             t = -gr_logf(GR_R(1.0) - rnd(h, ev, 0)) / st;
         }
@@ -445,26 +453,21 @@ static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, i
             d = around(d, gr_phase_hg_sample(rnd(h, ev, 5), tr->g), rnd(h, ev, 6));
         } else {
             gr_vec3 p = gr_v3_madd(pos, d, tb);
-            if (hit || floor) {
+            if (kind != 0) {
                 gr_vec3 nn = gr_v3(0.0f, 1.0f, 0.0f);
                 gr_real alb = fa;
-                if (hit) {
-                    const uint32_t *ix = &tr->mesh->idx[3u * hh.prim];
-                    gr_vec3 v0 = tr->mesh->verts[ix[0]];
-                    nn = gr_v3_normalize(gr_v3_cross(gr_v3_sub(tr->mesh->verts[ix[1]], v0),
-                                                     gr_v3_sub(tr->mesh->verts[ix[2]], v0)));
-                    if (gr_v3_dot(nn, d) > GR_R(0.0)) {
+                n++;
+                if (kind == 2) {
+                    int behind = 0;
+                    nn = tri_normal(tr, hh.prim, d, &behind);
+                    if (behind) {
                         nn = gr_v3_scale(nn, GR_R(-1.0));
                     }
                     alb = ra;
-                } else {
-                    n++;
-                    if (n >= 2) {
-                        splat_floor(tr, acc, p, ch, phi);
-                    }
-                    n--;
+                } else if (n >= 2) {
+                    /* the floor, lit by light that has met something */
+                    splat_floor(tr, acc, p, ch, phi);
                 }
-                n++;
                 p = gr_v3_madd(p, nn, GR_TR_EPS);
                 if (!(alb > GR_R(0.0)) || p.y > -GR_TR_EPS) {
                     break;
@@ -472,14 +475,8 @@ static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, i
                 phi *= alb;
                 d = around(nn, gr_sqrtf(GR_R(1.0) - rnd(h, ev, 5)), rnd(h, ev, 6));
                 pos = p;
-            } else {
-                gr_real r = gr_fresnel_dielectric(d.y, GR_R(1.0) / tr->ior);
-                if (!(rnd(h, ev, 7) < r)) {
-                    break;
-                }
-                d.y = -d.y;
-                pos = p;
-                pos.y = -GR_TR_EPS;
+            } else if (!surface_bounce(tr, p, rnd(h, ev, 7), &pos, &d)) {
+                break;
             }
         }
         if (n >= 3) {

@@ -43,6 +43,17 @@ $G render --quiet $S $SUN --set image.exposure=7 --set 'camera.position=2 9 -34'
 $G render --quiet $S $SUN --set image.exposure=7 --set 'camera.position=2 9 -34' \
     --set 'camera.look_at=0 -3 -4' --set render.occlusion=above_water --aov transmission \
     -o $OUT/occlusion-paper.png
+# The glow: light scattered many times (render.scattering = multiple)
+# against the paper's single scattering, from the high viewpoint, both by
+# the reference integrator (the fast path's multiple scattering is still
+# experimental: docs/transport.md), at the same exposure (the multiple
+# one's auto exposure, 6.6 stops). 320 x 240; about 2.5 min for the first.
+$G render --quiet $SUN --size 320x240 --method reference --spp 2048 --set render.scattering=multiple \
+    --set 'camera.position=2 9 -34' --set 'camera.look_at=0 -3 -4' --set image.exposure=6.6 \
+    -o $OUT/glow-reference.png
+$G render --quiet $SUN --size 320x240 --method reference --spp 256 \
+    --set 'camera.position=2 9 -34' --set 'camera.look_at=0 -3 -4' --set image.exposure=6.6 \
+    -o $OUT/single-reference.png
 # The open sea (no occluder).
 $G render --quiet $S demos/open-sea.ini --set image.exposure=0 -o $OUT/open-sea.png
 rm -f "$CACHE"

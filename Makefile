@@ -16,6 +16,8 @@
 #   OPENMP=1|0            default 1 when the compiler accepts -fopenmp
 #   HW_SQRT=1|0           0 for soft-float targets (see include/grotto/config.h)
 #   DEBUG=1|0             -O0 -g and GR_ASSERT
+#   FIXED=0|1             1: the fixed-point build (not implemented yet: a
+#                         build error that says so, include/grotto/config.h)
 #   PNG=1|0               default 1 when <stb/stb_image_write.h> is present
 #   EMBREE=1|0            default 1 when <embree3/rtcore.h> and -lembree3 are
 #                         present (the benchmark's anchor only, bench/)
@@ -57,6 +59,7 @@ RUN ?=
 PKG_CONFIG ?= pkg-config
 HW_SQRT ?= 1
 DEBUG ?= 0
+FIXED ?= 0
 
 # Probes: does the compiler take -fopenmp; is stb_image_write installed.
 OPENMP_PROBE := $(shell printf 'int main(void){return 0;}\n' | $(CC) -fopenmp -x c - -o /dev/null 2>/dev/null && echo 1 || echo 0)
@@ -102,7 +105,8 @@ endif
 # be the bare IEEE instruction instead of a call into libm.
 CFLAGS ?= $(OPT)
 ALL_CFLAGS := $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -fno-math-errno \
-              -Iinclude -DGR_OPENMP=$(OPENMP) -DGR_HW_SQRT=$(HW_SQRT) -DGR_DEBUG=$(DEBUG) -MMD -MP
+              -Iinclude -DGR_OPENMP=$(OPENMP) -DGR_HW_SQRT=$(HW_SQRT) -DGR_DEBUG=$(DEBUG) \
+              -DGR_FIXED=$(FIXED) -MMD -MP
 ifeq ($(OPENMP),1)
 OMP_FLAGS := -fopenmp
 endif
@@ -176,6 +180,8 @@ check:
 	@$(MAKE) --no-print-directory test
 	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang CLI_ONCE=1
 	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 BUILD=$(BUILD)/serial CLI_ONCE=1
+	@$(MAKE) --no-print-directory all DEBUG=1 BUILD=$(BUILD)/debug
+	@echo "check: the DEBUG=1 (-O0) build links"
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
@@ -243,6 +249,7 @@ test: tests
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/errors/run.sh; fi
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/oom.sh; fi
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
+	@CC="$(CC)" sh tests/check_float_eval.sh
 	@$(MAKE) --no-print-directory check-install
 	@echo "all tests passed"
 

@@ -45,4 +45,14 @@
 #error "grotto: FIXED=1 (Q16.16 gr_real) is not implemented yet; build with FIXED=0"
 #endif
 
+/* Bit-identical output across compilers and architectures needs every
+ * float operation rounded to float. Where the compiler evaluates float in
+ * wider precision (FLT_EVAL_METHOD 1 or 2: i686 with x87, s390x under
+ * -std=c99) 10 of 12 golden images came out different, silently; so such a
+ * build is refused (tests/check_float_eval.sh). */
+#include <float.h>
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD != 0
+#error "grotto: this compiler evaluates float in wider precision (FLT_EVAL_METHOD != 0), so results would differ from every other build; make it round to float (i686: -msse2 -mfpmath=sse)"
+#endif
+
 #endif /* GROTTO_CONFIG_H */

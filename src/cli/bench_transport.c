@@ -26,7 +26,6 @@
 #include "cli.h"
 
 #include <float.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,7 +166,7 @@ static double rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int
                ((double)x.z - (double)y.z) * ((double)x.z - (double)y.z);
         den += (double)y.x * (double)y.x + (double)y.y * (double)y.y + (double)y.z * (double)y.z;
     }
-    return (den > 0.0) ? sqrt(num / den) : 0.0;
+    return (den > 0.0) ? gr_sqrt(num / den) : 0.0;
 }
 
 static double mean_part(const gr_fl_pixel *a, size_t n, int k)
@@ -425,7 +424,7 @@ int cli_bench_transport(int argc, char **argv)
             err_grid[k] = rel_rmse(grid, ref, n, k);
             err_paper[k] = rel_rmse(paper, ref, n, k);
             err_occl[k] = rel_rmse(occl, ref, n, k);
-            noise[k] = rel_rmse(ref2, ref, n, k) / sqrt(2.0);
+            noise[k] = rel_rmse(ref2, ref, n, k) / gr_sqrt(2.0);
             mean_ref[k] = mean_part(ref, n, k);
             mean_paper[k] = mean_part(paper, n, k);
             mean_fast[k] = mean_part(fast, n, k);

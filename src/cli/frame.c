@@ -14,9 +14,11 @@
  *            surface y = 0; the water's normal there comes from the wave
  *            model (the paper's split: waves shape the reflection, the
  *            mean surface the geometry). The library's gr_fl_render_rows,
- *            as the golden test renders. On a flat sea both give the same
- *            bytes (the rasterizer places a pixel on the camera ray), which
- *            tests/cli/run.sh checks.
+ *            as the golden test renders. On a flat sea both agree to
+ *            rounding (the rasterizer interpolates the point the camera
+ *            ray meets: linear radiance within about 900 ulps, 8-bit
+ *            output the same bytes at tests/cli/run.sh's sizes, which it
+ *            checks).
  * Bands are independent and each thread has its own G-buffer, so the image
  * has the same bits for any thread count.
  * Pixels are areas (render.samples = S): the rasterizer draws the sample

@@ -182,6 +182,10 @@ check:
 	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 BUILD=$(BUILD)/serial CLI_ONCE=1
 	@$(MAKE) --no-print-directory all DEBUG=1 BUILD=$(BUILD)/debug
 	@echo "check: the DEBUG=1 (-O0) build links"
+	@if command -v arm-none-eabi-gcc >/dev/null 2>&1; then \
+	  $(MAKE) --no-print-directory core TOOLCHAIN=arm-none-eabi BUILD=$(BUILD)/m4 && \
+	  echo "check: the freestanding core builds for Cortex-M4F (arm-none-eabi)"; \
+	else echo "check: skipped the Cortex-M4F core build: no arm-none-eabi-gcc (apt-get install gcc-arm-none-eabi)"; fi
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \

@@ -515,7 +515,9 @@ static const char *const aov_names[GR_AOV_COUNT] = {
 
 const char *gr_aov_name(gr_aov a)
 {
-    return ((int)a >= 0 && (int)a < GR_AOV_COUNT) ? aov_names[a] : NULL;
+    /* unsigned: a negative value wraps past the end, and the test holds
+     * where enums are unsigned and short (arm-none-eabi) */
+    return ((unsigned)a < (unsigned)GR_AOV_COUNT) ? aov_names[a] : NULL;
 }
 
 int gr_aov_from_name(const char *name)

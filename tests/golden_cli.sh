@@ -9,6 +9,10 @@
 # were made with before image.exposure = auto became the default. The last
 # is the default auto exposure with the filmic curve, so that the
 # cross-check covers both on another architecture too.
+# Each case is also rendered as PFM (linear radiance, no exposure, no
+# tone curve) and its bytes' CRC (cksum) compared with
+# tests/golden/float/<name>.pfm.cksum: 8 bits can hide a change of a few
+# ulps, the PFM cannot.
 set -u
 BUILD=${BUILD:-build}
 RUN=${RUN:-}
@@ -24,22 +28,34 @@ while IFS='|' read -r name args; do
     if ! $G render $args --size 96x72 --quiet -o "$act"; then
         echo "golden-cli: FAIL: $name: render failed"; fail=1; continue
     fi
+    pfm=build/golden/${name}_actual.pfm
+    # shellcheck disable=SC2086
+    if ! $G render $args --size 96x72 --quiet -o "$pfm"; then
+        echo "golden-cli: FAIL: $name: PFM render failed"; fail=1; continue
+    fi
+    sum=$(cksum <"$pfm" | awk '{print $1, $2}')
     if [ -n "${GR_GOLDEN_UPDATE:-}" ]; then
         cp "$act" "$gold"; echo "golden-cli: wrote $gold"
-    elif cmp -s "$act" "$gold"; then
-        echo "golden-cli: $name: identical"
-        rm -f "$act"
-    else
+        echo "$sum" >"tests/golden/float/$name.pfm.cksum"
+        rm -f "$pfm"
+    elif ! cmp -s "$act" "$gold"; then
         echo "golden-cli: FAIL: $name differs from $gold (actual: $act);"
         echo "  if the change is intended, run 'make golden' and say why in the commit"
         fail=1
+    elif [ "$sum" != "$(cat "tests/golden/float/$name.pfm.cksum" 2>/dev/null)" ]; then
+        echo "golden-cli: FAIL: $name: the 8-bit image is identical but the linear PFM's CRC"
+        echo "  ($sum) is not tests/golden/float/$name.pfm.cksum's (actual: $pfm)"
+        fail=1
+    else
+        echo "golden-cli: $name: identical (8-bit and linear)"
+        rm -f "$act" "$pfm"
     fi
 done <<'CASES'
 calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first_light
 rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light
 rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light
 builtin|--set image.exposure=2 --method first_light
-paper|demos/paper.ini --set image.exposure=2 --method first_light
+paper|demos/paper.ini --set image.exposure=2 --set render.rays=48 --set render.steps=8
 open-sea|demos/open-sea.ini --set image.exposure=-1 --method first_light
 fast-grotto|tests/golden/quick.ini
 fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black --set render.scatter_sky=triple

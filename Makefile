@@ -183,8 +183,9 @@ check:
 	@$(MAKE) --no-print-directory all DEBUG=1 BUILD=$(BUILD)/debug
 	@echo "check: the DEBUG=1 (-O0) build links"
 	@if command -v arm-none-eabi-gcc >/dev/null 2>&1; then \
-	  $(MAKE) --no-print-directory core TOOLCHAIN=arm-none-eabi BUILD=$(BUILD)/m4 && \
-	  echo "check: the freestanding core builds for Cortex-M4F (arm-none-eabi)"; \
+	  $(MAKE) --no-print-directory core $(BUILD)/m4/libgrotto.a TOOLCHAIN=arm-none-eabi \
+	    BUILD=$(BUILD)/m4 && \
+	  echo "check: the freestanding core and the whole library build for Cortex-M4F (arm-none-eabi)"; \
 	else echo "check: skipped the Cortex-M4F core build: no arm-none-eabi-gcc (apt-get install gcc-arm-none-eabi)"; fi
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \

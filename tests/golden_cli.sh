@@ -55,7 +55,7 @@ calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first
 rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light
 rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light
 builtin|--set image.exposure=2 --method first_light
-paper|demos/paper.ini --set image.exposure=2 --set render.rays=48 --set render.steps=8
+paper-fast|demos/paper.ini --set image.exposure=2 --set render.rays=48 --set render.steps=8
 open-sea|demos/open-sea.ini --set image.exposure=-1 --method first_light
 fast-grotto|tests/golden/quick.ini
 fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black --set render.scatter_sky=triple

@@ -19,6 +19,13 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#ifndef PRIu64
+/* newlib (arm-none-eabi) leaves it out; its uint64_t is unsigned long long */
+#define PRIu64 "llu"
+#endif
+#ifndef PRIx64
+#define PRIx64 "llx"
+#endif
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>

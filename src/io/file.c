@@ -18,7 +18,16 @@
 #include "grotto/io.h"
 #include "io_int.h"
 
+/* The clean-up of dead writers' temporary files needs a directory
+ * listing: POSIX systems have one; a bare-metal C library (newlib for
+ * arm-none-eabi has no <dirent.h>) does not, and there the clean-up is
+ * left out (writes are still atomic: temporary name, then rename). */
+#if defined(__unix__) || defined(__APPLE__) || defined(__CYGWIN__)
+#define GR_IO_LIST_DIR 1
 #include <dirent.h>
+#else
+#define GR_IO_LIST_DIR 0
+#endif
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -142,6 +151,7 @@ gr_status gr_read_file(const char *path, const gr_allocator *a, char **out, size
 
 /* Removes the temporary files of dead writers of path (see the top of the
  * file). Best effort: any error just leaves the files. */
+#if GR_IO_LIST_DIR
 static void remove_stale_temps(const char *path)
 {
     char dir[GR_PATH_MAX], full[GR_PATH_MAX + 256];
@@ -197,6 +207,9 @@ static void remove_stale_temps(const char *path)
     }
     closedir(d);
 }
+#else
+static void remove_stale_temps(const char *path) { (void)path; }
+#endif
 
 gr_status gr_write_file_atomic(const char *path, const void *data, size_t size, gr_error *err)
 {

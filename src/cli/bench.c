@@ -80,6 +80,10 @@ void cli_help_bench(void)
            "                  more time)\n"
            "\n");
     cli_help_bench_raster();
+    printf("\n");
+    cli_help_bench_transport();
+    printf("\n");
+    cli_help_bench_paper();
 }
 
 /* ---- settings --------------------------------------------------------- */
@@ -1310,7 +1314,7 @@ int cli_bench(int argc, char **argv)
     o.cfg = gr_bvh_config_default();
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
-            return cli_usage("bench needs a benchmark name: bvh, raster or transport%s", "");
+            return cli_usage("bench needs a benchmark name: bvh, raster, transport or paper%s", "");
         }
         cli_help_bench();
         return 0;
@@ -1321,8 +1325,11 @@ int cli_bench(int argc, char **argv)
     if (strcmp(argv[1], "transport") == 0) {
         return cli_bench_transport(argc, argv);
     }
+    if (strcmp(argv[1], "paper") == 0) {
+        return cli_bench_paper(argc, argv);
+    }
     if (strcmp(argv[1], "bvh") != 0) {
-        return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport)", argv[1]);
+        return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport, paper)", argv[1]);
     }
     for (i = 2; i < argc; i++) {
         const char *a = argv[i];

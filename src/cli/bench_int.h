@@ -21,5 +21,7 @@ void cli_help_bench_raster(void);
 /* `grotto bench transport` (bench_transport.c): argv[1] is "transport". */
 int cli_bench_transport(int argc, char **argv);
 void cli_help_bench_transport(void);
+int cli_bench_paper(int argc, char **argv);
+void cli_help_bench_paper(void);
 
 #endif /* GROTTO_CLI_BENCH_INT_H */

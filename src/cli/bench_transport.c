@@ -532,3 +532,182 @@ int cli_bench_transport(int argc, char **argv)
     }
     return 0;
 }
+
+/* ---- grotto bench paper: the paper's Table 1 and frame beside ours ---- */
+
+void cli_help_bench_paper(void)
+{
+    printf("usage: grotto bench paper [--runs N] [--json]\n"
+           "\n"
+           "The paper's settings (demos/paper.ini: 5 m of water, a delta sun, 640x480,\n"
+           "N = 32x32 floor points, M = 3072 rays, 16 SH coefficients, 32 steps) timed\n"
+           "on this machine beside Kakuta et al.'s Table 1 (Pentium 4 + GeForce 7800):\n"
+           "the precompute for K = 32x32x{2, 4, 8, 16} volume points and a 640x480\n"
+           "frame (K = 32x32x8), all threads, medians of --runs (default 3), with the\n"
+           "ratios paper / grotto and the machine and build used.\n");
+}
+
+/* The CPU's model name (Linux), or "unknown". */
+static void cpu_model(char *out, size_t n)
+{
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    char line[256];
+    snprintf(out, n, "unknown");
+    while (f != NULL && fgets(line, sizeof line, f) != NULL) {
+        if (strncmp(line, "model name", 10) == 0) {
+            char *c = strchr(line, ':');
+            size_t l = 0;
+            if (c != NULL) {
+                c++;
+                while (*c == ' ') {
+                    c++;
+                }
+                snprintf(out, n, "%s", c);
+                l = strlen(out);
+                while (l > 0 && (out[l - 1] == '\n' || out[l - 1] == '\r')) {
+                    out[--l] = '\0';
+                }
+            }
+            break;
+        }
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+}
+
+int cli_bench_paper(int argc, char **argv)
+{
+    /* Kakuta et al., Table 1 and section 6: 32x32x{2,4,8,16} precompute,
+     * and 1.484 s a frame at 640x480 (K = 32x32x8). */
+    static const double paper_pre[4] = {2.266, 4.547, 11.42, 53.31};
+    static const int layers[4] = {2, 4, 8, 16};
+    const double paper_frame = 1.484;
+    cli_scene_opts o;
+    gr_scene s;
+    gr_error err;
+    cli_world world;
+    int i = 0, json = 0, runs = 3, r = 0, k = 0, all = 1, fw = 640, fh = 480;
+    double pre[4][16], fr[16], m_pre[4], m_fr = 0;
+    char cpu[160];
+    gr_status st = GR_OK;
+
+    memset(&o, 0, sizeof o);
+    for (i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            cli_help_bench_paper();
+            return 0;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
+            if (!cli_parse_int(argv[i + 1], 1, 16, &runs)) {
+                return cli_usage("--runs: expected an integer in [1, 16]%s", "");
+            }
+            i++;
+        } else {
+            return cli_usage("unknown argument '%s' for bench paper", argv[i]);
+        }
+    }
+    /* demos/paper.ini's settings, on the built-in scene (so the command
+     * needs no file) */
+    o.sets[o.n_sets++] = "water.depth=5";
+    o.sets[o.n_sets++] = "sun.angular_radius=0";
+    o.sets[o.n_sets++] = "render.floor_grid=32 32";
+    o.sets[o.n_sets++] = "render.volume_grid=32 32 8";
+    o.sets[o.n_sets++] = "render.rays=3072";
+    o.sets[o.n_sets++] = "render.sh_bands=4";
+    o.sets[o.n_sets++] = "render.steps=32";
+    st = cli_load_scene(&o, &s, &err);
+    if (st == GR_OK) {
+        st = cli_load_world(&s, &world, &err);
+    }
+    if (st != GR_OK) {
+        return cli_fail(st, err.msg);
+    }
+    s.render.method = GR_METHOD_FAST;
+#if GR_OPENMP
+    all = omp_get_max_threads();
+#endif
+    for (r = 0; r < runs && st == GR_OK; r++) {
+        for (k = 0; k < 4 && st == GR_OK; k++) {
+            bt_ctx c;
+            memset(&c, 0, sizeof c);
+            c.s = s;
+            c.s.render.volume_grid[2] = layers[k];
+            c.w = world;
+            st = bt_setup(&c, 8, 8, all, &pre[k][r], &err);
+            bt_free(&c);
+        }
+        if (st == GR_OK) {
+            bt_ctx c;
+            gr_fl_pixel *px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)fw * (size_t)fh);
+            double t0 = 0;
+            memset(&c, 0, sizeof c);
+            c.s = s;
+            c.w = world;
+            st = (px == NULL) ? gr_error_set(&err, GR_ENOMEM, "out of memory")
+                              : bt_setup(&c, fw, fh, all, NULL, &err);
+            if (st == GR_OK) {
+                t0 = cli_now();
+                bt_parts(&c, fw, fh, all, px);
+                fr[r] = cli_now() - t0;
+            }
+            free(px);
+            bt_free(&c);
+        }
+    }
+    cli_free_world(&world);
+    if (st != GR_OK) {
+        return cli_fail(st, err.msg);
+    }
+    for (k = 0; k < 4; k++) {
+        m_pre[k] = bench_median(pre[k], runs);
+    }
+    m_fr = bench_median(fr, runs);
+    cpu_model(cpu, sizeof cpu);
+    if (json) {
+        printf("{\"bench\": \"paper\", \"threads\": %d, \"runs\": %d, \"cpu\": \"%s\", ", all, runs,
+               cpu);
+        printf("\"precompute_s\": [%.6g, %.6g, %.6g, %.6g], ", m_pre[0], m_pre[1], m_pre[2], m_pre[3]);
+        printf("\"paper_precompute_s\": [%.6g, %.6g, %.6g, %.6g], ", paper_pre[0], paper_pre[1],
+               paper_pre[2], paper_pre[3]);
+        bench_json_num("frame_s", m_fr, 0);
+        bench_json_num("paper_frame_s", paper_frame, 1);
+        printf("}\n");
+        return 0;
+    }
+    printf("grotto bench paper: the paper's settings (5 m of water, a delta sun, N 32x32, M 3072,\n"
+           "16 SH coefficients, 32 steps), medians of %d runs on %d threads\n", runs, all);
+    printf("machine: %s; build: %s, -O%s, OpenMP %s, BVH %s\n", cpu,
+#if defined(__clang__)
+           "clang " __clang_version__,
+#elif defined(__GNUC__)
+           "gcc " __VERSION__,
+#else
+           "a C99 compiler",
+#endif
+#if defined(__OPTIMIZE__)
+           "2+",
+#else
+           "0",
+#endif
+           GR_OPENMP ? "on" : "off",
+#if defined(GR_SIMD) && GR_SIMD
+           "SIMD"
+#else
+           "portable"
+#endif
+    );
+    printf("  %-32s %12s %12s %10s\n", "", "paper", "grotto", "ratio");
+    for (k = 0; k < 4; k++) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "precompute, K = 32x32x%d", layers[k]);
+        printf("  %-32s %10.3f s %10.3f s %9.1fx\n", lab, paper_pre[k], m_pre[k],
+               m_pre[k] > 0.0 ? paper_pre[k] / m_pre[k] : 0.0);
+    }
+    printf("  %-32s %10.3f s %10.3f s %9.1fx\n", "frame 640x480 (K = 32x32x8)", paper_frame, m_fr,
+           m_fr > 0.0 ? paper_frame / m_fr : 0.0);
+    printf("  (paper: Kakuta et al., Table 1 and section 6, Pentium 4 + GeForce 7800; grotto's\n"
+           "   frame is the ray-cast parts of every pixel, as grotto bench transport times it)\n");
+    return 0;
+}

@@ -27,6 +27,7 @@ static void help_main(FILE *f)
             "  bench raster          benchmark the waves and the rasterizer\n"
             "  bench transport       the paper's fast path: cost, and error against the\n"
             "                        reference integrator (docs/transport.md)\n"
+            "  bench paper           the paper's Table 1 and frame time beside ours\n"
             "  sh eval|gaunt|sky     inspect the spherical harmonics (docs/sh.md)\n"
             "  help [COMMAND]        show help for a command\n"
             "\n"

@@ -603,6 +603,12 @@ expect 0 '' -- $G render $SMALL --aov water-mask -o "$T/wm.ppm"
 python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); sys.exit(0 if sorted(set(d[-3 * 48 * 36:])) == [0, 255] else 1)' \
     "$T/wm.ppm" && ok || bad "--aov water-mask with auto exposure is not 0 and 255"
 
+# bench paper: its help, and a bad argument (the run itself takes 20-40 s:
+# not here).
+expect 0 '' -- $G bench paper --help
+grep -q 'usage: grotto bench paper' "$T/out" && ok || bad "bench paper --help shows usage"
+expect 2 '^grotto: unknown argument' -- $G bench paper --frob
+expect 2 '^grotto: --runs' -- $G bench paper --runs 0
 # bench transport: a smoke run (numbers never checked): one JSON object.
 expect 0 '' -- $G bench transport --help
 grep -q 'usage: grotto bench transport' "$T/out" && ok || bad "bench transport --help shows usage"

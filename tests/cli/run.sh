@@ -348,6 +348,27 @@ cmp -s "$T/c6.ppm" "$T/c7.ppm" && ok || bad "the stale-then-rewritten cache chan
 # The sky does not enter the fields: another sky reuses them silently.
 expect 0 '' -- $G render $Q --cache "$C" --set water.depth=12 --set sky.model=constant -o "$T/c8.ppm"
 [ -s "$T/err" ] && bad "a new sky invalidated the cache" || ok
+# An animation in shards: two processes render disjoint --frames ranges at
+# once, sharing one cache file that neither has yet (both precompute and
+# write it: a temporary name, then rename, so a reader never sees half a
+# file), and give the bytes of one sequential run; a third process then
+# reuses the cache silently. A numeric exposure: auto would be computed on
+# each shard's first frame (README, "Rendering an animation in shards").
+SH="$T/quick.ini --size 48x36 --quiet --set waves.model=gerstner --set image.exposure=2"
+SC="$T/shard.cache"
+$G render $SH --frames 0:3 -o "$T/seqall.ppm" >/dev/null 2>&1
+$G render $SH --cache "$SC" --frames 0:1 -o "$T/shard.ppm" >"$T/sh1.err" 2>&1 &
+p1=$!
+$G render $SH --cache "$SC" --frames 2:3 -o "$T/shard.ppm" >"$T/sh2.err" 2>&1 &
+p2=$!
+wait $p1 && wait $p2 && ok || bad "a shard failed: $(cat "$T/sh1.err" "$T/sh2.err")"
+for f in 0000 0001 0002 0003; do
+    cmp -s "$T/seqall-$f.ppm" "$T/shard-$f.ppm" && ok || bad "shard frame $f differs from the sequential run"
+done
+expect 0 '' -- $G render $SH --cache "$SC" --frames 1:1 -o "$T/again.ppm"
+[ -s "$T/err" ] && bad "the shards' shared cache was not reused silently: $(cat "$T/err")" || ok
+cmp -s "$T/again-0001.ppm" "$T/seqall-0001.ppm" && ok || bad "the shared cache changed frame 1"
+ls "$T" | grep -q 'shard.cache.tmp' && bad "a shard left a temporary cache file" || ok
 # The reference never reads the fields: it runs no precompute, so it
 # neither writes a cache nor shows the precompute's progress.
 expect 0 '' -- $G render $Q --method reference --spp 4 --cache "$T/ref.cache" -o "$T/r1.ppm"

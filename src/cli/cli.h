@@ -100,6 +100,9 @@ typedef struct cli_frame {
     size_t bin_size;
     int sub_w, sub_h;         /* the sample grid: S width x S height */
     int band_rows;            /* sample rows a raster band (whole pixel rows) */
+    /* --stats: seconds of the last frame's rasterizing and shading, per
+     * thread (summed over its bands) */
+    double *raster_s, *shade_s;
 } cli_frame;
 
 gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,

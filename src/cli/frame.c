@@ -68,6 +68,11 @@ gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first
     f->fl = fl;
     f->raster = raster;
     f->n_threads = (n_threads > 0) ? n_threads : 1;
+    f->raster_s = (double *)cli_calloc((size_t)f->n_threads, sizeof(double));
+    f->shade_s = (double *)cli_calloc((size_t)f->n_threads, sizeof(double));
+    if (f->raster_s == NULL || f->shade_s == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the frame's timers");
+    }
     f->waves_mem = cli_alloc16(wb);
     if (wb == 0 || f->waves_mem == NULL) {
         return gr_error_set(err, (wb == 0) ? GR_EINVAL : GR_ENOMEM,
@@ -147,6 +152,8 @@ void cli_frame_free(cli_frame *f)
     free(f->gb_mem);
     free(f->gbs);
     free(f->bin_mem);
+    free(f->raster_s);
+    free(f->shade_s);
     memset(f, 0, sizeof *f);
 }
 
@@ -198,6 +205,9 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
 
     memset(&bins, 0, sizeof bins);
     gr_waves_update(f->waves, t);
+    for (b = 0; b < f->n_threads && f->raster_s != NULL; b++) {
+        f->raster_s[b] = f->shade_s[b] = 0.0;
+    }
     gr_fl_set_waves(f->fl, f->waves);
     if (f->raster) {
         gr_real x0 = 0, z0 = 0, x1 = 0, z1 = 0;
@@ -245,9 +255,13 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
 #endif
         if (f->raster) {
             gr_error e;
+            double ta = cli_now(), tb = 0;
             gr_status s = gr_raster_band_binned(&fr, meshes, n_meshes, &bins, b, &f->gbs[me], &e);
+            tb = cli_now();
+            f->raster_s[me] += tb - ta;
             if (s == GR_OK) {
                 gr_fl_shade_gbuffer(f->fl, &f->gbs[me], img);
+                f->shade_s[me] += cli_now() - tb;
             } else {
 #if GR_OPENMP
 #pragma omp critical(grotto_band_error)
@@ -260,7 +274,9 @@ gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *
                 }
             }
         } else {
+            double ta = cli_now();
             gr_fl_render_rows(f->fl, y0, y1, img);
+            f->shade_s[me] += cli_now() - ta;
         }
 #if GR_OPENMP
 #pragma omp atomic capture

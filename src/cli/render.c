@@ -8,6 +8,7 @@
  * leaves no partial file.
  */
 #define _POSIX_C_SOURCE 200809L
+#include "bench_int.h"
 #include "cli.h"
 #include "grotto/shade.h"
 
@@ -26,7 +27,7 @@ void cli_help_render(void)
            "                     [--set section.key=value]... [--primary raycast|raster]\n"
            "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
            "                     [--method fast|reference|first_light] [--spp N]\n"
-           "                     [--aov NAME] [--cache FILE] [--samples S]\n"
+           "                     [--aov NAME] [--cache FILE] [--samples S] [--stats]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -49,6 +50,9 @@ void cli_help_render(void)
            "                  -o sea.png writes sea-0000.png ..., -o 'f%%03d.png' f000.png ...\n"
            "  --fps F         frames per second for --frames (default 25)\n"
            "  --quiet         no progress line (it is shown only when stderr is a terminal)\n"
+           "  --stats         after the images are written, print key=value lines on\n"
+           "                  stdout: the times of each stage (medians over the frames),\n"
+           "                  the peak memory and the settings used\n"
            "  --method M      fast (default: the paper's SH-precomputed transmission),\n"
            "                  reference (the same equations by brute force: the ruler)\n"
            "                  or first_light (reflection only) (render.method)\n"
@@ -259,6 +263,54 @@ static int out_dir_ok(const char *out)
     return 1;
 }
 
+/* The peak resident memory of the process (Linux's VmHWM), or 0. */
+static unsigned long long peak_rss(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    unsigned long long kb = 0;
+    while (f != NULL && fgets(line, sizeof line, f) != NULL) {
+        if (strncmp(line, "VmHWM:", 6) == 0) {
+            kb = strtoull(line + 6, NULL, 10);
+            break;
+        }
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+    return kb * 1024ull;
+}
+
+/* --stats: key=value lines on stdout, times in the medians over frames. */
+static void print_stats(const gr_scene *s, const cli_transport *ct, int threads, int raster,
+                        double t_sky, long n, double *t_frame, double *t_raster, double *t_shade,
+                        double *t_write, double stops)
+{
+    const char *method = (s->render.method == GR_METHOD_FAST)        ? "fast"
+                         : (s->render.method == GR_METHOD_REFERENCE) ? "reference"
+                                                                     : "first_light";
+    printf("threads=%d\n", threads);
+    printf("width=%d\nheight=%d\nsamples=%d\n", s->image.width, s->image.height,
+           s->render.samples);
+    printf("method=%s\nscattering=%s\nprimary=%s\n", method,
+           s->render.multiple ? "multiple" : "single", raster ? "raster" : "raycast");
+    printf("floor_grid=%d %d\nvolume_grid=%d %d %d\nrays=%d\nsh_bands=%d\nsteps=%d\nspp=%d\n",
+           s->render.floor_grid[0], s->render.floor_grid[1], s->render.volume_grid[0],
+           s->render.volume_grid[1], s->render.volume_grid[2], s->render.rays,
+           s->render.sh_bands, s->render.steps, s->render.spp);
+    printf("cache=%s\n", ct->loaded ? "loaded" : "none");
+    printf("precompute_s=%.4f\n", ct->precompute_s);
+    printf("multiple_scattering_s=%.4f\n", ct->ms_s);
+    printf("sky_light_s=%.4f\n", t_sky);
+    printf("frames=%ld\n", n);
+    printf("frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));
+    printf("raster_cpu_ms=%.2f\n", 1000.0 * bench_median(t_raster, (int)n));
+    printf("shade_cpu_ms=%.2f\n", 1000.0 * bench_median(t_shade, (int)n));
+    printf("write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
+    printf("exposure_stops=%.3f\n", stops);
+    printf("peak_rss_bytes=%llu\n", peak_rss());
+}
+
 int cli_render(int argc, char **argv)
 {
     cli_scene_opts o;
@@ -268,7 +320,9 @@ int cli_render(int argc, char **argv)
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
     cli_transport ct;
     int aov_i = 0;
-    int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0;
+    int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0, stats = 0;
+    double t_sky = 0, *t_frame = NULL, *t_raster = NULL, *t_shade = NULL, *t_write = NULL;
+    long n_done = 0;
     float stops = 0.0f;
     long f_first = 0, f_last = 0, f = 0;
     double t0 = 0.0, fps = 25.0;
@@ -295,6 +349,10 @@ int cli_render(int argc, char **argv)
         }
         if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
+            continue;
+        }
+        if (strcmp(a, "--stats") == 0) {
+            stats = 1;
             continue;
         }
         if (strcmp(a, "-o") == 0 || strcmp(a, "--size") == 0 || strcmp(a, "--threads") == 0 ||
@@ -497,6 +555,20 @@ int cli_render(int argc, char **argv)
     }
     if (st == GR_OK) {
         int n_verts = (int)w.mesh.n_verts, v = 0;
+        double ts = cli_now();
+        size_t nf = (size_t)(f_last - f_first + 1);
+        if (frames_s == NULL) {
+            nf = 1;
+        }
+        if (stats) {
+            t_frame = (double *)cli_calloc(nf, sizeof(double));
+            t_raster = (double *)cli_calloc(nf, sizeof(double));
+            t_shade = (double *)cli_calloc(nf, sizeof(double));
+            t_write = (double *)cli_calloc(nf, sizeof(double));
+            if (t_frame == NULL || t_raster == NULL || t_shade == NULL || t_write == NULL) {
+                stats = 0; /* the render goes on without them */
+            }
+        }
         cli_progress_begin(&prog, "sky light", quiet);
 #if GR_OPENMP
 #pragma omp parallel for schedule(dynamic, 8) num_threads(n_threads)
@@ -505,6 +577,7 @@ int cli_render(int argc, char **argv)
             gr_fl_prepare_range(&fl, (uint32_t)v, (uint32_t)v + 1u);
         }
         cli_progress_end(&prog);
+        t_sky = cli_now() - ts;
         if (frames_s == NULL) {
             f_first = f_last = 0;
         }
@@ -521,9 +594,18 @@ int cli_render(int argc, char **argv)
             } else {
                 snprintf(name, sizeof name, "%s", out);
             }
+            double tf = cli_now(), tw = 0;
             cli_progress_begin(&prog, "rendering", quiet);
             st = cli_frame_render(&fr, t, &img, &prog, &err);
             cli_progress_end(&prog);
+            if (stats) {
+                int k = 0;
+                t_frame[n_done] = cli_now() - tf;
+                for (k = 0; k < fr.n_threads; k++) {
+                    t_raster[n_done] += fr.raster_s[k];
+                    t_shade[n_done] += fr.shade_s[k];
+                }
+            }
             if (st != GR_OK) {
                 code = cli_fail(st, err.msg);
                 break;
@@ -539,7 +621,11 @@ int cli_render(int argc, char **argv)
                             (frames_s != NULL) ? ", from the first frame, for every frame" : "");
                 }
             }
+            tw = cli_now();
             st = gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err);
+            if (stats) {
+                t_write[n_done++] = cli_now() - tw;
+            }
             if (st != GR_OK) {
                 /* The input was fine; failing to write the output is a
                  * runtime failure. */
@@ -550,6 +636,14 @@ int cli_render(int argc, char **argv)
     } else {
         code = cli_fail(st, err.msg);
     }
+    if (stats && code == 0 && n_done > 0) {
+        print_stats(&scene, &ct, fr.n_threads, raster, t_sky, n_done, t_frame, t_raster, t_shade,
+                    t_write, (double)stops);
+    }
+    free(t_frame);
+    free(t_raster);
+    free(t_shade);
+    free(t_write);
     cli_frame_free(&fr);
     cli_transport_free(&ct);
     free(img.rgb);

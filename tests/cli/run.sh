@@ -624,6 +624,14 @@ expect 0 '' -- $G render $SMALL --aov water-mask -o "$T/wm.ppm"
 python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); sys.exit(0 if sorted(set(d[-3 * 48 * 36:])) == [0, 255] else 1)' \
     "$T/wm.ppm" && ok || bad "--aov water-mask with auto exposure is not 0 and 255"
 
+# --stats: key=value lines on stdout after the image, the settings and the
+# times; the image itself unchanged.
+expect 0 '' -- $G render $Q --stats -o "$T/st.ppm"
+for k in threads= width=48 height=36 method=fast scattering=single precompute_s= frame_ms= \
+         raster_cpu_ms= shade_cpu_ms= write_ms= peak_rss_bytes= frames=1; do
+    grep -q "^$k" "$T/out" && ok || bad "--stats lacks $k"
+done
+cmp -s "$T/st.ppm" "$T/q.ppm" && ok || bad "--stats changed the image"
 # bench paper: its help, and a bad argument (the run itself takes 20-40 s:
 # not here).
 expect 0 '' -- $G bench paper --help

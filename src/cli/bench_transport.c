@@ -269,6 +269,23 @@ static gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h,
     return px;
 }
 
+/* The scene of o and its world, for the fast path; *all: the threads
+ * the benchmarks run on. */
+static gr_status bt_load(const cli_scene_opts *o, gr_scene *s, cli_world *world, int *all,
+                         gr_error *err)
+{
+    gr_status st = cli_load_scene(o, s, err);
+    if (st == GR_OK) {
+        st = cli_load_world(s, world, err);
+    }
+    s->render.method = GR_METHOD_FAST;
+    *all = 1;
+#if GR_OPENMP
+    *all = omp_get_max_threads();
+#endif
+    return st;
+}
+
 int cli_bench_transport(int argc, char **argv)
 {
     cli_scene_opts o;
@@ -333,17 +350,10 @@ int cli_bench_transport(int argc, char **argv)
         fh = 48;
         o.sets[o.n_sets++] = "render.rays=32";
     }
-    st = cli_load_scene(&o, &s, &err);
-    if (st == GR_OK) {
-        st = cli_load_world(&s, &world, &err);
-    }
+    st = bt_load(&o, &s, &world, &all, &err);
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
-    s.render.method = GR_METHOD_FAST;
-#if GR_OPENMP
-    all = omp_get_max_threads();
-#endif
 
     /* precompute and frame, 1 thread and all */
     for (r = 0; r < runs && st == GR_OK && !acc_only; r++) {
@@ -617,17 +627,10 @@ int cli_bench_paper(int argc, char **argv)
     o.sets[o.n_sets++] = "render.rays=3072";
     o.sets[o.n_sets++] = "render.sh_bands=4";
     o.sets[o.n_sets++] = "render.steps=32";
-    st = cli_load_scene(&o, &s, &err);
-    if (st == GR_OK) {
-        st = cli_load_world(&s, &world, &err);
-    }
+    st = bt_load(&o, &s, &world, &all, &err);
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
-    s.render.method = GR_METHOD_FAST;
-#if GR_OPENMP
-    all = omp_get_max_threads();
-#endif
     for (r = 0; r < runs && st == GR_OK; r++) {
         for (k = 0; k < 4 && st == GR_OK; k++) {
             bt_ctx c;

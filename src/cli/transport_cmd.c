@@ -30,6 +30,51 @@ static void sections(cli_transport *ct, gr_cache_section sec[2])
     sec[1].data = tr->vol_e;
 }
 
+/* Runs fn over items [0, n) on n_threads (chunks of chunk items; every
+ * item is independent, so the split never changes the result), with a
+ * progress line labelled label; returns the seconds it took. */
+static double run_items(const char *label, int n, int chunk, int quiet, int n_threads,
+                        void (*fn)(void *ctx, uint32_t i), void *ctx)
+{
+    cli_progress prog;
+    double t0 = cli_now();
+    int i = 0;
+    (void)n_threads;
+    (void)chunk;
+    cli_progress_begin(&prog, label, quiet);
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(n_threads)
+#endif
+    for (i = 0; i < n; i++) {
+        fn(ctx, (uint32_t)i);
+        if ((i & 15) == 0) {
+#if GR_OPENMP
+#pragma omp critical(grotto_progress)
+#endif
+            cli_progress_update(&prog, (double)i / (double)n);
+        }
+    }
+    cli_progress_end(&prog);
+    return cli_now() - t0;
+}
+
+static void precompute_item(void *ctx, uint32_t i)
+{
+    cli_transport *ct = (cli_transport *)ctx;
+    gr_transport_precompute(&ct->tr, i, i + 1u);
+}
+
+typedef struct ms_ctx {
+    cli_transport *ct;
+    const gr_sky *sky;
+} ms_ctx;
+
+static void ms_item(void *ctx, uint32_t i)
+{
+    ms_ctx *m = (ms_ctx *)ctx;
+    gr_transport_ms(&m->ct->tr, m->sky, i, i + 1u);
+}
+
 gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w,
                               const char *cache, int n_threads, int quiet, gr_error *err)
 {
@@ -77,24 +122,8 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
         }
     }
     if (!ct->loaded) {
-        int n = (int)gr_transport_points(&ct->tr), i = 0;
-        cli_progress prog;
-        double t0 = cli_now();
-        cli_progress_begin(&prog, "precompute", quiet);
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 4) num_threads(n_threads)
-#endif
-        for (i = 0; i < n; i++) {
-            gr_transport_precompute(&ct->tr, (uint32_t)i, (uint32_t)i + 1u);
-            if ((i & 63) == 0) {
-#if GR_OPENMP
-#pragma omp critical(grotto_progress)
-#endif
-                cli_progress_update(&prog, (double)i / (double)n);
-            }
-        }
-        cli_progress_end(&prog);
-        ct->precompute_s = cli_now() - t0;
+        ct->precompute_s = run_items("precompute", (int)gr_transport_points(&ct->tr), 4, quiet,
+                                     n_threads, precompute_item, ct);
         if (cache != NULL) {
             gr_error e;
             if (gr_cache_write(cache, key, sec, 2, &e) != GR_OK) {
@@ -116,25 +145,12 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
     if (gr_transport_ms_points(&ct->tr) > 0) {
         /* The multiply scattered light at the grid's nodes: per sky and
          * sun, so never cached. */
-        int n = (int)gr_transport_ms_points(&ct->tr), i = 0;
-        cli_progress prog;
-        double t0 = cli_now();
-        cli_progress_begin(&prog, "multiple scattering", quiet);
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-#endif
-        for (i = 0; i < n; i++) {
-            gr_transport_ms(&ct->tr, &w->sky, (uint32_t)i, (uint32_t)i + 1u);
-            if ((i & 15) == 0) {
-#if GR_OPENMP
-#pragma omp critical(grotto_progress)
-#endif
-                cli_progress_update(&prog, (double)i / (double)n);
-            }
-        }
+        ms_ctx mc;
+        mc.ct = ct;
+        mc.sky = &w->sky;
+        ct->ms_s = run_items("multiple scattering", (int)gr_transport_ms_points(&ct->tr), 1, quiet,
+                             n_threads, ms_item, &mc);
         gr_transport_ms_finish(&ct->tr);
-        cli_progress_end(&prog);
-        ct->ms_s = cli_now() - t0;
     }
     return GR_OK;
 }

@@ -180,6 +180,10 @@ typedef struct gr_render_desc {
                              triple product (eq. 11, 14); 0: by a table of
                              the sky times the exact phase function per
                              view direction (docs/transport.md) */
+    int sun_map;          /* 1 (render.sun_visibility = map, the default):
+                             the sun's visibility along the view ray from
+                             a map on the water plane built once per sun
+                             (docs/transport.md) */
     int sun_grid;         /* 1: the sun's visibility in the water from a
                              grid (the volume grid's points); 0: traced
                              at every sample */

@@ -79,6 +79,15 @@ typedef struct gr_transport {
      * 1) at the volume points, interpolated in between (filled by
      * gr_transport_sun_grid for the scene's sun); NULL: traced */
     float *sun_v;
+    /* render.sun_visibility = map: per texel of a GR_TR_SUN_MAP^2 map of
+     * the water plane (origin sm_x0, sm_z0, texel sm_dx x sm_dz), the
+     * refracted sun's path from that surface point: -1 if the air above
+     * is blocked, else the distance along the refracted ray down to the
+     * first rock (FLT_MAX: none). Filled by gr_transport_sun_map, per sun;
+     * used once sun_map_ready is set (else the sun is traced). */
+    float *sun_map;
+    gr_real sm_x0, sm_z0, sm_dx, sm_dz;
+    int sun_map_ready;
     /* render.scattering = multiple, the fast path (gr_transport_ms, per
      * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent
      * and depth levels, per node the in-scattered light of two or more
@@ -165,6 +174,13 @@ GR_API uint32_t gr_transport_ms_points(const gr_transport *tr);
  * The same bits for any split. */
 GR_API void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1);
 GR_API void gr_transport_ms_finish(gr_transport *tr);
+
+#define GR_TR_SUN_MAP 1024
+
+/* With render.sun_visibility = map: fills rows [r0, r1) of the sun map
+ * (of GR_TR_SUN_MAP; independent per row, so ranges may run
+ * concurrently); then set tr->sun_map_ready = 1. */
+GR_API void gr_transport_sun_map(gr_transport *tr, uint32_t r0, uint32_t r1);
 
 /* Projects the sky as seen from under the water (eq. 7 and 11 need it)
  * and builds its product matrices. Call after init and whenever the sky

@@ -119,6 +119,7 @@ typedef struct cli_transport {
     void *mem;
     double precompute_s; /* seconds spent precomputing; 0 if loaded */
     double ms_s;         /* seconds spent on the multiple-scattering grid */
+    double sunmap_s;     /* seconds spent on the sun map */
     int loaded;          /* 1: the fields came from the cache file */
 } cli_transport;
 

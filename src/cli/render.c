@@ -301,6 +301,7 @@ static void print_stats(const gr_scene *s, const cli_transport *ct, int threads,
     printf("cache=%s\n", ct->loaded ? "loaded" : "none");
     printf("precompute_s=%.4f\n", ct->precompute_s);
     printf("multiple_scattering_s=%.4f\n", ct->ms_s);
+    printf("sun_map_s=%.4f\n", ct->sunmap_s);
     printf("sky_light_s=%.4f\n", t_sky);
     printf("frames=%ld\n", n);
     printf("frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));

@@ -64,6 +64,12 @@ static void precompute_item(void *ctx, uint32_t i)
     gr_transport_precompute(&ct->tr, i, i + 1u);
 }
 
+static void sun_map_item(void *ctx, uint32_t i)
+{
+    cli_transport *ct = (cli_transport *)ctx;
+    gr_transport_sun_map(&ct->tr, i, i + 1u);
+}
+
 typedef struct ms_ctx {
     cli_transport *ct;
     const gr_sky *sky;
@@ -139,6 +145,10 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
         for (i = 0; i < n; i++) {
             gr_transport_sun_grid(&ct->tr, (uint32_t)i, (uint32_t)i + 1u);
         }
+    }
+    if (ct->tr.sun_map != NULL) {
+        ct->sunmap_s = run_items("sun map", GR_TR_SUN_MAP, 8, quiet, n_threads, sun_map_item, ct);
+        ct->tr.sun_map_ready = 1;
     }
     (void)n_threads;
     gr_transport_set_sky(&ct->tr, &w->sky);

@@ -181,7 +181,7 @@ static const key_def keys[] = {
     KENUM("render", "interface", SP_INTERFACE, "physical, paper"),
     KENUM("render", "occlusion", SP_OCCLUSION, "full, above_water"),
     KENUM("render", "occluded_reflection", SP_OCC_REFL, "rock, black"),
-    KENUM("render", "sun_visibility", SP_SUN_VIS, "traced, grid"),
+    KENUM("render", "sun_visibility", SP_SUN_VIS, "map, traced, grid"),
     KENUM("render", "scatter_sky", SP_SCATTER_SKY, "table, triple"),
     KENUM("render", "scattering", SP_SCATTERING, "single, multiple"),
 };
@@ -572,8 +572,9 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
         s->render.multiple = (strcmp(v, "multiple") == 0);
         break;
     case SP_SUN_VIS:
-        ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0);
+        ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0 || strcmp(v, "map") == 0);
         s->render.sun_grid = (strcmp(v, "grid") == 0);
+        s->render.sun_map = (strcmp(v, "map") == 0);
         break;
     case SP_OCC_REFL:
         ok = (strcmp(v, "rock") == 0 || strcmp(v, "black") == 0);
@@ -1369,7 +1370,8 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "interface = %s\n", s->render.paper_interface ? "paper" : "physical");
     put(&b, "occlusion = %s\n", s->render.above_water_only ? "above_water" : "full");
     put(&b, "occluded_reflection = %s\n", s->render.black_reflection ? "black" : "rock");
-    put(&b, "sun_visibility = %s\n", s->render.sun_grid ? "grid" : "traced");
+    put(&b, "sun_visibility = %s\n",
+        s->render.sun_grid ? "grid" : (s->render.sun_map ? "map" : "traced"));
     put(&b, "scatter_sky = %s\n", s->render.scatter_triple ? "triple" : "table");
     put(&b, "scattering = %s\n", s->render.multiple ? "multiple" : "single");
     return b.len;

@@ -181,6 +181,7 @@ void gr_scene_default(gr_scene *s)
     s->render.above_water_only = 0;
     s->render.black_reflection = 0;
     s->render.sun_grid = 0;
+    s->render.sun_map = 1;
     s->render.scatter_triple = 0;
     s->render.multiple = 0;
 

@@ -26,9 +26,9 @@
 
 /* Floats and bytes of each part of the block. */
 typedef struct tr_layout {
-    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d, ms_v, ms_f;
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d, ms_v, ms_f, smap_f;
     size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, off_gram, off_ms,
-        total;
+        off_smap, total;
 } tr_layout;
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
@@ -86,6 +86,9 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
         lo->ms_f = (uint64_t)s->render.ms_grid[0] * (uint64_t)s->render.ms_grid[1];
         lo->ms_v = lo->ms_f * (uint64_t)s->render.ms_grid[2];
     }
+    lo->smap_f = s->render.sun_map ? (uint64_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP : 0;
+    lo->off_smap = off;
+    off = align16(off + (size_t)lo->smap_f * sizeof(float));
     lo->off_ms = off;
     off = align16(off + (size_t)((lo->ms_v * 10u + lo->ms_f * 4u) +
                                  (lo->ms_v * 9u + lo->ms_f * 3u) * GR_TR_MS_BATCHES) *
@@ -280,6 +283,19 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         tr->sun_dv = gr_v3_cross(tr->sun.dir, tr->sun_du);
     }
     gr__tr_sun_pattern(tr);
+    /* The sun map covers the grids' extent grown by the refracted sun's
+     * horizontal travel from the floor to the surface, so every point
+     * under the extent finds its surface point in it. */
+    tr->sun_map = (lo.smap_f > 0 && tr->sun_up) ? (float *)(void *)(base + lo.off_smap) : NULL;
+    tr->sun_map_ready = 0;
+    {
+        gr_real mx = gr_absr(tr->depth * tr->sun_w.x / tr->sun_w.y) + GR_R(0.5);
+        gr_real mz = gr_absr(tr->depth * tr->sun_w.z / tr->sun_w.y) + GR_R(0.5);
+        tr->sm_x0 = tr->x0 - mx;
+        tr->sm_z0 = tr->z0 - mz;
+        tr->sm_dx = (tr->x1 - tr->x0 + GR_R(2.0) * mx) / (gr_real)GR_TR_SUN_MAP;
+        tr->sm_dz = (tr->z1 - tr->z0 + GR_R(2.0) * mz) / (gr_real)GR_TR_SUN_MAP;
+    }
     gr_error_clear(err);
     return GR_OK;
 }
@@ -385,6 +401,46 @@ void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
         gr_vec3 p = item_pos(tr, nf + i, &is_floor);
         tr->sun_v[i] = (float)gr_transport_sun_visible(tr, p);
     }
+}
+
+void gr_transport_sun_map(gr_transport *tr, uint32_t r0, uint32_t r1)
+{
+    uint32_t r = 0, c = 0;
+    gr_vec3 down = gr_v3_scale(tr->sun_w, GR_R(-1.0));
+    for (r = r0; tr->sun_map != NULL && r < r1 && r < (uint32_t)GR_TR_SUN_MAP; r++) {
+        gr_real z = tr->sm_z0 + (tr->sm_dz * (GR_R(r) + GR_R(0.5)));
+        for (c = 0; c < (uint32_t)GR_TR_SUN_MAP; c++) {
+            gr_real x = tr->sm_x0 + (tr->sm_dx * (GR_R(c) + GR_R(0.5)));
+            float *o = &tr->sun_map[((size_t)r * GR_TR_SUN_MAP) + c];
+            gr_hit h;
+            /* the same two segments as path_clear: the air above the
+             * surface point, then the water below it */
+            if (gr__tr_occluded(tr, gr_v3(x, GR_TR_EPS, z), tr->sun.dir, GR_TR_FAR)) {
+                *o = -1.0f;
+            } else if (tr->underwater &&
+                       gr__tr_closest(tr, gr_v3(x, GR_R(0.0), z), down, GR_TR_FAR, &h)) {
+                *o = (float)h.t;
+            } else {
+                *o = FLT_MAX;
+            }
+        }
+    }
+}
+
+/* The sun map's answer for p (under the water): 1 visible, 0 not, -1
+ * outside the map (then the caller traces). */
+static int sun_map_at(const gr_transport *tr, gr_vec3 p)
+{
+    gr_real l = -p.y / tr->sun_w.y;
+    gr_real x = p.x + (tr->sun_w.x * l), z = p.z + (tr->sun_w.z * l);
+    gr_real u = (x - tr->sm_x0) / tr->sm_dx, v = (z - tr->sm_z0) / tr->sm_dz;
+    float t = 0;
+    if (!(u >= GR_R(0.0) && v >= GR_R(0.0) && u < (gr_real)GR_TR_SUN_MAP &&
+          v < (gr_real)GR_TR_SUN_MAP)) {
+        return -1;
+    }
+    t = tr->sun_map[((size_t)(int)v * GR_TR_SUN_MAP) + (size_t)(int)u];
+    return (t >= 0.0f && l < t) ? 1 : 0;
 }
 
 /* The view direction under the water of scattering-table node (i, j):
@@ -744,6 +800,15 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
     const float *v = tr->sun_v;
     gr_real a, b, c, d;
     if (v == NULL) {
+        if (j >= 0 && tr->sun_map_ready && tr->sun_up) {
+            /* the map answers for the disc's centre: along the view ray
+             * the disc's own penumbra is left out (render.sun_visibility
+             * = traced keeps it) */
+            int m = sun_map_at(tr, p);
+            if (m >= 0) {
+                return (gr_real)m;
+            }
+        }
         if (j < 0) {
             return gr_transport_sun_visible(tr, p);
         }

@@ -764,27 +764,80 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
     }
 }
 
-static void vol_interp(const gr_transport *tr, gr_vec3 p, gr_real *out)
+/* The march's volume field by nodes: a step adds each of its eight
+ * trilinear corners' weight (times the step's exact integral of the
+ * attenuation, per channel) to that node, and only at the end is each
+ * node touched by the ray read, once: the same sum as interpolating the
+ * 48 coefficients at every step (by linearity), with the reads done once
+ * a node instead of once a corner and step. A small open-addressed table
+ * keyed by the node's index keeps the weights; it is walked in slot
+ * order, so the sum's order is fixed. */
+#define NODE_SLOTS 128 /* half full: flushed (exact either way) */
+typedef struct node_acc {
+    uint32_t key[NODE_SLOTS]; /* node index + 1; 0: empty */
+    gr_real w[NODE_SLOTS][3];
+    int used;
+} node_acc;
+
+static void node_flush(const gr_transport *tr, node_acc *na, gr_real *acc)
 {
-    int ix = 0, iz = 0, iy = 0, k = 0, m = 3 * tr->nc;
+    int s = 0, c = 0, k = 0, nc = tr->nc;
+    for (s = 0; s < NODE_SLOTS && na->used > 0; s++) {
+        const float *e = NULL;
+        if (na->key[s] == 0u) {
+            continue;
+        }
+        e = &tr->vol_e[(size_t)(na->key[s] - 1u) * 3u * (size_t)nc];
+        for (c = 0; c < 3; c++) {
+            gr_real w = na->w[s][c];
+            for (k = 0; k < nc; k++) {
+                acc[(c * nc) + k] += w * e[(c * nc) + k];
+            }
+        }
+        na->key[s] = 0u;
+        na->used--;
+    }
+    na->used = 0;
+}
+
+static void node_add(const gr_transport *tr, node_acc *na, uint32_t node, const gr_real *w3,
+                     gr_real f, gr_real *acc)
+{
+    uint32_t h = (node * 2654435761u) & (uint32_t)(NODE_SLOTS - 1);
+    if (na->used >= NODE_SLOTS / 2) {
+        node_flush(tr, na, acc); /* keep the table sparse: exact either way */
+    }
+    while (na->key[h] != 0u && na->key[h] != node + 1u) {
+        h = (h + 1u) & (uint32_t)(NODE_SLOTS - 1);
+    }
+    if (na->key[h] == 0u) {
+        na->key[h] = node + 1u;
+        na->w[h][0] = na->w[h][1] = na->w[h][2] = GR_R(0.0);
+        na->used++;
+    }
+    na->w[h][0] += f * w3[0];
+    na->w[h][1] += f * w3[1];
+    na->w[h][2] += f * w3[2];
+}
+
+/* Adds the step at p, weighing seg[c] per channel, to the nodes. */
+static void vol_add(const gr_transport *tr, gr_vec3 p, const gr_real *seg, node_acc *na,
+                    gr_real *acc)
+{
+    int ix = 0, iz = 0, iy = 0, q = 0;
     gr_real fx = 0, fz = 0, fy = 0;
-    size_t plane = (size_t)tr->vnx * (size_t)tr->vnz * (size_t)m;
-    const float *a, *b, *c, *d;
+    uint32_t plane = (uint32_t)(tr->vnx * tr->vnz);
     cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
     cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
     cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
-    a = &tr->vol_e[((size_t)iy * plane) + ((size_t)((iz * tr->vnx) + ix) * (size_t)m)];
-    b = a + m;
-    c = a + ((size_t)tr->vnx * (size_t)m);
-    d = c + m;
-    for (k = 0; k < m; k++) {
-        gr_real lo0 = a[k] + (fx * (b[k] - a[k]));
-        gr_real hi0 = c[k] + (fx * (d[k] - c[k]));
-        gr_real v0 = lo0 + (fz * (hi0 - lo0));
-        gr_real lo1 = a[plane + k] + (fx * (b[plane + k] - a[plane + k]));
-        gr_real hi1 = c[plane + k] + (fx * (d[plane + k] - c[plane + k]));
-        gr_real v1 = lo1 + (fz * (hi1 - lo1));
-        out[k] = v0 + (fy * (v1 - v0));
+    for (q = 0; q < 8; q++) {
+        int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
+                    (dy ? fy : GR_R(1.0) - fy);
+        uint32_t n = ((uint32_t)(iy + dy) * plane) + (uint32_t)(((iz + dz) * tr->vnx) + ix + dx);
+        if (w > GR_R(0.0)) {
+            node_add(tr, na, n, seg, w, acc);
+        }
     }
 }
 
@@ -933,6 +986,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     gr_real wsk[GR_TR_MAX_COEFFS];
     gr_real ksun[3], kvol[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
     gr_real ms_acc[3] = {0, 0, 0}, ms_qx = 0, ms_qz = 0;
+    node_acc na;
     int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
     gr_hit h;
 
@@ -963,15 +1017,19 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         /* The sun's path to depth z = l |wv.y| is z / sun_w.y long. */
         ksun[c] = ch(sig_t, c) * (GR_R(1.0) + (-wv.y / tr->sun_w.y));
     }
+    for (k = 0; k < NODE_SLOTS; k++) {
+        na.key[k] = 0u;
+    }
+    na.used = 0;
     for (s = 0; s < steps; s++) {
         gr_real l0 = dl * (gr_real)s, l1 = dl * (gr_real)(s + 1);
         gr_vec3 p = gr_v3_madd(x, wv, GR_R(0.5) * (l0 + l1));
-        vol_interp(tr, p, e);
-        for (c = 0; c < 3; c++) {
-            gr_real seg = gr__tr_seg_exp(kvol[c], l0, l1);
-            for (k = 0; k < nc; k++) {
-                acc[(c * nc) + k] += e[(c * nc) + k] * seg;
+        {
+            gr_real seg[3];
+            for (c = 0; c < 3; c++) {
+                seg[c] = gr__tr_seg_exp(kvol[c], l0, l1);
             }
+            vol_add(tr, p, seg, &na, acc);
         }
         if (tr->ms_j != NULL) {
             /* the light of two or more interactions scattered toward the
@@ -994,6 +1052,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             }
         }
     }
+    node_flush(tr, &na, acc);
     if (tr->sky_wt != NULL) {
         table_at(tr, wv, e);
     }

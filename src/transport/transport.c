@@ -764,6 +764,30 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
     }
 }
 
+/* The integral of e^{-k l} over the march's equal steps, by recurrence:
+ * over step s it is e^{-k s dl} (1 - e^{-k dl}) / k = q_s w with
+ * q_{s+1} = q_s e^{-k dl}, so a ray needs one exponential a channel where
+ * the direct form took two a step (the small-k form, the midpoint, as
+ * gr__tr_seg_exp). */
+typedef struct seg_rec {
+    gr_real q, r, w;
+} seg_rec;
+
+static void seg_rec_init(seg_rec *sr, gr_real k, gr_real dl)
+{
+    sr->q = GR_R(1.0);
+    sr->r = gr_expf(-k * dl);
+    sr->w = (k * dl < GR_R(1e-4)) ? dl * gr_expf(-GR_R(0.5) * k * dl) : (GR_R(1.0) - sr->r) / k;
+}
+
+/* This step's integral, and on to the next step. */
+static gr_real seg_rec_next(seg_rec *sr)
+{
+    gr_real v = sr->q * sr->w;
+    sr->q *= sr->r;
+    return v;
+}
+
 /* The march's volume field by nodes: a step adds each of its eight
  * trilinear corners' weight (times the step's exact integral of the
  * attenuation, per channel) to that node, and only at the end is each
@@ -987,6 +1011,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     gr_real ksun[3], kvol[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
     gr_real ms_acc[3] = {0, 0, 0}, ms_qx = 0, ms_qz = 0;
     node_acc na;
+    seg_rec rv[3], rm[3], rs[3];
     int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
     gr_hit h;
 
@@ -1021,13 +1046,18 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         na.key[k] = 0u;
     }
     na.used = 0;
+    for (c = 0; c < 3; c++) {
+        seg_rec_init(&rv[c], kvol[c], dl);
+        seg_rec_init(&rm[c], ch(sig_t, c), dl);
+        seg_rec_init(&rs[c], ksun[c], dl);
+    }
     for (s = 0; s < steps; s++) {
         gr_real l0 = dl * (gr_real)s, l1 = dl * (gr_real)(s + 1);
         gr_vec3 p = gr_v3_madd(x, wv, GR_R(0.5) * (l0 + l1));
         {
             gr_real seg[3];
             for (c = 0; c < 3; c++) {
-                seg[c] = gr__tr_seg_exp(kvol[c], l0, l1);
+                seg[c] = seg_rec_next(&rv[c]);
             }
             vol_add(tr, p, seg, &na, acc);
         }
@@ -1038,7 +1068,7 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             ms_interp(tr, p, mj);
             for (c = 0; c < 3; c++) {
                 gr_real j = mj[c] + (ms_qx * mj[3 + c]) + (ms_qz * mj[6 + c]);
-                ms_acc[c] += j * gr__tr_seg_exp(ch(sig_t, c), l0, l1);
+                ms_acc[c] += j * seg_rec_next(&rm[c]);
             }
         }
         /* Eq. 10 with the exponentials integrated exactly over the step;
@@ -1047,8 +1077,8 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             /* 5 is prime to GR_TR_SUN_DIRS: 16 steps visit every
              * direction of the disc's pattern once, rings mixed. */
             gr_real vis = sun_vis(tr, p, (s * 5) % GR_TR_SUN_DIRS);
-            for (c = 0; c < 3 && vis > GR_R(0.0); c++) {
-                sun_acc[c] += vis * gr__tr_seg_exp(ksun[c], l0, l1);
+            for (c = 0; c < 3; c++) {
+                sun_acc[c] += vis * seg_rec_next(&rs[c]);
             }
         }
     }

@@ -673,11 +673,29 @@ static void test_fast_volume_levels(void **state)
             }
         }
     }
+    /* The interpolation in depth converges: the change from 32 to 64
+     * levels is smaller than from 8 to 16. Since the volume field is
+     * stored with its mean attenuation taken out (docs/transport.md), both
+     * changes are small, and where the 8-to-16 change is itself within the
+     * precompute's own Monte Carlo noise (its 3072 jittered rays differ
+     * from point to point: about 2e-4 relative here) there is nothing to
+     * converge: then every level must stay within that noise, 5e-4, of the
+     * 8 levels' value. Every level is within 2 % of the closed form. */
     for (gi = 0; gi < N_G; gi++) {
         for (v = 0; v < N_VIEW; v++) {
             for (c = 0; c < 3; c++) {
-                double *q = got[gi][v][c];
-                assert_true(fabs(q[3] - q[2]) < fabs(q[1] - q[0]));
+                double *q = got[gi][v][c], noise = 5e-4 * fabs(want[gi][v][c]);
+                int l = 0;
+                if (fabs(q[1] - q[0]) > noise) {
+                    assert_true(fabs(q[3] - q[2]) < fabs(q[1] - q[0]));
+                } else {
+                    for (l = 1; l < 4; l++) {
+                        assert_true(fabs(q[l] - q[0]) <= noise);
+                    }
+                }
+                for (l = 0; l < 4; l++) {
+                    assert_true(fabs(rel(q[l], want[gi][v][c])) <= 0.02);
+                }
             }
         }
     }

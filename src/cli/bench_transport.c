@@ -169,20 +169,6 @@ static double rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int
     return (den > 0.0) ? gr_sqrt(num / den) : 0.0;
 }
 
-static double mean_part(const gr_fl_pixel *a, size_t n, int k)
-{
-    double s = 0.0;
-    size_t i = 0, m = 0;
-    for (i = 0; i < n; i++) {
-        if (a[i].water) {
-            gr_vec3 x = part(&a[i], k);
-            s += ((double)x.x + (double)x.y + (double)x.z) / 3.0;
-            m++;
-        }
-    }
-    return (m > 0) ? s / (double)m : 0.0;
-}
-
 /* The water pixels under the rock: the camera ray's point on the mean
  * surface has rock straight above it (the vault). mask[i] = 1 there. */
 static size_t under_roof(const gr_scene *s, const cli_world *world, int w, int h,
@@ -216,13 +202,14 @@ static size_t under_roof(const gr_scene *s, const cli_world *world, int w, int h
     return n;
 }
 
-/* Mean of part k (channels averaged) over the water pixels of mask. */
+/* Mean of part k (channels averaged) over the water pixels of mask
+ * (NULL: all of them). */
 static double region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k)
 {
     double sum = 0.0;
     size_t i = 0, m = 0;
     for (i = 0; i < n; i++) {
-        if (a[i].water && mask[i]) {
+        if (a[i].water && (mask == NULL || mask[i])) {
             gr_vec3 x = part(&a[i], k);
             sum += ((double)x.x + (double)x.y + (double)x.z) / 3.0;
             m++;
@@ -435,9 +422,9 @@ int cli_bench_transport(int argc, char **argv)
             err_paper[k] = rel_rmse(paper, ref, n, k);
             err_occl[k] = rel_rmse(occl, ref, n, k);
             noise[k] = rel_rmse(ref2, ref, n, k) / gr_sqrt(2.0);
-            mean_ref[k] = mean_part(ref, n, k);
-            mean_paper[k] = mean_part(paper, n, k);
-            mean_fast[k] = mean_part(fast, n, k);
+            mean_ref[k] = region_mean(ref, NULL, n, k);
+            mean_paper[k] = region_mean(paper, NULL, n, k);
+            mean_fast[k] = region_mean(fast, NULL, n, k);
         }
         mask = (unsigned char *)malloc(n);
         if (mask == NULL) {

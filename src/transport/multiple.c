@@ -236,8 +236,8 @@ static gr_vec3 trace(const gr_transport *tr, const gr_sky *sky, gr_vec3 pos, gr_
                     l = gr_v3_add(l, nee_sun(tr, p, rnd(h, ev, 3), rnd(h, ev, 4),
                                              gr_maxr(cs, GR_R(0.0))));
                     /* f_r = albedo / pi */
-                    sum = gr_v3_add(sum,
-                                    gr_v3_mul(beta, gr_v3_mul(gr_v3_scale(alb, GR_R(1.0) / GR_PIF), l)));
+                    gr_vec3 fr = gr_v3_scale(alb, GR_R(1.0) / GR_PIF);
+                    sum = gr_v3_add(sum, gr_v3_mul(beta, gr_v3_mul(fr, l)));
                 }
                 /* cosine-weighted: f_r cos / pdf = albedo */
                 f = gr_v3_mul(f, alb);
@@ -318,16 +318,12 @@ uint32_t gr_transport_ms_points(const gr_transport *tr)
     return (uint32_t)GR_TR_MS_BATCHES + (uint32_t)(tr->ms_nx * tr->ms_nz * (tr->ms_ny + 1));
 }
 
-static gr_real ms_lerp(gr_real a, gr_real b, int i, int n)
-{
-    return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
-}
-
 /* 1 if p is inside the rock: of the six axis rays that meet a triangle,
  * more meet it from behind than from the front. */
 static int inside_rock(const gr_transport *tr, gr_vec3 p)
 {
-    static const gr_real ax[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    static const gr_real ax[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                     {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
     int k = 0, back = 0, front = 0;
     for (k = 0; k < 6; k++) {
         gr_vec3 d = gr_v3(ax[k][0], ax[k][1], ax[k][2]);
@@ -367,14 +363,16 @@ static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, in
 {
     static const gr_real qx[7] = {0.0f, 0.8164966f, 0.4082483f, -0.4082483f, -0.8164966f,
                                   -0.4082483f, 0.4082483f};
-    static const gr_real qz[7] = {0.0f, 0.0f, 0.7071068f, 0.7071068f, 0.0f, -0.7071068f, -0.7071068f};
+    static const gr_real qz[7] = {0.0f, 0.0f, 0.7071068f, 0.7071068f, 0.0f, -0.7071068f,
+                                  -0.7071068f};
     gr_real fx = 0, fz = 0, fy = 0, A = 0, B = 0, C = 0, s = GR_R(1.0) / tr->ior;
     int ix = ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &fx);
     int iz = ms_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &fz);
     int iy = ms_cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &fy);
     int k = 0, q = 0;
     gr_real hv = ((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1)) *
-                 ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1)) * (tr->depth / (gr_real)(tr->ms_ny - 1));
+                 ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1)) *
+                 (tr->depth / (gr_real)(tr->ms_ny - 1));
     size_t plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz;
     if (ix < 0 || iz < 0 || iy < 0) {
         return;
@@ -384,7 +382,8 @@ static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, in
         gr_vec3 wv = gr_v3(qx[k] * s, -gr_sqrtf(GR_R(1.0) - (q2 * s * s)), qz[k] * s);
         /* light going along d, toward the eye along -wv: the cosine
          * between the propagation directions is d . -wv */
-        gr_real f = gr_transport_phase(tr, -gr_v3_dot(d, wv)) * ((k == 0) ? GR_R(0.25) : GR_R(0.125));
+        gr_real f = gr_transport_phase(tr, -gr_v3_dot(d, wv)) *
+                    ((k == 0) ? GR_R(0.25) : GR_R(0.125));
         A += f;
         B += f * qx[k];
         C += f * qz[k];
@@ -394,7 +393,8 @@ static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, in
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         int nx = ix + dx, nz = iz + dz, ny = iy + dy;
-        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) * (dy ? fy : GR_R(1.0) - fy);
+        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
+                    (dy ? fy : GR_R(1.0) - fy);
         gr_real v = hv * ms_span(nx, tr->ms_nx) * ms_span(nz, tr->ms_nz) * ms_span(ny, tr->ms_ny);
         float *o = &acc[(((size_t)ny * plane) + (size_t)(nz * tr->ms_nx) + (size_t)nx) * 9u];
         gr_real e = phi * w / v;
@@ -495,8 +495,10 @@ void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t 
     uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
     size_t per = (size_t)nv * 9u + (size_t)plane * 3u;
     uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x6d736e6full);
-    gr_real nw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_NEAR), nh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_NEAR);
-    gr_real fw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_FAR), fh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_FAR);
+    gr_real nw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_NEAR);
+    gr_real nh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_NEAR);
+    gr_real fw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_FAR);
+    gr_real fh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_FAR);
     gr_vec3 esun = gr_v3(0.0f, 0.0f, 0.0f);
     gr_real lsky = 0, lsun = 0, psun = 0;
     if (tr->sun_up) {
@@ -562,9 +564,10 @@ void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t 
             uint32_t m = i - (uint32_t)GR_TR_MS_BATCHES;
             uint32_t r = (m < nv) ? (m % plane) : (m - nv);
             int lev = (m >= nv) ? (tr->ms_ny - 1) : (int)(m / plane);
-            gr_vec3 p = gr_v3(ms_lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->ms_nx), tr->ms_nx),
+            int cx = (int)(r % (uint32_t)tr->ms_nx), cz = (int)(r / (uint32_t)tr->ms_nx);
+            gr_vec3 p = gr_v3(gr__tr_lerp(tr->x0, tr->x1, cx, tr->ms_nx),
                               -tr->depth * (gr_real)lev / (gr_real)(tr->ms_ny - 1),
-                              ms_lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->ms_nx), tr->ms_nz));
+                              gr__tr_lerp(tr->z0, tr->z1, cz, tr->ms_nz));
             float w = 1.0f;
             p.y = gr_clampr(p.y, -tr->depth + GR_TR_EPS, -GR_TR_EPS);
             if (tr->mesh != NULL && tr->mesh->n_tris > 0 && inside_rock(tr, p)) {

@@ -219,16 +219,6 @@ gr_real gr_transport_phase(const gr_transport *tr, gr_real cos_theta)
     return gr_phase_hg(cos_theta, tr->g);
 }
 
-gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1)
-{
-    /* integral of exp(-k l) over [l0, l1]; k -> 0 gives the length. */
-    if (k * (l1 - l0) < GR_R(1e-4)) {
-        gr_real m = GR_R(0.5) * (l0 + l1);
-        return (l1 - l0) * gr_expf(-k * m);
-    }
-    return (gr_expf(-k * l0) - gr_expf(-k * l1)) / k;
-}
-
 gr_vec3 gr__tr_stratum_dir(int j, int nt, int np, uint64_t h)
 {
     gr_real ca = GR_R(1.0) - ((GR_R((j % nt)) + gr_hash_unit(h)) / (gr_real)nt);

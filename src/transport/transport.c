@@ -308,28 +308,23 @@ uint32_t gr_transport_points(const gr_transport *tr)
 /* The channel c of a vector. */
 static gr_real ch(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
 
-static gr_real lerp(gr_real a, gr_real b, int i, int n)
-{
-    return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
-}
-
 /* The position of precompute item i. */
 static gr_vec3 item_pos(const gr_transport *tr, uint32_t i, int *is_floor)
 {
     uint32_t nf = (uint32_t)(tr->fnx * tr->fnz);
     if (i < nf) {
         *is_floor = 1;
-        return gr_v3(lerp(tr->x0, tr->x1, (int)(i % (uint32_t)tr->fnx), tr->fnx), -tr->depth,
-                     lerp(tr->z0, tr->z1, (int)(i / (uint32_t)tr->fnx), tr->fnz));
+        return gr_v3(gr__tr_lerp(tr->x0, tr->x1, (int)(i % (uint32_t)tr->fnx), tr->fnx), -tr->depth,
+                     gr__tr_lerp(tr->z0, tr->z1, (int)(i / (uint32_t)tr->fnx), tr->fnz));
     }
     i -= nf;
     *is_floor = 0;
     {
         uint32_t plane = (uint32_t)(tr->vnx * tr->vnz);
         uint32_t k = i / plane, r = i % plane;
-        return gr_v3(lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->vnx), tr->vnx),
+        return gr_v3(gr__tr_lerp(tr->x0, tr->x1, (int)(r % (uint32_t)tr->vnx), tr->vnx),
                      -tr->depth * (gr_real)k / (gr_real)(tr->vny - 1),
-                     lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->vnx), tr->vnz));
+                     gr__tr_lerp(tr->z0, tr->z1, (int)(r / (uint32_t)tr->vnx), tr->vnz));
     }
 }
 
@@ -768,7 +763,7 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
  * over step s it is e^{-k s dl} (1 - e^{-k dl}) / k = q_s w with
  * q_{s+1} = q_s e^{-k dl}, so a ray needs one exponential a channel where
  * the direct form took two a step (the small-k form, the midpoint, as
- * gr__tr_seg_exp). */
+ * exp(-k mid) dl, for k dl < 1e-4). */
 typedef struct seg_rec {
     gr_real q, r, w;
 } seg_rec;

@@ -19,8 +19,6 @@ int gr__tr_air_dir(const gr_transport *tr, gr_vec3 w, gr_vec3 *air);
 /* The underwater direction (toward the surface) of the air direction a
  * (toward the sky, a.y > 0). */
 gr_vec3 gr__tr_water_dir(const gr_transport *tr, gr_vec3 a);
-/* integral over [l0, l1] of exp(-k l). */
-gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1);
 /* The refracted view ray of d at the flat surface: returns 0 if d does
  * not go down; else the underwater direction *wv, the eye-side factor
  * *exit (T, divided by n^2 in the physical form), and the length *len to
@@ -28,6 +26,11 @@ gr_real gr__tr_seg_exp(gr_real k, gr_real l0, gr_real l1);
 int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len);
 
 void gr__tr_parts_zero(gr_tr_parts *o);
+/* Node i of n from a to b (the grids' positions). */
+static GR_INLINE gr_real gr__tr_lerp(gr_real a, gr_real b, int i, int n)
+{
+    return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
+}
 /* The refracted sun's irradiance after l metres of water, times k (the
  * cosine on the surface, and the visibility): per channel
  * sun_e k exp(-sigma_t l). */

@@ -53,6 +53,14 @@ typedef struct gr_tr_parts {
                            glow; 0 with single */
 } gr_tr_parts;
 
+/* The views at which the multiple-scattering grid keeps J: the centre of
+ * the disc of q = n (w_v.x, w_v.z) and GR_TR_MS_AZ azimuths on each of
+ * GR_TR_MS_RINGS rings (radii in transport/multiple.c; the last is the
+ * disc's edge, the grazing views a camera near the water sees most). */
+#define GR_TR_MS_AZ 8
+#define GR_TR_MS_RINGS 3
+#define GR_TR_MS_DIRS (1 + (GR_TR_MS_RINGS * GR_TR_MS_AZ))
+
 typedef struct gr_transport {
     const gr_scene *scene;
     const gr_mesh *mesh;
@@ -91,8 +99,9 @@ typedef struct gr_transport {
     /* render.scattering = multiple, the fast path (gr_transport_ms, per
      * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent
      * and depth levels, per node the in-scattered light of two or more
-     * interactions toward the refracted view w_v, J = a + b q_x + c q_z
-     * per channel, q = n (w_v.x, w_v.z) (9 floats: a, b, c as RGB), and
+     * interactions toward the refracted view w_v at GR_TR_MS_DIRS views
+     * (per channel, 3 * GR_TR_MS_DIRS floats: ms_wv, and between them
+     * interpolated on the disc of q = n (w_v.x, w_v.z)), and
      * per node of the bottom level the floor's irradiance by that light
      * (3 floats); a weight per node, 0 inside the rock, 1 in the water
      * (interpolation skips the rock); GR_TR_MS_BATCHES buffers of the
@@ -102,6 +111,9 @@ typedef struct gr_transport {
     float *ms_acc;
     gr_vec3 sky_irr;
     float *ms_j, *ms_floor, *ms_w, *ms_wf;
+    gr_vec3 ms_wv[GR_TR_MS_DIRS];
+    /* set by gr_transport_ms_finish: the grid is filled */
+    int ms_done;
     /* per sky (gr_transport_set_sky): the sky's SH seen from under the
      * water and its product matrix per channel */
     gr_real sky_w[3 * GR_TR_MAX_COEFFS];
@@ -160,11 +172,12 @@ GR_API void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1);
  * Depends on the sun, so it is not part of the cache. */
 GR_API void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1);
 
-#define GR_TR_MS_BATCHES 16
+#define GR_TR_MS_BATCHES 8
 
 /* With render.scattering = multiple: the number of work items of
  * gr_transport_ms (GR_TR_MS_BATCHES photon batches, then one item per
- * node for its weight), 0 with single. */
+ * node for its weight); 0 once gr_transport_ms_finish has run, or with
+ * single. */
 GR_API uint32_t gr_transport_ms_points(const gr_transport *tr);
 
 /* Items [i0, i1) of the multiple-scattering grid for this sky and the

@@ -280,16 +280,22 @@ gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_ve
  * the narrow cone of refracted views. They are estimated once per sky and
  * sun on a coarse grid by tracing photons from the sky and the sun into
  * the water (so they go where the light goes: through the cave's openings
- * and nowhere else) and splatting every interaction from the second on
- * into the eight surrounding nodes with trilinear weights (a density
- * estimate with the hat kernel of the grid): by the collision estimator,
- * E[sum Phi g(p, d) / sigma_t] = integral integral L g dw dV, so a
- * collision at p adds Phi sigma_s / sigma_t rho(-d . w_v) hat(p) / V to a
- * node of volume V, and a floor hit Phi hat(P) / A to its floor node.
- * J's dependence on w_v is kept as a + b q_x + c q_z over the disc of q =
- * n (w_v.x, w_v.z), the least-squares fit (1, q_x, q_z are orthogonal on
- * the disc, E[q_x^2] = 1/4), from a 7-point rule exact to degree 5 (the
- * centre, weight 1/4, and six points at radius sqrt(2/3), 1/8 each).
+ * and nowhere else) and scoring every free flight of light that has met
+ * something into the eight nodes about each point of it with trilinear
+ * weights (a density estimate with the hat kernel of the grid). The
+ * expected track-length estimator: a flight of power Phi from x along d
+ * to the boundary at t_b adds Phi sigma_s e^{-sigma_t t} rho(-d . w_v)
+ * hat(x + t d) / V dt for every t in [0, t_b], whether or not the photon
+ * gets that far (the expectation over its free path), so every flight
+ * through a cell scores where a collision estimate scores once per mean
+ * free path; a flight ending on the floor adds Phi e^{-sigma_t t_b}
+ * hat(P) / A to its floor node. J's dependence on w_v is kept at
+ * GR_TR_MS_DIRS views (the centre of the disc of q = n (w_v.x, w_v.z) and
+ * 8 azimuths on rings of radius 0.55, 0.85 and 1), read bilinearly in
+ * ring radius and azimuth: near the edge (grazing views, most of what a
+ * camera near the water sees) J rises steeply, light travelling sideways
+ * scattered forward toward the eye, which a linear fit over the disc
+ * missed by -24 % (and +19 % looking straight down) in open water.
  * Each photon carries one channel (red, green, blue in turn) and samples
  * with that channel's sigma_t; absorption scales its power; Russian
  * roulette ends it. The photons are split into GR_TR_MS_BATCHES batches
@@ -312,7 +318,7 @@ gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_ve
 
 uint32_t gr_transport_ms_points(const gr_transport *tr)
 {
-    if (tr->ms_j == NULL) {
+    if (tr->ms_j == NULL || tr->ms_done) {
         return 0u;
     }
     return (uint32_t)GR_TR_MS_BATCHES + (uint32_t)(tr->ms_nx * tr->ms_nz * (tr->ms_ny + 1));
@@ -357,19 +363,91 @@ static int ms_cell(gr_real v, gr_real a, gr_real b, int n, gr_real *f)
 /* The node volume's share at the grid's faces: half a cell. */
 static gr_real ms_span(int i, int n) { return (i == 0 || i == n - 1) ? GR_R(0.5) : GR_R(1.0); }
 
-/* Splats a collision at p (power phi of channel ch, the photon going
- * along d) into batch buffer acc. */
-static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, int ch, gr_real phi)
+/* The grid's rings of views: radii on the disc of q = n (w_v.x, w_v.z)
+ * (1 = the critical angle: the air's horizon). Cameras near the water
+ * look mostly at grazing views, where J rises steeply toward the edge
+ * (light travelling sideways, scattered forward toward the eye): the
+ * outer rings are closer together. */
+static const gr_real ms_ring[GR_TR_MS_RINGS] = {0.55f, 0.85f, 1.0f};
+static const gr_real ms_cos[GR_TR_MS_AZ] = {1.0f,  0.70710678f,  0.0f, -0.70710678f,
+                                            -1.0f, -0.70710678f, 0.0f, 0.70710678f};
+static const gr_real ms_sin[GR_TR_MS_AZ] = {0.0f,  0.70710678f,  1.0f, 0.70710678f,
+                                            0.0f,  -0.70710678f, -1.0f, -0.70710678f};
+
+void gr__tr_ms_views(gr_transport *tr)
 {
-    static const gr_real qx[7] = {0.0f, 0.8164966f, 0.4082483f, -0.4082483f, -0.8164966f,
-                                  -0.4082483f, 0.4082483f};
-    static const gr_real qz[7] = {0.0f, 0.0f, 0.7071068f, 0.7071068f, 0.0f, -0.7071068f,
-                                  -0.7071068f};
-    gr_real fx = 0, fz = 0, fy = 0, A = 0, B = 0, C = 0, s = GR_R(1.0) / tr->ior;
+    gr_real s = GR_R(1.0) / tr->ior;
+    int r = 0, a = 0;
+    tr->ms_wv[0] = gr_v3(0.0f, -1.0f, 0.0f);
+    for (r = 0; r < GR_TR_MS_RINGS; r++) {
+        for (a = 0; a < GR_TR_MS_AZ; a++) {
+            gr_real qx = ms_ring[r] * ms_cos[a], qz = ms_ring[r] * ms_sin[a];
+            gr_real q2 = ms_ring[r] * ms_ring[r];
+            tr->ms_wv[1 + (r * GR_TR_MS_AZ) + a] =
+                gr_v3(qx * s, -gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - (q2 * s * s))), qz * s);
+        }
+    }
+}
+
+void gr__tr_ms_stencil(gr_real qx, gr_real qz, int *vi, gr_real *vw)
+{
+    gr_real q = gr_minr(gr_sqrtf((qx * qx) + (qz * qz)), GR_R(1.0));
+    gr_real ph = gr_atan2f(qz, qx), t = 0, f = 0;
+    int a = 0, b = 0, r = 0;
+    if (ph < GR_R(0.0)) {
+        ph += GR_R(2.0) * GR_PIF;
+    }
+    t = ph * ((gr_real)GR_TR_MS_AZ / (GR_R(2.0) * GR_PIF));
+    a = (int)t;
+    t -= (gr_real)a;
+    a %= GR_TR_MS_AZ;
+    b = (a + 1) % GR_TR_MS_AZ;
+    if (q < ms_ring[0]) {
+        /* between the centre and the first ring */
+        f = q / ms_ring[0];
+        vi[0] = vi[1] = 0;
+        vw[0] = (GR_R(1.0) - f) * (GR_R(1.0) - t);
+        vw[1] = (GR_R(1.0) - f) * t;
+        vi[2] = 1 + a;
+        vi[3] = 1 + b;
+        vw[2] = f * (GR_R(1.0) - t);
+        vw[3] = f * t;
+        return;
+    }
+    for (r = 0; r < GR_TR_MS_RINGS - 2 && q > ms_ring[r + 1]; r++) {
+    }
+    f = gr_clampr((q - ms_ring[r]) / (ms_ring[r + 1] - ms_ring[r]), GR_R(0.0), GR_R(1.0));
+    vi[0] = 1 + (r * GR_TR_MS_AZ) + a;
+    vi[1] = 1 + (r * GR_TR_MS_AZ) + b;
+    vi[2] = vi[0] + GR_TR_MS_AZ;
+    vi[3] = vi[1] + GR_TR_MS_AZ;
+    vw[0] = (GR_R(1.0) - f) * (GR_R(1.0) - t);
+    vw[1] = (GR_R(1.0) - f) * t;
+    vw[2] = f * (GR_R(1.0) - t);
+    vw[3] = f * t;
+}
+
+/* The phase function's weight of light going along d toward the eye at
+ * each of the grid's views (-wv: the cosine between the propagation
+ * directions is d . -wv). */
+static void view_weights(const gr_transport *tr, gr_vec3 d, gr_real *abc)
+{
+    int k = 0;
+    for (k = 0; k < GR_TR_MS_DIRS; k++) {
+        abc[k] = gr_transport_phase(tr, -gr_v3_dot(d, tr->ms_wv[k]));
+    }
+}
+
+/* Splats e times the view weights abc of channel ch at p into the eight
+ * surrounding nodes of batch buffer acc (hat kernel over node volume). */
+static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, int ch, gr_real e,
+                    const gr_real *abc)
+{
+    gr_real fx = 0, fz = 0, fy = 0;
     int ix = ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &fx);
     int iz = ms_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &fz);
     int iy = ms_cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &fy);
-    int k = 0, q = 0;
+    int q = 0;
     gr_real hv = ((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1)) *
                  ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1)) *
                  (tr->depth / (gr_real)(tr->ms_ny - 1));
@@ -377,30 +455,77 @@ static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, gr_vec3 d, in
     if (ix < 0 || iz < 0 || iy < 0) {
         return;
     }
-    for (k = 0; k < 7; k++) {
-        gr_real q2 = (qx[k] * qx[k]) + (qz[k] * qz[k]);
-        gr_vec3 wv = gr_v3(qx[k] * s, -gr_sqrtf(GR_R(1.0) - (q2 * s * s)), qz[k] * s);
-        /* light going along d, toward the eye along -wv: the cosine
-         * between the propagation directions is d . -wv */
-        gr_real f = gr_transport_phase(tr, -gr_v3_dot(d, wv)) *
-                    ((k == 0) ? GR_R(0.25) : GR_R(0.125));
-        A += f;
-        B += f * qx[k];
-        C += f * qz[k];
-    }
-    B *= GR_R(4.0);
-    C *= GR_R(4.0);
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         int nx = ix + dx, nz = iz + dz, ny = iy + dy;
         gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
                     (dy ? fy : GR_R(1.0) - fy);
         gr_real v = hv * ms_span(nx, tr->ms_nx) * ms_span(nz, tr->ms_nz) * ms_span(ny, tr->ms_ny);
-        float *o = &acc[(((size_t)ny * plane) + (size_t)(nz * tr->ms_nx) + (size_t)nx) * 9u];
-        gr_real e = phi * w / v;
-        o[ch] += (float)(e * A);
-        o[3 + ch] += (float)(e * B);
-        o[6 + ch] += (float)(e * C);
+        float *o = &acc[((((size_t)ny * plane) + (size_t)(nz * tr->ms_nx) + (size_t)nx) * 3u +
+                         (size_t)ch) *
+                        GR_TR_MS_DIRS];
+        gr_real ew = e * w / v;
+        int k = 0;
+        for (k = 0; k < GR_TR_MS_DIRS; k++) {
+            o[k] += (float)(ew * abc[k]);
+        }
+    }
+}
+
+/* The part [*ta, *tb] of the ray pos + t d (t in [0, tmax]) inside the
+ * grid's box; 0 if none. */
+static int clip_box(const gr_transport *tr, gr_vec3 pos, gr_vec3 d, gr_real tmax, gr_real *ta,
+                    gr_real *tb)
+{
+    const gr_real lo[3] = {tr->x0, -tr->depth, tr->z0}, hi[3] = {tr->x1, GR_R(0.0), tr->z1};
+    const gr_real o[3] = {pos.x, pos.y, pos.z}, v[3] = {d.x, d.y, d.z};
+    gr_real a = GR_R(0.0), b = tmax;
+    int k = 0;
+    for (k = 0; k < 3; k++) {
+        if (gr_absr(v[k]) < GR_R(1e-12)) {
+            if (o[k] < lo[k] || o[k] > hi[k]) {
+                return 0;
+            }
+        } else {
+            gr_real t0 = (lo[k] - o[k]) / v[k], t1 = (hi[k] - o[k]) / v[k];
+            if (t0 > t1) {
+                gr_real t = t0;
+                t0 = t1;
+                t1 = t;
+            }
+            a = gr_maxr(a, t0);
+            b = gr_minr(b, t1);
+        }
+    }
+    *ta = a;
+    *tb = b;
+    return b > a;
+}
+
+/* The expected track-length estimate of a free flight from pos along d
+ * to the boundary at tb: the light of power phi that has met something
+ * scatters sigma_s e^{-sigma_t t} phi dt toward the eye along every
+ * stretch dt of the flight, whether or not this photon gets that far
+ * (the expectation over its free path), so every flight through the
+ * grid scores where a collision estimate scores once per mean free
+ * path. Points every MS_STEP or less, stratified by one offset u. */
+#define MS_STEP GR_R(0.5) /* m: under half the grid's smallest spacing */
+static void splat_track(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, gr_real tb,
+                        int ch, gr_real phi, gr_real ss, gr_real st, gr_real u)
+{
+    gr_real ta = 0, tc = 0, abc[GR_TR_MS_DIRS], dt = 0, e = 0, step = 0;
+    int n = 0, i = 0;
+    if (!clip_box(tr, pos, d, tb, &ta, &tc)) {
+        return;
+    }
+    n = (int)((tc - ta) / MS_STEP) + 1;
+    dt = (tc - ta) / (gr_real)n;
+    view_weights(tr, d, abc);
+    e = phi * ss * dt * gr_expf(-st * (ta + (u * dt)));
+    step = gr_expf(-st * dt);
+    for (i = 0; i < n; i++) {
+        splat_j(tr, acc, gr_v3_madd(pos, d, ta + (((gr_real)i + u) * dt)), ch, e, abc);
+        e *= step;
     }
 }
 
@@ -414,7 +539,7 @@ static void splat_floor(const gr_transport *tr, float *acc, gr_vec3 p, int ch, g
     int q = 0;
     gr_real ha = ((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1)) *
                  ((tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1));
-    float *fl = acc + (size_t)tr->ms_nx * (size_t)tr->ms_nz * (size_t)tr->ms_ny * 9u;
+    float *fl = acc + (size_t)tr->ms_nx * (size_t)tr->ms_nz * (size_t)tr->ms_ny * 3u * GR_TR_MS_DIRS;
     if (ix < 0 || iz < 0) {
         return;
     }
@@ -428,7 +553,7 @@ static void splat_floor(const gr_transport *tr, float *acc, gr_vec3 p, int ch, g
 
 static gr_real chv(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
 
-/* One photon of channel ch: from the surface point x0 (y = 0) going
+/* One photon of channel ch: from the surface point pos (y = 0) going
  * along d (down, in the water) with power phi. */
 static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, int ch, gr_real phi,
                    uint64_t h)
@@ -440,15 +565,20 @@ static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, i
         gr_real tb = 0, t = GR_TR_FAR;
         gr_hit hh;
         int kind = boundary(tr, pos, d, &tb, &hh);
+        if (n >= 1) {
+            /* light that has met something: scored along the whole
+             * flight, and at the floor by its expected arrival */
+            splat_track(tr, acc, pos, d, tb, ch, phi, ss, st, rnd(h, ev, 9));
+            if (kind == 1) {
+                splat_floor(tr, acc, gr_v3_madd(pos, d, tb), ch, phi * gr_expf(-st * tb));
+            }
+        }
         if (st > GR_R(0.0)) {
             t = -gr_logf(GR_R(1.0) - rnd(h, ev, 0)) / st;
         }
         if (t < tb) {
             pos = gr_v3_madd(pos, d, t);
             n++;
-            if (n >= 2) {
-                splat_j(tr, acc, pos, d, ch, phi * ss / st);
-            }
             phi *= ss / st;
             d = around(d, gr_phase_hg_sample(rnd(h, ev, 5), tr->g), rnd(h, ev, 6));
         } else {
@@ -464,9 +594,6 @@ static void photon(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, i
                         nn = gr_v3_scale(nn, GR_R(-1.0));
                     }
                     alb = ra;
-                } else if (n >= 2) {
-                    /* the floor, lit by light that has met something */
-                    splat_floor(tr, acc, p, ch, phi);
                 }
                 p = gr_v3_madd(p, nn, GR_TR_EPS);
                 if (!(alb > GR_R(0.0)) || p.y > -GR_TR_EPS) {
@@ -493,7 +620,7 @@ void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t 
 {
     uint32_t i = 0, n = gr_transport_ms_points(tr);
     uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
-    size_t per = (size_t)nv * 9u + (size_t)plane * 3u;
+    size_t per = (size_t)nv * 3u * GR_TR_MS_DIRS + (size_t)plane * 3u;
     uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x6d736e6full);
     gr_real nw = (tr->x1 - tr->x0) + (GR_R(2.0) * MS_NEAR);
     gr_real nh = (tr->z1 - tr->z0) + (GR_R(2.0) * MS_NEAR);
@@ -585,9 +712,9 @@ void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t 
 void gr_transport_ms_finish(gr_transport *tr)
 {
     uint32_t plane = (uint32_t)(tr->ms_nx * tr->ms_nz), nv = plane * (uint32_t)tr->ms_ny;
-    size_t per = (size_t)nv * 9u + (size_t)plane * 3u, k = 0;
+    size_t nj = (size_t)nv * 3u * GR_TR_MS_DIRS, per = nj + (size_t)plane * 3u, k = 0;
     int b = 0;
-    if (tr->ms_j == NULL) {
+    if (tr->ms_j == NULL || tr->ms_done) {
         return;
     }
     for (k = 0; k < per; k++) {
@@ -595,10 +722,11 @@ void gr_transport_ms_finish(gr_transport *tr)
         for (b = 0; b < GR_TR_MS_BATCHES; b++) {
             s += tr->ms_acc[((size_t)b * per) + k];
         }
-        if (k < (size_t)nv * 9u) {
+        if (k < nj) {
             tr->ms_j[k] = s;
         } else {
-            tr->ms_floor[k - (size_t)nv * 9u] = s;
+            tr->ms_floor[k - nj] = s;
         }
     }
+    tr->ms_done = 1;
 }

@@ -90,8 +90,9 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     lo->off_smap = off;
     off = align16(off + (size_t)lo->smap_f * sizeof(float));
     lo->off_ms = off;
-    off = align16(off + (size_t)((lo->ms_v * 10u + lo->ms_f * 4u) +
-                                 (lo->ms_v * 9u + lo->ms_f * 3u) * GR_TR_MS_BATCHES) *
+    off = align16(off + (size_t)((lo->ms_v * (3u * GR_TR_MS_DIRS + 1u) + lo->ms_f * 4u) +
+                                 (lo->ms_v * 3u * GR_TR_MS_DIRS + lo->ms_f * 3u) *
+                                     GR_TR_MS_BATCHES) *
                             sizeof(float));
     lo->total = off;
     return GR_OK;
@@ -224,17 +225,19 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->ms_ny = s->render.ms_grid[2];
     tr->ms_photons = s->render.ms_photons;
     tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = tr->ms_acc = NULL;
+    tr->ms_done = 0;
     if (lo.ms_v > 0) {
         float *m = (float *)(void *)(base + lo.off_ms);
         size_t k = 0;
         tr->ms_j = m;
-        tr->ms_floor = m + (size_t)lo.ms_v * 9u;
+        tr->ms_floor = m + (size_t)lo.ms_v * (3u * GR_TR_MS_DIRS);
         tr->ms_w = tr->ms_floor + (size_t)lo.ms_f * 3u;
         tr->ms_wf = tr->ms_w + (size_t)lo.ms_v;
         tr->ms_acc = tr->ms_wf + (size_t)lo.ms_f;
-        for (k = 0; k < (size_t)(lo.ms_v * 10u + lo.ms_f * 4u); k++) {
+        for (k = 0; k < (size_t)(lo.ms_v * (3u * GR_TR_MS_DIRS + 1u) + lo.ms_f * 4u); k++) {
             m[k] = 0.0f;
         }
+        gr__tr_ms_views(tr);
     }
     for (n = 0; n < lo.off_gaunt; n++) {
         base[n] = 0;
@@ -675,6 +678,7 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
     if (tr->sky_wt != NULL) {
         scatter_table(tr, sky);
     }
+    tr->ms_done = 0; /* the multiple-scattering grid is per sky */
 }
 
 static uint64_t fnv_real(uint64_t h, gr_real x) { return gr_hash_f32(h, x); }
@@ -903,36 +907,40 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
     return a + (fy * (c - a));
 }
 
-/* The multiple-scattering grid at p: its 9 values (a, b, c of J), the
- * nodes inside the rock left out and the others' trilinear weights
- * renormalised (0 where all eight are rock). */
-static void ms_interp(const gr_transport *tr, gr_vec3 p, gr_real *out)
+/* The multiple-scattering grid at p for the view whose stencil over the
+ * grid's views is (vi, vw): J per channel, the nodes inside the rock
+ * left out and the others' trilinear weights renormalised (0 where all
+ * eight are rock). */
+static void ms_interp(const gr_transport *tr, gr_vec3 p, const int *vi, const gr_real *vw,
+                      gr_real *out)
 {
-    int ix = 0, iz = 0, iy = 0, k = 0, q = 0;
+    int ix = 0, iz = 0, iy = 0, k = 0, q = 0, c = 0;
     gr_real fx = 0, fz = 0, fy = 0, wsum = 0;
     size_t plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz;
     cell(p.x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
     cell(p.z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
     cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &iy, &fy);
-    for (k = 0; k < 9; k++) {
-        out[k] = GR_R(0.0);
-    }
+    out[0] = out[1] = out[2] = GR_R(0.0);
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         size_t n = ((size_t)(iy + dy) * plane) + (size_t)((iz + dz) * tr->ms_nx) + (size_t)(ix + dx);
         gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
                     (dy ? fy : GR_R(1.0) - fy) * tr->ms_w[n];
-        const float *v = &tr->ms_j[n * 9u];
+        const float *v = &tr->ms_j[n * (3u * GR_TR_MS_DIRS)];
         if (!(w > GR_R(0.0))) {
             continue;
         }
         wsum += w;
-        for (k = 0; k < 9; k++) {
-            out[k] += w * v[k];
+        for (c = 0; c < 3; c++) {
+            gr_real j = GR_R(0.0);
+            for (k = 0; k < 4; k++) {
+                j += vw[k] * v[(c * GR_TR_MS_DIRS) + vi[k]];
+            }
+            out[c] += w * j;
         }
     }
-    for (k = 0; k < 9 && wsum > GR_R(0.0); k++) {
-        out[k] /= wsum;
+    for (c = 0; c < 3 && wsum > GR_R(0.0); c++) {
+        out[c] /= wsum;
     }
 }
 
@@ -1004,7 +1012,8 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     gr_real rho[GR_TR_MAX_COEFFS], e[3 * GR_TR_MAX_COEFFS], acc[3 * GR_TR_MAX_COEFFS];
     gr_real wsk[GR_TR_MAX_COEFFS];
     gr_real ksun[3], kvol[3], sun_acc[3] = {0, 0, 0}, scat_sky[3], fl_sky[3];
-    gr_real ms_acc[3] = {0, 0, 0}, ms_qx = 0, ms_qz = 0;
+    gr_real ms_acc[3] = {0, 0, 0}, ms_vw[4];
+    int ms_vi[4];
     node_acc na;
     seg_rec rv[3], rm[3], rs[3];
     int nc = tr->nc, s = 0, k = 0, c = 0, steps = tr->scene->render.steps, hit = 0;
@@ -1027,8 +1036,9 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         gr_sh_zonal_rotate_f(tr->bands, tr->hg_zonal, wv, rho);
     }
     ph_sun = gr_transport_phase(tr, gr_v3_dot(tr->sun_w, wv));
-    ms_qx = wv.x * tr->ior;
-    ms_qz = wv.z * tr->ior;
+    if (tr->ms_j != NULL) {
+        gr__tr_ms_stencil(wv.x * tr->ior, wv.z * tr->ior, ms_vi, ms_vw);
+    }
     for (c = 0; c < 3; c++) {
         /* The volume field carries exp(+vol_rate depth) (precompute);
          * the view ray's depth is l |wv.y|, so the step weight folds its
@@ -1058,12 +1068,11 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         }
         if (tr->ms_j != NULL) {
             /* the light of two or more interactions scattered toward the
-             * eye: J(w_v) = a + b q_x + c q_z from the grid */
-            gr_real mj[9];
-            ms_interp(tr, p, mj);
+             * eye, J(w_v), from the grid */
+            gr_real mj[3];
+            ms_interp(tr, p, ms_vi, ms_vw, mj);
             for (c = 0; c < 3; c++) {
-                gr_real j = mj[c] + (ms_qx * mj[3 + c]) + (ms_qz * mj[6 + c]);
-                ms_acc[c] += j * seg_rec_next(&rm[c]);
+                ms_acc[c] += mj[c] * seg_rec_next(&rm[c]);
             }
         }
         /* Eq. 10 with the exponentials integrated exactly over the step;

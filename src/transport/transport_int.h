@@ -53,4 +53,10 @@ void gr__tr_sun_pattern(gr_transport *tr);
  * the eye-side factor; h keys its random numbers. */
 gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 wv, uint64_t h);
 
+/* multiple.c: the multiple-scattering grid's views (tr->ms_wv), and the
+ * stencil of the view q = n (w_v.x, w_v.z) over them: four indices and
+ * weights (bilinear in ring radius and azimuth). */
+void gr__tr_ms_views(gr_transport *tr);
+void gr__tr_ms_stencil(gr_real qx, gr_real qz, int *vi, gr_real *vw);
+
 #endif

@@ -99,8 +99,8 @@ typedef struct gr_transport {
     /* render.scattering = multiple, the fast path (gr_transport_ms, per
      * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent
      * and depth levels, per node the in-scattered light of two or more
-     * interactions toward the refracted view w_v at GR_TR_MS_DIRS views
-     * (per channel, 3 * GR_TR_MS_DIRS floats: ms_wv, and between them
+     * interactions toward the refracted view w_v at the GR_TR_MS_DIRS
+     * views ms_wv (3 * GR_TR_MS_DIRS floats, per channel; between them
      * interpolated on the disc of q = n (w_v.x, w_v.z)), and
      * per node of the bottom level the floor's irradiance by that light
      * (3 floats); a weight per node, 0 inside the rock, 1 in the water

@@ -393,7 +393,7 @@ void gr__tr_ms_stencil(gr_real qx, gr_real qz, int *vi, gr_real *vw)
 {
     gr_real q = gr_minr(gr_sqrtf((qx * qx) + (qz * qz)), GR_R(1.0));
     gr_real ph = gr_atan2f(qz, qx), t = 0, f = 0;
-    int a = 0, b = 0, r = 0;
+    int a = 0, b = 0, r = 0, hi = 1; /* hi: the outer ring's first view */
     if (ph < GR_R(0.0)) {
         ph += GR_R(2.0) * GR_PIF;
     }
@@ -403,24 +403,20 @@ void gr__tr_ms_stencil(gr_real qx, gr_real qz, int *vi, gr_real *vw)
     a %= GR_TR_MS_AZ;
     b = (a + 1) % GR_TR_MS_AZ;
     if (q < ms_ring[0]) {
-        /* between the centre and the first ring */
+        /* between the centre (both inner views) and the first ring */
         f = q / ms_ring[0];
         vi[0] = vi[1] = 0;
-        vw[0] = (GR_R(1.0) - f) * (GR_R(1.0) - t);
-        vw[1] = (GR_R(1.0) - f) * t;
-        vi[2] = 1 + a;
-        vi[3] = 1 + b;
-        vw[2] = f * (GR_R(1.0) - t);
-        vw[3] = f * t;
-        return;
+    } else {
+        /* between rings r and r + 1 */
+        for (r = 0; r < GR_TR_MS_RINGS - 2 && q > ms_ring[r + 1]; r++) {
+        }
+        f = gr_clampr((q - ms_ring[r]) / (ms_ring[r + 1] - ms_ring[r]), GR_R(0.0), GR_R(1.0));
+        vi[0] = 1 + (r * GR_TR_MS_AZ) + a;
+        vi[1] = 1 + (r * GR_TR_MS_AZ) + b;
+        hi = 1 + ((r + 1) * GR_TR_MS_AZ);
     }
-    for (r = 0; r < GR_TR_MS_RINGS - 2 && q > ms_ring[r + 1]; r++) {
-    }
-    f = gr_clampr((q - ms_ring[r]) / (ms_ring[r + 1] - ms_ring[r]), GR_R(0.0), GR_R(1.0));
-    vi[0] = 1 + (r * GR_TR_MS_AZ) + a;
-    vi[1] = 1 + (r * GR_TR_MS_AZ) + b;
-    vi[2] = vi[0] + GR_TR_MS_AZ;
-    vi[3] = vi[1] + GR_TR_MS_AZ;
+    vi[2] = hi + a;
+    vi[3] = hi + b;
     vw[0] = (GR_R(1.0) - f) * (GR_R(1.0) - t);
     vw[1] = (GR_R(1.0) - f) * t;
     vw[2] = f * (GR_R(1.0) - t);
@@ -430,18 +426,18 @@ void gr__tr_ms_stencil(gr_real qx, gr_real qz, int *vi, gr_real *vw)
 /* The phase function's weight of light going along d toward the eye at
  * each of the grid's views (-wv: the cosine between the propagation
  * directions is d . -wv). */
-static void view_weights(const gr_transport *tr, gr_vec3 d, gr_real *abc)
+static void view_weights(const gr_transport *tr, gr_vec3 d, gr_real *rho_v)
 {
     int k = 0;
     for (k = 0; k < GR_TR_MS_DIRS; k++) {
-        abc[k] = gr_transport_phase(tr, -gr_v3_dot(d, tr->ms_wv[k]));
+        rho_v[k] = gr_transport_phase(tr, -gr_v3_dot(d, tr->ms_wv[k]));
     }
 }
 
-/* Splats e times the view weights abc of channel ch at p into the eight
+/* Splats e times the view weights rho_v of channel ch at p into the eight
  * surrounding nodes of batch buffer acc (hat kernel over node volume). */
 static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, int ch, gr_real e,
-                    const gr_real *abc)
+                    const gr_real *rho_v)
 {
     gr_real fx = 0, fz = 0, fy = 0;
     int ix = ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &fx);
@@ -467,7 +463,7 @@ static void splat_j(const gr_transport *tr, float *acc, gr_vec3 p, int ch, gr_re
         gr_real ew = e * w / v;
         int k = 0;
         for (k = 0; k < GR_TR_MS_DIRS; k++) {
-            o[k] += (float)(ew * abc[k]);
+            o[k] += (float)(ew * rho_v[k]);
         }
     }
 }
@@ -509,22 +505,22 @@ static int clip_box(const gr_transport *tr, gr_vec3 pos, gr_vec3 d, gr_real tmax
  * (the expectation over its free path), so every flight through the
  * grid scores where a collision estimate scores once per mean free
  * path. Points every MS_STEP or less, stratified by one offset u. */
-#define MS_STEP GR_R(0.5) /* m: under half the grid's smallest spacing */
+#define MS_STEP GR_R(0.5) /* m: half the default grid's smallest spacing (x, 1 m) */
 static void splat_track(const gr_transport *tr, float *acc, gr_vec3 pos, gr_vec3 d, gr_real tb,
                         int ch, gr_real phi, gr_real ss, gr_real st, gr_real u)
 {
-    gr_real ta = 0, tc = 0, abc[GR_TR_MS_DIRS], dt = 0, e = 0, step = 0;
+    gr_real ta = 0, tc = 0, rho_v[GR_TR_MS_DIRS], dt = 0, e = 0, step = 0;
     int n = 0, i = 0;
     if (!clip_box(tr, pos, d, tb, &ta, &tc)) {
         return;
     }
     n = (int)((tc - ta) / MS_STEP) + 1;
     dt = (tc - ta) / (gr_real)n;
-    view_weights(tr, d, abc);
+    view_weights(tr, d, rho_v);
     e = phi * ss * dt * gr_expf(-st * (ta + (u * dt)));
     step = gr_expf(-st * dt);
     for (i = 0; i < n; i++) {
-        splat_j(tr, acc, gr_v3_madd(pos, d, ta + (((gr_real)i + u) * dt)), ch, e, abc);
+        splat_j(tr, acc, gr_v3_madd(pos, d, ta + (((gr_real)i + u) * dt)), ch, e, rho_v);
         e *= step;
     }
 }

@@ -13,7 +13,7 @@
  * Also checked: rendering the rows in another order (as threads would)
  * gives the same bits, and the linear PFM output is deterministic.
  */
-#define _POSIX_C_SOURCE 200809L /* posix_memalign */
+#define _POSIX_C_SOURCE 200809L /* mkdir */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -34,18 +34,9 @@
 #define W 96
 #define H 72
 
-typedef struct world {
-    gr_scene scene;
-    gr_vec3 *verts, *normals;
-    uint32_t *idx;
-    gr_real *skyvis;
-    gr_mesh mesh;
-    gr_mesh_data obj;
-    gr_sky sky;
-    void *tree, *scratch; /* the BVH's memory */
-    gr_bvh *bvh;          /* NULL for a scene without a cave */
-} world;
+typedef gr_test_world world;
 
+/* The scene at scene_path (NULL: the default) at W x H. */
 static void load(world *w, const char *scene_path)
 {
     gr_error err;
@@ -57,37 +48,10 @@ static void load(world *w, const char *scene_path)
     }
     w->scene.image.width = W;
     w->scene.image.height = H;
-    if (w->scene.cave.builtin) {
-        uint32_t nv = 0, nt = 0;
-        gr_cave_builtin_counts(&nv, &nt);
-        w->verts = malloc(sizeof *w->verts * nv);
-        w->idx = malloc(sizeof *w->idx * 3 * nt);
-        assert_non_null(w->verts);
-        assert_non_null(w->idx);
-        gr_cave_builtin_build(w->verts, w->idx, &w->mesh);
-    }
-    if (w->mesh.n_tris > 0) {
-        size_t tb = 0, sb = 0;
-        assert_int_equal(gr_bvh_build_size(w->mesh.n_tris, NULL, &tb, &sb, &err), GR_OK);
-        assert_int_equal(posix_memalign(&w->tree, 16, tb), 0);
-        assert_int_equal(posix_memalign(&w->scratch, 16, sb), 0);
-        assert_int_equal(gr_bvh_build(&w->mesh, NULL, w->tree, tb, w->scratch, sb, &w->bvh, &err),
-                         GR_OK);
-    }
-    w->normals = malloc(sizeof *w->normals * (w->mesh.n_verts + 1));
-    w->skyvis = malloc(sizeof *w->skyvis * 6 * (w->mesh.n_verts + 1));
-    assert_int_equal(gr_sky_init(&w->sky, &w->scene.sky, &w->scene.sun, NULL, &err), GR_OK);
+    gr_test_world_build(w);
 }
 
-static void unload(world *w)
-{
-    free(w->verts);
-    free(w->idx);
-    free(w->normals);
-    free(w->skyvis);
-    free(w->tree);
-    free(w->scratch);
-}
+static void unload(world *w) { gr_test_world_free(w); }
 
 /* Renders rows in the order given by reverse (0 forward, 1 backward),
  * through the BVH (the product's path) or, with oracle, the exhaustive

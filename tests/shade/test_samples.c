@@ -43,57 +43,21 @@
 
 /* ---- the built-in grotto, first light ---------------------------------------- */
 
-typedef struct world {
-    gr_scene scene;
-    gr_vec3 *verts, *normals;
-    uint32_t *idx;
-    gr_real *skyvis;
-    gr_mesh mesh;
-    gr_sky sky;
-    void *tree, *scratch;
-    gr_bvh *bvh; /* NULL without a cave */
-} world;
+typedef gr_test_world world;
 
-/* The built-in scene (cave 1) or open sea (cave 0). */
+/* The default scene, with the built-in cave or (cave 0) none. */
 static void load(world *w, int cave)
 {
-    gr_error err;
     memset(w, 0, sizeof *w);
     gr_scene_default(&w->scene);
-    if (cave) {
-        uint32_t nv = 0, nt = 0;
-        size_t tb = 0, sb = 0;
-        gr_cave_builtin_counts(&nv, &nt);
-        w->verts = malloc(sizeof *w->verts * nv);
-        w->idx = malloc(sizeof *w->idx * 3 * nt);
-        assert_non_null(w->verts);
-        assert_non_null(w->idx);
-        gr_cave_builtin_build(w->verts, w->idx, &w->mesh);
-        assert_int_equal(gr_bvh_build_size(w->mesh.n_tris, NULL, &tb, &sb, &err), GR_OK);
-        assert_int_equal(posix_memalign(&w->tree, 16, tb), 0);
-        assert_int_equal(posix_memalign(&w->scratch, 16, sb), 0);
-        assert_int_equal(gr_bvh_build(&w->mesh, NULL, w->tree, tb, w->scratch, sb, &w->bvh, &err),
-                         GR_OK);
-    } else {
+    if (!cave) {
         w->scene.cave.builtin = 0;
         w->scene.cave.none = 1;
     }
-    w->normals = malloc(sizeof *w->normals * (w->mesh.n_verts + 1));
-    w->skyvis = malloc(sizeof *w->skyvis * 6 * (w->mesh.n_verts + 1));
-    assert_non_null(w->normals);
-    assert_non_null(w->skyvis);
-    assert_int_equal(gr_sky_init(&w->sky, &w->scene.sky, &w->scene.sun, NULL, &err), GR_OK);
+    gr_test_world_build(w);
 }
 
-static void unload(world *w)
-{
-    free(w->verts);
-    free(w->idx);
-    free(w->normals);
-    free(w->skyvis);
-    free(w->tree);
-    free(w->scratch);
-}
+static void unload(world *w) { gr_test_world_free(w); }
 
 /* A first-light context for a width x height image at s samples a side,
  * its sky light precomputed. */

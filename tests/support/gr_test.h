@@ -15,6 +15,9 @@
 
 #include "grotto/core.h"
 #include "grotto/geom.h"
+#include "grotto/scene.h"
+#include "grotto/sky.h"
+#include "grotto/transport.h"
 
 /* ---- a temporary directory per test program --------------------------------- */
 
@@ -97,5 +100,33 @@ gr_vec3 gr_test_rnd_dir(void);
 /* One step of FNV-1a over the 4 bytes of w, fed as an integer (low byte
  * first): a checksum independent of the machine's byte order. */
 uint64_t gr_test_fnv_word(uint64_t h, uint32_t w);
+
+/* ---- a scene's world for the shading tests ----------------------------------- */
+
+/* What gr_fl_init needs besides the scene: the cave's mesh and BVH, the
+ * per-vertex arrays first light fills, and the sky. */
+typedef struct gr_test_world {
+    gr_scene scene;
+    gr_vec3 *verts, *normals;
+    uint32_t *idx;
+    gr_real *skyvis;
+    gr_mesh mesh;
+    gr_sky sky;
+    void *tree, *scratch; /* the BVH's memory */
+    gr_bvh *bvh;          /* NULL for a scene without a cave */
+} gr_test_world;
+
+/* After w->scene is set (the rest of *w zeroed): the built-in cave's
+ * mesh when scene.cave.builtin, its BVH, the per-vertex arrays and the
+ * sky. Any failure fails the test. */
+void gr_test_world_build(gr_test_world *w);
+
+/* Frees what gr_test_world_build allocated. */
+void gr_test_world_free(gr_test_world *w);
+
+/* The transport of scene s over mesh (no BVH) in memory of its own size,
+ * 16-aligned, at *mem (the caller frees it); not yet precomputed. Any
+ * failure fails the test. */
+void gr_test_transport_init(gr_transport *tr, void **mem, const gr_scene *s, const gr_mesh *mesh);
 
 #endif

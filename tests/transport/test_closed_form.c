@@ -280,7 +280,6 @@ typedef struct world {
 static void world_init(world *w, double depth, double g, int sky_lit, int levels)
 {
     gr_error err;
-    size_t bytes = 0;
     memset(w, 0, sizeof *w);
     gr_scene_default(&w->s);
     w->s.cave.builtin = 0;
@@ -302,10 +301,7 @@ static void world_init(world *w, double depth, double g, int sky_lit, int levels
     w->s.render.volume_grid[2] = levels;
     w->s.render.extent_auto = 0;
     assert_int_equal(gr_sky_init(&w->sky, &w->s.sky, &w->s.sun, NULL, &err), GR_OK);
-    assert_int_equal(gr_transport_size(&w->s, &bytes, &err), GR_OK);
-    w->mem = NULL;
-    assert_int_equal(posix_memalign(&w->mem, 16, bytes), 0);
-    assert_int_equal(gr_transport_init(&w->tr, &w->s, &w->mesh, NULL, w->mem, bytes, &err), GR_OK);
+    gr_test_transport_init(&w->tr, &w->mem, &w->s, &w->mesh);
     assert_true(w->tr.physical);
     gr_transport_precompute(&w->tr, 0, gr_transport_points(&w->tr));
     gr_transport_set_sky(&w->tr, &w->sky);
@@ -579,8 +575,8 @@ static void test_reference_scat_sun(void **state)
     check_part(SCAT_SUN, 0, 0.01);
 }
 
-/* With today's cyclic-shift pairing of distance and direction strata the
- * g = 0.9 cases are expected to fail (another engineer's fix pending). */
+/* The g = 0.9 cases fail with a cyclic-shift pairing of the distance and
+ * direction strata; the keyed permutation passes them. */
 static void test_reference_scat_sky(void **state)
 {
     (void)state;

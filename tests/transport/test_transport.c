@@ -80,13 +80,9 @@ static void open_sea(world *w)
 static void setup(world *w)
 {
     gr_error err;
-    size_t bytes = 0;
     w->s.render.extent_auto = 0;
     assert_int_equal(gr_sky_init(&w->sky, &w->s.sky, &w->s.sun, NULL, &err), GR_OK);
-    assert_int_equal(gr_transport_size(&w->s, &bytes, &err), GR_OK);
-    w->mem = NULL;
-    assert_int_equal(posix_memalign(&w->mem, 16, bytes), 0);
-    assert_int_equal(gr_transport_init(&w->tr, &w->s, &w->mesh, NULL, w->mem, bytes, &err), GR_OK);
+    gr_test_transport_init(&w->tr, &w->mem, &w->s, &w->mesh);
     gr_transport_precompute(&w->tr, 0, gr_transport_points(&w->tr));
     gr_transport_set_sky(&w->tr, &w->sky);
 }
@@ -634,9 +630,8 @@ static void test_precompute_split_independent(void **state)
     box(&a, 1);
     world_copy(&b, &a);
     setup(&a);
+    gr_test_transport_init(&b.tr, &b.mem, &b.s, &b.mesh);
     assert_int_equal(gr_transport_size(&b.s, &bytes, &err), GR_OK);
-    assert_int_equal(posix_memalign(&b.mem, 16, bytes), 0);
-    assert_int_equal(gr_transport_init(&b.tr, &b.s, &b.mesh, NULL, b.mem, bytes, &err), GR_OK);
     n = gr_transport_points(&b.tr);
     /* in reverse, one point at a time */
     for (i = n; i-- > 0;) {

@@ -84,6 +84,8 @@ void cli_help_bench(void)
     cli_help_bench_transport();
     printf("\n");
     cli_help_bench_paper();
+    printf("\n");
+    cli_help_bench_pareto();
 }
 
 /* ---- settings --------------------------------------------------------- */
@@ -1314,7 +1316,9 @@ int cli_bench(int argc, char **argv)
     o.cfg = gr_bvh_config_default();
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
-            return cli_usage("bench needs a benchmark name: bvh, raster, transport or paper%s", "");
+            return cli_usage("bench needs a benchmark name: bvh, raster, transport, paper or "
+                             "pareto%s",
+                             "");
         }
         cli_help_bench();
         return 0;
@@ -1328,8 +1332,13 @@ int cli_bench(int argc, char **argv)
     if (strcmp(argv[1], "paper") == 0) {
         return cli_bench_paper(argc, argv);
     }
+    if (strcmp(argv[1], "pareto") == 0) {
+        return cli_bench_pareto(argc, argv);
+    }
     if (strcmp(argv[1], "bvh") != 0) {
-        return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport, paper)", argv[1]);
+        return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport, paper, "
+                         "pareto)",
+                         argv[1]);
     }
     for (i = 2; i < argc; i++) {
         const char *a = argv[i];

@@ -33,13 +33,11 @@
 #include <omp.h>
 #endif
 
-#define N_PARTS 8
-
-static const char *const part_names[N_PARTS] = {"reflection", "transmission", "floor-sun",
+const char *const bt_part_names[BT_N_PARTS] = {"reflection", "transmission", "floor-sun",
                                                 "floor-sky",  "scatter-sun",  "scatter-sky",
                                                 "rock-below", "multiple"};
 
-static gr_vec3 part(const gr_fl_pixel *p, int k)
+gr_vec3 bt_part(const gr_fl_pixel *p, int k)
 {
     const gr_tr_parts *w = &p->w;
     switch (k) {
@@ -77,17 +75,7 @@ void cli_help_bench_transport(void)
            "sizes for a smoke test (numbers meaningless).\n");
 }
 
-typedef struct bt_ctx {
-    gr_scene s;
-    cli_world w;
-    cli_transport ct;
-    gr_first_light fl;
-    gr_vec3 *normals;
-    gr_real *skyvis;
-    int have_ct;
-} bt_ctx;
-
-static void bt_free(bt_ctx *c)
+void bt_free(bt_ctx *c)
 {
     if (c->have_ct) {
         cli_transport_free(&c->ct);
@@ -101,7 +89,7 @@ static void bt_free(bt_ctx *c)
 
 /* Sets up the shading context of c->s at w x h over the world c->w (which
  * the caller loaded), with the fields precomputed (timed into *pre_s). */
-static gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error *err)
+gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error *err)
 {
     gr_status st = GR_OK;
     int n = (int)c->w.mesh.n_verts, v = 0;
@@ -134,7 +122,7 @@ static gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, g
 }
 
 /* Every pixel's parts into px[w * h]. */
-static void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
+void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
 {
     int y = 0;
     (void)threads;
@@ -150,7 +138,7 @@ static void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px
 }
 
 /* sqrt(sum |a - b|^2 / sum |b|^2) of part k over the water pixels. */
-static double rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int k)
+double bt_rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int k)
 {
     double num = 0.0, den = 0.0;
     size_t i = 0;
@@ -159,8 +147,8 @@ static double rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int
         if (!b[i].water) {
             continue;
         }
-        x = part(&a[i], k);
-        y = part(&b[i], k);
+        x = bt_part(&a[i], k);
+        y = bt_part(&b[i], k);
         num += ((double)x.x - (double)y.x) * ((double)x.x - (double)y.x) +
                ((double)x.y - (double)y.y) * ((double)x.y - (double)y.y) +
                ((double)x.z - (double)y.z) * ((double)x.z - (double)y.z);
@@ -204,13 +192,13 @@ static size_t under_roof(const gr_scene *s, const cli_world *world, int w, int h
 
 /* Mean of part k (channels averaged) over the water pixels of mask
  * (NULL: all of them). */
-static double region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k)
+double bt_region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k)
 {
     double sum = 0.0;
     size_t i = 0, m = 0;
     for (i = 0; i < n; i++) {
         if (a[i].water && (mask == NULL || mask[i])) {
-            gr_vec3 x = part(&a[i], k);
+            gr_vec3 x = bt_part(&a[i], k);
             sum += ((double)x.x + (double)x.y + (double)x.z) / 3.0;
             m++;
         }
@@ -229,7 +217,7 @@ static int shared_part(const gr_scene *s, int k)
 }
 
 /* The parts of scene s (with its method) at w x h into a fresh array. */
-static gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
+gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
                               double *secs, gr_error *err)
 {
     bt_ctx c;
@@ -258,7 +246,7 @@ static gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h,
 
 /* The scene of o and its world, for the fast path; *all: the threads
  * the benchmarks run on. */
-static gr_status bt_load(const cli_scene_opts *o, gr_scene *s, cli_world *world, int *all,
+gr_status bt_load(const cli_scene_opts *o, gr_scene *s, cli_world *world, int *all,
                          gr_error *err)
 {
     gr_status st = cli_load_scene(o, s, err);
@@ -283,9 +271,9 @@ int cli_bench_transport(int argc, char **argv)
     int all = 1, fw = 640, fh = 480, acc_only = 0;
     double pre1[16], preA[16], fr1[16], frA[16], table[4];
     double m_pre1 = 0, m_preA = 0, m_fr1 = 0, m_frA = 0, t_fast = 0, t_ref = 0, t_grid = 0;
-    double err_fast[N_PARTS], err_grid[N_PARTS], err_paper[N_PARTS], err_occl[N_PARTS];
-    double noise[N_PARTS], mean_ref[N_PARTS], mean_paper[N_PARTS], mean_fast[N_PARTS];
-    double roof_ref[N_PARTS], roof_ref2[N_PARTS], roof_fast[N_PARTS];
+    double err_fast[BT_N_PARTS], err_grid[BT_N_PARTS], err_paper[BT_N_PARTS], err_occl[BT_N_PARTS];
+    double noise[BT_N_PARTS], mean_ref[BT_N_PARTS], mean_paper[BT_N_PARTS], mean_fast[BT_N_PARTS];
+    double roof_ref[BT_N_PARTS], roof_ref2[BT_N_PARTS], roof_fast[BT_N_PARTS];
     size_t n_roof = 0;
     unsigned char *mask = NULL;
     gr_fl_pixel *ref = NULL, *ref2 = NULL, *fast = NULL, *grid = NULL, *paper = NULL,
@@ -416,25 +404,25 @@ int cli_bench_transport(int argc, char **argv)
     }
     if (st == GR_OK) {
         size_t n = (size_t)aw * (size_t)ah;
-        for (k = 0; k < N_PARTS; k++) {
-            err_fast[k] = rel_rmse(fast, ref, n, k);
-            err_grid[k] = rel_rmse(grid, ref, n, k);
-            err_paper[k] = rel_rmse(paper, ref, n, k);
-            err_occl[k] = rel_rmse(occl, ref, n, k);
-            noise[k] = rel_rmse(ref2, ref, n, k) / gr_sqrt(2.0);
-            mean_ref[k] = region_mean(ref, NULL, n, k);
-            mean_paper[k] = region_mean(paper, NULL, n, k);
-            mean_fast[k] = region_mean(fast, NULL, n, k);
+        for (k = 0; k < BT_N_PARTS; k++) {
+            err_fast[k] = bt_rel_rmse(fast, ref, n, k);
+            err_grid[k] = bt_rel_rmse(grid, ref, n, k);
+            err_paper[k] = bt_rel_rmse(paper, ref, n, k);
+            err_occl[k] = bt_rel_rmse(occl, ref, n, k);
+            noise[k] = bt_rel_rmse(ref2, ref, n, k) / gr_sqrt(2.0);
+            mean_ref[k] = bt_region_mean(ref, NULL, n, k);
+            mean_paper[k] = bt_region_mean(paper, NULL, n, k);
+            mean_fast[k] = bt_region_mean(fast, NULL, n, k);
         }
         mask = (unsigned char *)malloc(n);
         if (mask == NULL) {
             st = gr_error_set(&err, GR_ENOMEM, "out of memory");
         } else {
             n_roof = under_roof(&s, &world, aw, ah, mask);
-            for (k = 0; k < N_PARTS; k++) {
-                roof_ref[k] = region_mean(ref, mask, n, k);
-                roof_ref2[k] = region_mean(ref2, mask, n, k);
-                roof_fast[k] = region_mean(fast, mask, n, k);
+            for (k = 0; k < BT_N_PARTS; k++) {
+                roof_ref[k] = bt_region_mean(ref, mask, n, k);
+                roof_ref2[k] = bt_region_mean(ref2, mask, n, k);
+                roof_fast[k] = bt_region_mean(fast, mask, n, k);
             }
         }
         free(mask);
@@ -469,17 +457,17 @@ int cli_bench_transport(int argc, char **argv)
         bench_json_num("fast_s", t_fast, 0);
         bench_json_num("fast_sun_grid_s", t_grid, 0);
         printf("\"parts\": {");
-        for (k = 0; k < N_PARTS; k++) {
+        for (k = 0; k < BT_N_PARTS; k++) {
             printf("\"%s\": {\"rrmse_fast\": %.6g, \"rrmse_sun_grid\": %.6g, "
                    "\"rrmse_paper_interface\": %.6g, \"rrmse_paper_occlusion\": %.6g, "
                    "\"reference_noise\": %.6g, \"mean_reference\": %.6g, "
                    "\"mean_fast\": %.6g, \"mean_paper_interface\": %.6g, "
                    "\"under_roof_reference\": %.6g, \"under_roof_reference2\": %.6g, "
                    "\"under_roof_fast\": %.6g, \"same_code\": %s}%s",
-                   part_names[k], err_fast[k], err_grid[k], err_paper[k], err_occl[k], noise[k],
+                   bt_part_names[k], err_fast[k], err_grid[k], err_paper[k], err_occl[k], noise[k],
                    mean_ref[k], mean_fast[k], mean_paper[k], roof_ref[k], roof_ref2[k],
                    roof_fast[k], shared_part(&s, k) ? "true" : "false",
-                   (k + 1 < N_PARTS) ? ", " : "");
+                   (k + 1 < BT_N_PARTS) ? ", " : "");
         }
         printf("}, \"under_roof_pixels\": %lu}\n", (unsigned long)n_roof);
         return 0;
@@ -503,13 +491,13 @@ int cli_bench_transport(int argc, char **argv)
            ah, spp, t_ref, t_fast, t_grid);
     printf("  %-13s %10s %10s %10s %10s %10s %12s\n", "part", "fast", "sun grid", "paper n^2",
            "paper occl", "ref noise", "mean (ref)");
-    for (k = 0; k < N_PARTS; k++) {
+    for (k = 0; k < BT_N_PARTS; k++) {
         if (shared_part(&s, k)) {
-            printf("  %-13s %10s %10s %10.4f %10.4f %10.4f %12.4g\n", part_names[k], "same code",
+            printf("  %-13s %10s %10s %10.4f %10.4f %10.4f %12.4g\n", bt_part_names[k], "same code",
                    "same code", err_paper[k], err_occl[k], noise[k], mean_ref[k]);
             continue;
         }
-        printf("  %-13s %10.4f %10.4f %10.4f %10.4f %10.4f %12.4g\n", part_names[k], err_fast[k],
+        printf("  %-13s %10.4f %10.4f %10.4f %10.4f %10.4f %12.4g\n", bt_part_names[k], err_fast[k],
                err_grid[k], err_paper[k], err_occl[k], noise[k], mean_ref[k]);
     }
     printf("  (relative RMSE over water pixels against the reference of the default model;\n"
@@ -517,14 +505,14 @@ int cli_bench_transport(int argc, char **argv)
     printf("  under the rock (%lu water pixels with rock straight above): mean, fast / reference\n"
            "  (and a second reference seed / the first, its noise):\n",
            (unsigned long)n_roof);
-    for (k = 1; k < N_PARTS && n_roof > 0; k++) {
-        printf("    %-13s %12.4g %12.4g   %.3f  (%.3f)\n", part_names[k], roof_fast[k],
+    for (k = 1; k < BT_N_PARTS && n_roof > 0; k++) {
+        printf("    %-13s %12.4g %12.4g   %.3f  (%.3f)\n", bt_part_names[k], roof_fast[k],
                roof_ref[k], (roof_ref[k] > 0.0) ? roof_fast[k] / roof_ref[k] : 0.0,
                (roof_ref[k] > 0.0) ? roof_ref2[k] / roof_ref[k] : 0.0);
     }
     printf("  mean over water pixels, paper's interface / physical (both fast):\n");
-    for (k = 1; k < N_PARTS; k++) {
-        printf("    %-13s %.3f\n", part_names[k],
+    for (k = 1; k < BT_N_PARTS; k++) {
+        printf("    %-13s %.3f\n", bt_part_names[k],
                (mean_fast[k] > 0.0) ? mean_paper[k] / mean_fast[k] : 0.0);
     }
     return 0;

@@ -650,6 +650,35 @@ done
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench transport --json is not valid JSON"
 fi
+# bench pareto: a smoke run over the four default scenes (numbers never
+# checked): a CSV row a setting, two SVG charts a scene, the reference
+# cached (the second run reads it), and the Pareto flags true to the CSV's
+# own numbers (no flagged point is dominated by another of its scene).
+expect 0 '' -- $G bench pareto --help
+grep -q 'usage: grotto bench pareto' "$T/out" && ok || bad "bench pareto --help shows usage"
+expect 2 '^grotto: --ref-spp' -- $G bench pareto --ref-spp 0
+expect 2 '^grotto: unknown argument' -- $G bench pareto --frob
+expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
+[ "$(grep -c . "$T/pareto/pareto.csv")" -eq 25 ] && ok || bad "bench pareto: the CSV has not 24 rows and a header"
+for sc in builtin paper open-sea underwater-opening; do
+    for c in frame total; do
+        f="$T/pareto/pareto-$sc-$c.svg"
+        head -c 5 "$f" 2>/dev/null | grep -q '<?xml' && tail -c 8 "$f" | grep -q '</svg>' && ok ||
+            bad "bench pareto: $f is not a whole SVG"
+    done
+done
+[ "$(ls "$T/pcache" | grep -c '^ref-.*\.cache$')" -eq 4 ] && ok || bad "bench pareto: not one cached reference a scene"
+cp "$T/pareto/pareto.csv" "$T/pareto1.csv"
+expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
+[ "$(ls "$T/pcache" | grep -c '^ref-')" -eq 4 ] && ok || bad "bench pareto: a rerun made new references"
+cut -d, -f6- "$T/pareto1.csv" | sed 's/,[01],[01]$//' >"$T/e1"
+cut -d, -f6- "$T/pareto/pareto.csv" | sed 's/,[01],[01]$//' >"$T/e2"
+cmp -s "$T/e1" "$T/e2" && ok || bad "bench pareto: the errors differ between two runs on one cached reference"
+awk -F, 'NR > 1 { n++; sc[n] = $1; t[n] = $5; e[n] = $10; f[n] = $(NF - 1) }
+    END { for (i = 1; i <= n; i++) if (f[i] == 1) for (j = 1; j <= n; j++)
+              if (j != i && sc[j] == sc[i] && t[j] > 0 && e[j] > 0 && t[j] <= t[i] && e[j] <= e[i] &&
+                  (t[j] < t[i] || e[j] < e[i])) bad = 1
+          exit bad }' "$T/pareto/pareto.csv" && ok || bad "bench pareto: a point on the front is dominated"
 
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

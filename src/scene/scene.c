@@ -208,6 +208,14 @@ gr_status gr_scene_validate(const gr_scene *s, gr_error *err)
     if (s == NULL) {
         return gr_error_set(err, GR_EINVAL, "no scene");
     }
+    /* Every method sees the water from above: under the surface the
+     * camera would look at the sea's underside as if it were its top (a
+     * wrong picture, not an approximation), so it is refused. */
+    if (!(s->camera.position.y > 0.0f)) {
+        return gr_error_set(err, GR_EINVAL,
+                            "camera.position is not above the water (its y must be > 0): "
+                            "grotto renders the sea from above its surface");
+    }
     view = gr_v3_sub(s->camera.look_at, s->camera.position);
     /* 1e-12 m^2: a view direction shorter than a micrometre cannot be
      * normalised reliably in float. */

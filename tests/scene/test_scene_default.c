@@ -109,8 +109,14 @@ static void test_validate(void **state)
     expect_invalid(&s, "camera.look_at equals camera.position");
 
     gr_scene_default(&s);
-    s.camera.position = gr_v3(0.0f, 0.0f, 0.0f);
-    s.camera.look_at = gr_v3(0.0f, 5.0f, 0.0f);
+    s.camera.position.y = 0.0f;
+    expect_invalid(&s, "camera.position is not above the water");
+    s.camera.position.y = -2.0f;
+    expect_invalid(&s, "camera.position is not above the water");
+
+    gr_scene_default(&s);
+    s.camera.position = gr_v3(0.0f, 1.0f, 0.0f);
+    s.camera.look_at = gr_v3(0.0f, 6.0f, 0.0f);
     expect_invalid(&s, "camera.up");
     s.camera.up = gr_v3(0.0f, -3.0f, 0.0f);
     expect_invalid(&s, "camera.up");

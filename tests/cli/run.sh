@@ -650,6 +650,35 @@ done
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "bench transport --json is not valid JSON"
 fi
+# The failure catalogue (docs/limits.md): no scene of tests/scenes/ gives
+# NaN, infinity or negative radiance, by either method, with single or
+# multiple scattering (32x24, small precompute: finiteness, not accuracy).
+# grotto's PFM is little-endian (scale -1); od reads the host's order
+# unless told (GNU od; others on a little-endian host read it right).
+OD_LE="od --endian=little"
+$OD_LE -An </dev/null >/dev/null 2>&1 || OD_LE=od
+pfm_sane() {
+    hl=$(head -n 3 "$1" | wc -c)
+    tail -c +$((hl + 1)) "$1" | $OD_LE -An -v -f | awk '
+        { for (i = 1; i <= NF; i++) { v = tolower($i); if (v ~ /nan|inf/ || v + 0 < 0) bad++ } }
+        END { exit bad > 0 }'
+}
+printf 'PF\n1 1\n-1.0\n' >"$T/nan.pfm"
+printf '\000\000\300\177\000\000\000\000\000\000\000\000' >>"$T/nan.pfm"
+pfm_sane "$T/nan.pfm" && bad "pfm_sane passes a NaN" || ok
+printf 'PF\n1 1\n-1.0\n' >"$T/neg.pfm"
+printf '\000\000\000\000\000\000\200\277\000\000\000\000' >>"$T/neg.pfm"
+pfm_sane "$T/neg.pfm" && bad "pfm_sane passes a negative value" || ok
+for sc in tests/scenes/*.ini; do
+    for m in "--method fast --set render.rays=64" "--method reference --spp 4"; do
+        for ms in single multiple; do
+            expect 0 '' -- $G render "$sc" --size 32x24 $m --set render.scattering=$ms \
+                --set render.ms_photons=16384 --quiet -o "$T/lim.pfm"
+            pfm_sane "$T/lim.pfm" && ok || bad "$sc ($m, $ms): NaN, infinity or negative radiance"
+        done
+    done
+done
+
 # bench pareto: a smoke run over the four default scenes (numbers never
 # checked): a CSV row a setting, two SVG charts a scene, the reference
 # cached (the second run reads it), and the Pareto flags true to the CSV's

@@ -673,6 +673,23 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
         gr_sh_product_matrixf(tr->gaunt, tr->n_gaunt, tr->bands, &tr->sky_w[c * nc],
                               &tr->sky_m[(size_t)c * (size_t)nc * (size_t)nc]);
     }
+    {
+        /* A ridge of 1e-6 of the largest diagonal term: over the Snell
+         * window's cap the SH functions are nearly dependent from 5 or 6
+         * bands on (the Gram matrix's condition number grows without
+         * bound), and the fit amplified the small mismatch between this
+         * quadrature and the scattering table's: 6 bands read 18 % in the
+         * open sea's scattered sky light where 4 read 5.8 % (the
+         * reference's noise). With the ridge 6 bands read 5.8 %; 4 bands
+         * move by under 1e-4 relative. */
+        double dmax = 0.0;
+        for (k = 0; k < nc; k++) {
+            dmax = (tr->gram[(k * nc) + k] > dmax) ? tr->gram[(k * nc) + k] : dmax;
+        }
+        for (k = 0; k < nc; k++) {
+            tr->gram[(k * nc) + k] += 1e-6 * dmax;
+        }
+    }
     ldl_factor(tr->gram, nc);
     fit_coeffs(tr, tr->sky_w);
     if (tr->sky_wt != NULL) {

@@ -103,6 +103,12 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
     if (st != GR_OK) {
         return st;
     }
+    {
+        gr_error note;
+        if (gr_transport_advise(s, &note)) {
+            fprintf(stderr, "grotto: notice: %s\n", note.msg);
+        }
+    }
     if (s->render.method == GR_METHOD_REFERENCE) {
         /* The reference integrates by rays alone: the fields, the sun's
          * grid and the sky's SH would be computed for nothing (and the

@@ -98,6 +98,47 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     return GR_OK;
 }
 
+int gr_transport_advise(const gr_scene *s, gr_error *note)
+{
+    gr_real st = 0, span = 0, mfp = 0;
+    int levels = 0;
+    if (s == NULL || s->render.method != GR_METHOD_FAST) {
+        return 0;
+    }
+    /* The volume field is interpolated linearly between depth levels
+     * (times e^{+1.2 sigma_t z}); over a level more than 4 mean free paths
+     * thick in the clearest channel that overshoots (tests/scenes/
+     * deep-few-levels: 2 levels over 120 m read 225 % in the scattered
+     * sky light, 8 levels within the reference's noise). */
+    st = gr_minr(s->water.sigma_a.x + s->water.sigma_s.x,
+                 gr_minr(s->water.sigma_a.y + s->water.sigma_s.y,
+                         s->water.sigma_a.z + s->water.sigma_s.z));
+    levels = s->render.volume_grid[2];
+    if (levels >= 2) {
+        span = s->water.depth / (gr_real)(levels - 1);
+        mfp = span * st;
+        if (mfp > GR_R(4.0)) {
+            gr_error_set(note, GR_OK,
+                         "render.volume_grid: %d depth levels over %d m of water, %d mean free "
+                         "paths of its clearest channel a level (over 4): the scattered light "
+                         "will be far off; use %d levels or more (docs/limits.md)",
+                         levels, (int)(s->water.depth + GR_R(0.5)), (int)(mfp + GR_R(0.5)),
+                         (int)(s->water.depth * st / GR_R(4.0)) + 2);
+            return 1;
+        }
+    }
+    /* The sun's visibility from the volume grid blurs shadow edges
+     * between nodes: 33.5 % on demos/paper.ini where the map reads 1.4 %. */
+    if (s->render.sun_grid) {
+        gr_error_set(note, GR_OK,
+                     "render.sun_visibility = grid: the sun's shadows blur between the volume "
+                     "grid's nodes (34 %% off on demos/paper.ini, where map, the default, reads "
+                     "1.4 %%) (docs/limits.md)");
+        return 1;
+    }
+    return 0;
+}
+
 gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err)
 {
     tr_layout lo;

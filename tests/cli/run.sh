@@ -679,6 +679,14 @@ for sc in tests/scenes/*.ini; do
     done
 done
 
+# Settings known to fail get a notice (and still render); the defaults none.
+expect 0 '' -- $G render tests/scenes/deep-few-levels.ini --size 16x12 --set render.rays=16 \
+    --quiet -o "$T/adv.png"
+grep -q '^grotto: notice: render.volume_grid: 2 depth levels over 120 m' "$T/err" && ok ||
+    bad "deep water with 2 levels gives no notice: $(cat "$T/err")"
+expect 0 '' -- $G render --size 16x12 --set render.rays=16 --quiet -o "$T/adv.png"
+[ ! -s "$T/err" ] && ok || bad "the default render prints on stderr: $(cat "$T/err")"
+
 # bench pareto: a smoke run over the four default scenes (numbers never
 # checked): a CSV row a setting, two SVG charts a scene, the reference
 # cached (the second run reads it), and the Pareto flags true to the CSV's

@@ -652,6 +652,28 @@ static void test_precompute_split_independent(void **state)
     teardown(&b);
 }
 
+/* Settings known to fail are named (docs/limits.md); the defaults and
+ * enough depth levels are not. */
+static void test_advise(void **state)
+{
+    gr_scene s;
+    gr_error note;
+    (void)state;
+    gr_scene_default(&s);
+    assert_int_equal(gr_transport_advise(&s, &note), 0);
+    s.water.depth = 120.0f;
+    s.render.volume_grid[2] = 2;
+    assert_int_equal(gr_transport_advise(&s, &note), 1);
+    assert_non_null(strstr(note.msg, "render.volume_grid: 2 depth levels over 120 m"));
+    s.render.volume_grid[2] = 8;
+    assert_int_equal(gr_transport_advise(&s, &note), 0);
+    s.render.sun_grid = 1;
+    assert_int_equal(gr_transport_advise(&s, &note), 1);
+    assert_non_null(strstr(note.msg, "render.sun_visibility = grid"));
+    s.render.method = GR_METHOD_REFERENCE;
+    assert_int_equal(gr_transport_advise(&s, &note), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -663,6 +685,7 @@ int main(void)
         cmocka_unit_test(test_underwater_opening),
         cmocka_unit_test(test_sun_disc_penumbra),
         cmocka_unit_test(test_multiple_equilibrium),
+        cmocka_unit_test(test_advise),
         cmocka_unit_test(test_precompute_split_independent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

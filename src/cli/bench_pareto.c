@@ -285,6 +285,23 @@ static void sum_error(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int 
     free(e);
 }
 
+/* Scene base with setting ps applied, into *out. */
+static gr_status apply_setting(const gr_scene *base, const pt_setting *ps, gr_scene *out,
+                               gr_error *err)
+{
+    gr_status st = GR_OK;
+    int k = 0;
+    *out = *base;
+    for (k = 0; k < PT_MAX_SETS && ps->sets[k] != NULL && st == GR_OK; k++) {
+        st = gr_scene_set(out, ps->sets[k], err);
+    }
+    if (ps->reference) {
+        out->render.method = GR_METHOD_REFERENCE;
+        out->render.spp = ps->spp;
+    }
+    return st;
+}
+
 /* Measures setting ps of scene base against ref into *pt. */
 static gr_status measure(const gr_scene *base, cli_world *world, const pt_setting *ps, int w,
                          int h, int runs, int threads, const gr_fl_pixel *ref, pt_point *pt,
@@ -297,14 +314,7 @@ static gr_status measure(const gr_scene *base, cli_world *world, const pt_settin
     int r = 0, k = 0;
     gr_status st = GR_OK;
     memset(&c, 0, sizeof c);
-    c.s = *base;
-    for (k = 0; k < PT_MAX_SETS && ps->sets[k] != NULL && st == GR_OK; k++) {
-        st = gr_scene_set(&c.s, ps->sets[k], err);
-    }
-    if (ps->reference) {
-        c.s.render.method = GR_METHOD_REFERENCE;
-        c.s.render.spp = ps->spp;
-    }
+    st = apply_setting(base, ps, &c.s, err);
     c.w = *world;
     pt->set = ps;
     pt->key = scene_key(&c.s, world, w, h);
@@ -402,12 +412,10 @@ static gr_status charts(const char *out, const char *name, const pt_point *pt, i
     bench_series ser[PT_MAX_SERIES];
     double xf[PT_MAX_POINTS], xt[PT_MAX_POINTS], y[PT_MAX_POINTS];
     const char *labels[PT_MAX_POINTS];
-    double xo[PT_MAX_POINTS], xo2[PT_MAX_POINTS], yo[PT_MAX_POINTS];
-    unsigned char f1[PT_MAX_POINTS], f2[PT_MAX_POINTS];
-    int ns = 0, i = 0, j = 0, m = 0;
+    int ns = 0, i = 0, first[PT_MAX_SERIES];
     char path[4096], title[512], xlabel[256];
     gr_status st = GR_OK;
-    /* points in series order (the settings are grouped by series) */
+    /* the settings are grouped by series: a series is a run of points */
     for (i = 0; i < np; i++) {
         xf[i] = pt[i].frame_ms;
         xt[i] = pt[i].pre_s + pt[i].frame_ms / 1000.0;
@@ -417,37 +425,32 @@ static gr_status charts(const char *out, const char *name, const pt_point *pt, i
             if (ns == PT_MAX_SERIES) {
                 break;
             }
+            first[ns] = i;
             ser[ns].name = pt[i].set->series;
             ser[ns].n = 0;
             ser[ns].labels = &labels[i];
-            ser[ns].x = &xo[i];
-            ser[ns].y = &yo[i];
+            ser[ns].x = &xf[i];
+            ser[ns].y = &y[i];
             ns++;
         }
         ser[ns - 1].n++;
-        xo[i] = xf[i];
-        xo2[i] = xt[i];
-        yo[i] = y[i];
     }
     bench_pareto_front(xf, y, np, front_frame);
     bench_pareto_front(xt, y, np, front_total);
-    memcpy(f1, front_frame, (size_t)np);
-    memcpy(f2, front_total, (size_t)np);
     snprintf(path, sizeof path, "%s/pareto-%s-frame.svg", out, name);
     snprintf(title, sizeof title, "%s: error against frame time (%dx%d)", name, w, h);
     snprintf(xlabel, sizeof xlabel, "frame time at %dx%d, all threads (ms)", w, h);
     st = bench_svg_chart(path, title, xlabel, "transmitted light: relative RMSE, water pixels",
-                         ser, ns, f1, noise, "the reference's own noise", err);
-    for (j = 0, m = 0; j < ns; j++) {
-        ser[j].x = &xo2[m];
-        m += ser[j].n;
+                         ser, ns, front_frame, noise, "the reference's own noise", err);
+    for (i = 0; i < ns; i++) {
+        ser[i].x = &xt[first[i]];
     }
     if (st == GR_OK) {
         snprintf(path, sizeof path, "%s/pareto-%s-total.svg", out, name);
         snprintf(title, sizeof title, "%s: error against precompute + frame (%dx%d)", name, w, h);
         st = bench_svg_chart(path, title, "precompute + one frame, all threads (s)",
-                             "transmitted light: relative RMSE, water pixels", ser, ns, f2,
-                             noise, "the reference's own noise", err);
+                             "transmitted light: relative RMSE, water pixels", ser, ns,
+                             front_total, noise, "the reference's own noise", err);
     }
     return st;
 }
@@ -565,21 +568,14 @@ int cli_bench_pareto(int argc, char **argv)
         for (p = 0; p < np_set && st == GR_OK; p++) {
             /* a setting equal to one measured already (the scene's own
              * value of the knob) is that measurement */
-            pt_point probe;
-            gr_scene t = s;
-            int k = 0;
-            for (k = 0; k < PT_MAX_SETS && settings[p].sets[k] != NULL && st == GR_OK; k++) {
-                st = gr_scene_set(&t, settings[p].sets[k], &err);
-            }
-            if (settings[p].reference) {
-                t.render.method = GR_METHOD_REFERENCE;
-                t.render.spp = settings[p].spp;
-            }
-            probe.key = scene_key(&t, &world, w, h);
-            for (q = 0; q < p && pt[q].key != probe.key; q++) {
-            }
+            gr_scene t;
+            uint64_t key = 0;
+            st = apply_setting(&s, &settings[p], &t, &err);
             if (st != GR_OK) {
                 break;
+            }
+            key = scene_key(&t, &world, w, h);
+            for (q = 0; q < p && pt[q].key != key; q++) {
             }
             if (q < p) {
                 pt[p] = pt[q];

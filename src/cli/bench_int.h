@@ -67,6 +67,16 @@ double bt_region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n,
 gr_status bt_load(const cli_scene_opts *o, gr_scene *s, cli_world *world, int *all,
                   gr_error *err);
 
+/* Text appended into a buffer of fixed capacity: bench_put is printf
+ * into p + len; one that does not fit sets overflow and writes nothing
+ * more (bench_svg.c). */
+typedef struct bench_buf {
+    char *p;
+    size_t len, cap;
+    int overflow;
+} bench_buf;
+void bench_put(bench_buf *b, const char *fmt, ...);
+
 /* A series of a chart: n points (x[i], y[i]), each with a label for its
  * tooltip (labels may be NULL). */
 typedef struct bench_series {

@@ -466,8 +466,8 @@ int cli_bench_pareto(int argc, char **argv)
     int all = 1, sc = 0, np_set = 0;
     const pt_setting *settings = pt_full;
     char csv_path[4096];
-    char *csv = NULL;
-    size_t csv_len = 0, csv_cap = 0;
+    bench_buf csv;
+    struct stat sb;
     gr_status st = GR_OK;
     gr_error err;
 
@@ -527,18 +527,22 @@ int cli_bench_pareto(int argc, char **argv)
         h = 24;
     }
     (void)mkdir(out, 0777);
-    csv_cap = 4096u + (size_t)n_scenes * (size_t)np_set * 512u;
-    csv = (char *)cli_malloc(csv_cap);
-    if (csv == NULL) {
+    if (stat(out, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        return cli_fail(GR_EIO, "--out: the directory cannot be made");
+    }
+    csv.cap = 4096u + (size_t)n_scenes * (size_t)np_set * 512u;
+    csv.len = 0;
+    csv.overflow = 0;
+    csv.p = (char *)cli_malloc(csv.cap);
+    if (csv.p == NULL) {
         return cli_fail(GR_ENOMEM, "out of memory");
     }
-    csv_len = (size_t)snprintf(csv, csv_cap,
-                               "scene,series,setting,precompute_s,frame_ms,err_total,p99_total,"
-                               "p99_transmission");
+    bench_put(&csv, "scene,series,setting,precompute_s,frame_ms,err_total,p99_total,"
+                    "p99_transmission");
     for (i = 0; i < BT_N_PARTS; i++) {
-        csv_len += (size_t)snprintf(csv + csv_len, csv_cap - csv_len, ",err_%s", bt_part_names[i]);
+        bench_put(&csv, ",err_%s", bt_part_names[i]);
     }
-    csv_len += (size_t)snprintf(csv + csv_len, csv_cap - csv_len, ",front_frame,front_total\n");
+    bench_put(&csv, ",front_frame,front_total\n");
     printf("grotto bench pareto: %dx%d, reference %d spp, frames median of %d\n", w, h, ref_spp,
            runs);
     for (sc = 0; sc < n_scenes && st == GR_OK; sc++) {
@@ -597,24 +601,25 @@ int cli_bench_pareto(int argc, char **argv)
             st = charts(out, name, pt, np_set, w, h, noise, ff, ft, &err);
         }
         for (p = 0; p < np_set && st == GR_OK; p++) {
-            csv_len += (size_t)snprintf(csv + csv_len, csv_cap - csv_len,
-                                        "%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g", name,
-                                        settings[p].series, settings[p].label, pt[p].pre_s,
-                                        pt[p].frame_ms, pt[p].err_total, pt[p].p99_total,
-                                        pt[p].p99_tr);
+            bench_put(&csv, "%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g", name, settings[p].series,
+                      settings[p].label, pt[p].pre_s, pt[p].frame_ms, pt[p].err_total,
+                      pt[p].p99_total, pt[p].p99_tr);
             for (i = 0; i < BT_N_PARTS; i++) {
-                csv_len += (size_t)snprintf(csv + csv_len, csv_cap - csv_len, ",%.6g", pt[p].err[i]);
+                bench_put(&csv, ",%.6g", pt[p].err[i]);
             }
-            csv_len += (size_t)snprintf(csv + csv_len, csv_cap - csv_len, ",%d,%d\n", ff[p], ft[p]);
+            bench_put(&csv, ",%d,%d\n", ff[p], ft[p]);
         }
         free(ref);
         cli_free_world(&world);
     }
+    if (st == GR_OK && csv.overflow) {
+        st = gr_error_set(&err, GR_ENOMEM, "the CSV outgrew its buffer");
+    }
     if (st == GR_OK) {
         snprintf(csv_path, sizeof csv_path, "%s/pareto.csv", out);
-        st = gr_write_file_atomic(csv_path, csv, csv_len, &err);
+        st = gr_write_file_atomic(csv_path, csv.p, csv.len, &err);
     }
-    free(csv);
+    free(csv.p);
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }

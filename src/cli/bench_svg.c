@@ -24,13 +24,7 @@ static const char *const svg_colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62
                                           "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 #define SVG_N_COLOURS 10
 
-typedef struct svg_buf {
-    char *p;
-    size_t len, cap;
-    int overflow;
-} svg_buf;
-
-static void put(svg_buf *b, const char *fmt, ...)
+void bench_put(bench_buf *b, const char *fmt, ...)
 {
     va_list ap;
     int n = 0;
@@ -47,8 +41,10 @@ static void put(svg_buf *b, const char *fmt, ...)
     b->len += (size_t)n;
 }
 
+#define put bench_put
+
 /* Text with &, < and > escaped. */
-static void put_text(svg_buf *b, const char *s)
+static void put_text(bench_buf *b, const char *s)
 {
     for (; *s != '\0'; s++) {
         if (*s == '&') {
@@ -112,7 +108,7 @@ gr_status bench_svg_chart(const char *path, const char *title, const char *xlabe
                           const unsigned char *front, double floor_y, const char *floor_name,
                           gr_error *err)
 {
-    svg_buf b;
+    bench_buf b;
     int i = 0, j = 0, k = 0, xlo = 0, xhi = 0, ylo = 0, yhi = 0, total = 0, nf = 0;
     double pw = SVG_W - SVG_L - SVG_R, ph = SVG_H - SVG_T - SVG_B;
     double *fx = NULL, *fy = NULL;

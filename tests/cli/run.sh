@@ -695,6 +695,8 @@ expect 0 '' -- $G bench pareto --help
 grep -q 'usage: grotto bench pareto' "$T/out" && ok || bad "bench pareto --help shows usage"
 expect 2 '^grotto: --ref-spp' -- $G bench pareto --ref-spp 0
 expect 2 '^grotto: unknown argument' -- $G bench pareto --frob
+: >"$T/afile"
+expect 2 '^grotto: --out: the directory cannot be made' -- $G bench pareto --quick --out "$T/afile/sub"
 expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
 [ "$(grep -c . "$T/pareto/pareto.csv")" -eq 25 ] && ok || bad "bench pareto: the CSV has not 24 rows and a header"
 for sc in builtin paper open-sea underwater-opening; do

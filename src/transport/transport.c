@@ -150,21 +150,29 @@ gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err)
 void gr_transport_extent(const gr_scene *s, const gr_mesh *mesh, gr_real ext[4])
 {
     uint32_t i = 0;
-    gr_real m = 0;
+    gr_real m = 0, reach = 0;
     if (!s->render.extent_auto) {
         for (i = 0; i < 4; i++) {
             ext[i] = s->render.extent[i];
         }
         return;
     }
+    /* reach: how far sideways a refracted ray goes from the surface to the
+     * floor at most (at the critical angle, tan = 1 / sqrt(n^2 - 1)): the
+     * floor the camera sees through water at the grid's edge lies that
+     * far beyond it. */
+    reach = s->water.depth / gr_sqrtf(gr_maxr(GR_R(1e-6), (s->water.ior * s->water.ior) - 1.0f));
     if (s->cave.builtin) {
         /* The chamber (x within +-15 m, z from the entrance at 0 to the
-         * back wall at -58) and 12 m of open water in front of the cliff
-         * (docs/cave.md): the grid's points where the light changes. */
+         * back wall at -58) and the open water in front of the cliff
+         * (docs/cave.md): 12 m, where the cliff's shadow changes the
+         * light, or the floor's reach, whichever is more (16 m deep: 17.9
+         * m; at the old 12 m the floor beyond read its edge values, and
+         * the transmitted light was 1.4 % off against 1.1 %). */
         ext[0] = GR_R(-16.0);
         ext[1] = GR_R(-60.0);
         ext[2] = GR_R(16.0);
-        ext[3] = GR_R(12.0);
+        ext[3] = gr_maxr(GR_R(12.0), reach);
         return;
     }
     if (mesh == NULL || mesh->n_verts == 0) {
@@ -182,8 +190,9 @@ void gr_transport_extent(const gr_scene *s, const gr_mesh *mesh, gr_real ext[4])
         ext[3] = gr_maxr(ext[3], mesh->verts[i].z);
     }
     /* The water around the footprint, where the rock's shadow still falls
-     * at the floor: a margin of half the depth, and never a flat box. */
-    m = gr_maxr(GR_R(1.0), GR_R(0.5) * s->water.depth);
+     * at the floor and where the floor seen through the water at the
+     * footprint's edge lies: the floor's reach, and never a flat box. */
+    m = gr_maxr(GR_R(1.0), reach);
     ext[0] -= m;
     ext[1] -= m;
     ext[2] += m;

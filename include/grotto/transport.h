@@ -144,11 +144,11 @@ typedef struct gr_transport {
     gr_vec3 sun_pat_a[16], sun_pat_w[16];
 } gr_transport;
 
-/* Settings of scene known to fail badly (docs/limits.md): 1 and a
- * one-line note in *note (its code GR_OK) for the first one found, 0 if
- * none. The settings still render; the note says what to expect and what
- * to change. */
-GR_API int gr_transport_advise(const gr_scene *scene, gr_error *note);
+/* Settings of scene (over mesh, the cave's: NULL for the built-in or no
+ * cave) known to fail badly (docs/limits.md): 1 and a one-line note in
+ * *note (its code GR_OK) for the first one found, 0 if none. The settings
+ * still render; the note says what to expect and what to change. */
+GR_API int gr_transport_advise(const gr_scene *scene, const gr_mesh *mesh, gr_error *note);
 
 /* Bytes of the block gr_transport_init lays its fields and tables in, for
  * this scene. GR_ERANGE if the sizes overflow or exceed the documented

@@ -105,7 +105,7 @@ gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w
     }
     {
         gr_error note;
-        if (gr_transport_advise(s, &note)) {
+        if (gr_transport_advise(s, &w->mesh, &note)) {
             fprintf(stderr, "grotto: notice: %s\n", note.msg);
         }
     }

@@ -98,18 +98,20 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     return GR_OK;
 }
 
-int gr_transport_advise(const gr_scene *s, gr_error *note)
+int gr_transport_advise(const gr_scene *s, const gr_mesh *mesh, gr_error *note)
 {
     gr_real st = 0, span = 0, mfp = 0;
     int levels = 0;
+    (void)mesh; /* for rules that need the cave's extent */
     if (s == NULL || s->render.method != GR_METHOD_FAST) {
         return 0;
     }
     /* The volume field is interpolated linearly between depth levels
-     * (times e^{+1.2 sigma_t z}); over a level more than 4 mean free paths
+     * (times e^{+1.2 sigma_t z}); over a level more than 8 mean free paths
      * thick in the clearest channel that overshoots (tests/scenes/
-     * deep-few-levels: 2 levels over 120 m read 225 % in the scattered
-     * sky light, 8 levels within the reference's noise). */
+     * deep-few-levels: 2 levels over 120 m, 11 mean free paths a level,
+     * read 225 % in the scattered sky light; 8 levels, 1.6, within the
+     * reference's noise; turbid-water's 4.1 a level is within it too). */
     st = gr_minr(s->water.sigma_a.x + s->water.sigma_s.x,
                  gr_minr(s->water.sigma_a.y + s->water.sigma_s.y,
                          s->water.sigma_a.z + s->water.sigma_s.z));
@@ -117,13 +119,13 @@ int gr_transport_advise(const gr_scene *s, gr_error *note)
     if (levels >= 2) {
         span = s->water.depth / (gr_real)(levels - 1);
         mfp = span * st;
-        if (mfp > GR_R(4.0)) {
+        if (mfp > GR_R(8.0)) {
             gr_error_set(note, GR_OK,
                          "render.volume_grid: %d depth levels over %d m of water, %d mean free "
-                         "paths of its clearest channel a level (over 4): the scattered light "
+                         "paths of its clearest channel a level (over 8): the scattered light "
                          "will be far off; use %d levels or more (docs/limits.md)",
                          levels, (int)(s->water.depth + GR_R(0.5)), (int)(mfp + GR_R(0.5)),
-                         (int)(s->water.depth * st / GR_R(4.0)) + 2);
+                         (int)(s->water.depth * st / GR_R(8.0)) + 2);
             return 1;
         }
     }

@@ -660,18 +660,24 @@ static void test_advise(void **state)
     gr_error note;
     (void)state;
     gr_scene_default(&s);
-    assert_int_equal(gr_transport_advise(&s, &note), 0);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 0);
     s.water.depth = 120.0f;
     s.render.volume_grid[2] = 2;
-    assert_int_equal(gr_transport_advise(&s, &note), 1);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 1);
     assert_non_null(strstr(note.msg, "render.volume_grid: 2 depth levels over 120 m"));
     s.render.volume_grid[2] = 8;
-    assert_int_equal(gr_transport_advise(&s, &note), 0);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 0);
+    /* turbid water: 4.1 mean free paths a level, within the reference's
+     * noise (tests/scenes/turbid-water) */
+    gr_scene_default(&s);
+    s.water.sigma_a = gr_v3(0.3f, 0.3f, 0.3f);
+    s.water.sigma_s = gr_v3(1.5f, 1.5f, 1.5f);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 0);
     s.render.sun_grid = 1;
-    assert_int_equal(gr_transport_advise(&s, &note), 1);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 1);
     assert_non_null(strstr(note.msg, "render.sun_visibility = grid"));
     s.render.method = GR_METHOD_REFERENCE;
-    assert_int_equal(gr_transport_advise(&s, &note), 0);
+    assert_int_equal(gr_transport_advise(&s, NULL, &note), 0);
 }
 
 int main(void)

@@ -3,8 +3,8 @@
  * small vectors, status codes and error messages, the allocator hook, and
  * grotto's own deterministic math functions.
  *
- * Freestanding: this header includes only <stddef.h>, <stdint.h>, <float.h>
- * and <limits.h>, and nothing declared here touches files or stdio.
+ * Freestanding: this header includes only <stddef.h>, <stdint.h>, <float.h>,
+ * <limits.h> and <stdarg.h>, and nothing declared here touches files or stdio.
  * Determinism: the math functions are built from +, -, *, / and the IEEE
  * square root only, so with -ffp-contract=off they return the same bits on
  * every compiler and architecture.
@@ -15,6 +15,7 @@
 #include "grotto/config.h"
 #include <float.h>
 #include <limits.h>
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -78,10 +79,14 @@ typedef struct gr_error {
 GR_API const char *gr_status_name(gr_status s);
 
 /* Sets err->code and formats err->msg (err may be NULL). Understands only
- * %s, %d, %u, %ld, %lu, %zu, %x, %c and %% (no widths): the core has no
+ * %s, %c, %%, and %d, %u, %x with the length modifiers l and ll (and z for
+ * %zu, %zx) and a zero-padded width such as %08x or %016llx, so the
+ * <inttypes.h> forms "%" PRIu64 and "%016" PRIx64 work: the core has no
  * stdio. Truncates to fit. Returns code, so a caller can write
  * `return gr_error_set(err, GR_EINVAL, "...")`. */
 GR_API gr_status gr_error_set(gr_error *err, gr_status code, const char *fmt, ...);
+/* The same with a va_list (for a function that adds its own prefix). */
+GR_API gr_status gr_error_vset(gr_error *err, gr_status code, const char *fmt, va_list ap);
 
 /* Clears err to GR_OK and an empty message (err may be NULL). */
 GR_API void gr_error_clear(gr_error *err);

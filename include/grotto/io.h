@@ -13,6 +13,7 @@
 #ifndef GROTTO_IO_H
 #define GROTTO_IO_H
 
+#include "grotto/cache.h"
 #include "grotto/core.h"
 #include "grotto/geom.h"
 #include "grotto/image.h"
@@ -143,52 +144,8 @@ GR_API gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, g
 GR_API gr_status gr_write_file_atomic(const char *path, const void *data, size_t size,
                                       gr_error *err);
 
-/* ---- the precompute cache (docs/cache.md) -------------------------------- */
-
-/* One array of the cache: a four-character tag (GR_CACHE_TAG('F','L','O','R')),
- * a count of 32-bit floats, and the caller's buffer of count floats. */
-typedef struct gr_cache_section {
-    uint32_t tag;
-    uint64_t count;
-    float *data;
-} gr_cache_section;
-
-/* The tag of four characters, first character in the low byte (so the tag's
- * bytes on disk, little-endian, spell the characters in order). */
-#define GR_CACHE_TAG(a, b, c, d)                                                                   \
-    ((uint32_t)(unsigned char)(a) | ((uint32_t)(unsigned char)(b) << 8) |                          \
-     ((uint32_t)(unsigned char)(c) << 16) | ((uint32_t)(unsigned char)(d) << 24))
-
-#define GR_CACHE_FORMAT_VERSION 1     /* the format version this grotto writes and reads */
-#define GR_CACHE_MAX_SECTIONS 64      /* sections per file */
-#define GR_CACHE_MAX_FLOATS 2147483648ULL /* 2^31 floats per file, all sections together */
-
-/* What gr_cache_read / gr_cache_parse found. Every outcome but GR_CACHE_OK
- * means: recompute (and rewrite the cache); the message says why. */
-typedef enum gr_cache_result {
-    GR_CACHE_OK = 0,  /* everything matched; the caller's buffers hold the fields */
-    GR_CACHE_MISSING, /* no file at path (ENOENT) */
-    GR_CACHE_STALE,   /* an intact cache, but of other inputs: key, or sections, differ */
-    GR_CACHE_CORRUPT, /* grotto's magic, but truncated, checksum mismatch, bad fields */
-    GR_CACHE_VERSION, /* grotto's magic, another format version */
-    GR_CACHE_FOREIGN, /* not a grotto cache: its first bytes are not the magic (a
-                       * caller may prefer not to overwrite such a file) */
-    GR_CACHE_ERROR    /* not checked: the file could not be read (permission, I/O
-                       * error, not a regular file) or the arguments are invalid */
-} gr_cache_result;
-
-/* The size in bytes of the file gr_cache_encode makes of sections [0, n);
- * 0 if n is outside [0, GR_CACHE_MAX_SECTIONS], secs is NULL with n > 0, the
- * counts add up to more than GR_CACHE_MAX_FLOATS, or the size does not fit
- * in a size_t. */
-GR_API size_t gr_cache_encoded_size(const gr_cache_section *secs, int n);
-
-/* Encodes sections [0, n) with key into out[0 .. cap). GR_ERANGE if cap is
- * smaller than gr_cache_encoded_size or a limit above is exceeded; GR_EINVAL
- * for NULL data with a nonzero count or a non-finite float (named in the
- * message): a cache holds finite floats only. Pure: no file access. */
-GR_API gr_status gr_cache_encode(uint64_t key, const gr_cache_section *secs, int n,
-                                 unsigned char *out, size_t cap, gr_error *err);
+/* ---- the precompute cache's file (docs/cache.md; the format itself, in
+ * memory, is grotto/cache.h) ---------------------------------------------- */
 
 /* Encodes (into a temporary buffer of gr_cache_encoded_size bytes from the C
  * library) and writes to path with gr_write_file_atomic: a failed write
@@ -211,17 +168,6 @@ GR_API gr_status gr_cache_write(const char *path, uint64_t key, const gr_cache_s
  * whatever the file holds. why may be NULL. */
 GR_API gr_status gr_cache_read(const char *path, uint64_t key, gr_cache_section *secs, int n,
                                gr_cache_result *why, gr_error *err);
-
-/* The same checks on bytes in memory (data[0 .. len)); name is used in
- * messages. Never GR_CACHE_MISSING. */
-GR_API gr_status gr_cache_parse(const unsigned char *data, size_t len, const char *name,
-                                uint64_t key, gr_cache_section *secs, int n, gr_cache_result *why,
-                                gr_error *err);
-
-/* The CRC-64 of the cache format (CRC-64/XZ: ECMA-182 polynomial, reflected,
- * initial value and final xor all ones) of p[0 .. n), continued from crc
- * (start with 0; "123456789" gives 0x995dc9bbdf1939fa). */
-GR_API uint64_t gr_cache_crc64(uint64_t crc, const void *p, size_t n);
 
 /* The key's hashing helpers (gr_hash_bytes ...) are in grotto/core.h. */
 

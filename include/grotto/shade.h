@@ -139,6 +139,15 @@ GR_API void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves);
  * S = 1 the band's rows are img's rows. */
 GR_API void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img);
 
+/* gr_fl_render_rows and gr_fl_shade_gbuffer into part of an image: rows
+ * holds the image's rows y_first .. y_first + rows->height - 1 (its width
+ * the image's), and only those are written (a band of a frame that is
+ * never whole in memory). The same values as into the whole image. */
+GR_API void gr_fl_render_rows_into(const gr_first_light *fl, int y0, int y1, gr_image *rows,
+                                   int y_first);
+GR_API void gr_fl_shade_gbuffer_into(const gr_first_light *fl, const gr_gbuffer *gb,
+                                     gr_image *rows, int y_first);
+
 /* Everything one pixel shows, in parts (what the AOVs pick from). */
 typedef struct gr_fl_pixel {
     gr_tr_parts w; /* water: R L_R and the transmitted parts (zero if none) */

@@ -407,9 +407,10 @@ gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
     return pick(fl, &o);
 }
 
-static void put_px(gr_image *img, int x, int y, gr_vec3 c)
+/* Pixel (x, y) of the image into rows, which holds its rows from y_first. */
+static void put_px(gr_image *rows, int x, int y, int y_first, gr_vec3 c)
 {
-    float *px = &img->rgb[3 * (((size_t)y * (size_t)img->width) + (size_t)x)];
+    float *px = &rows->rgb[3 * (((size_t)(y - y_first) * (size_t)rows->width) + (size_t)x)];
     px[0] = c.x;
     px[1] = c.y;
     px[2] = c.z;
@@ -447,29 +448,40 @@ static GR_INLINE gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *g
     return pick(fl, &o);
 }
 
-void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
+void gr_fl_shade_gbuffer_into(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *rows,
+                              int y_first)
 {
     int x = 0, y = 0, s = fl->samples;
-    uint64_t row_w = (uint64_t)s * (uint64_t)img->width;
+    int y_end = y_first + rows->height; /* rows holds [y_first, y_end) */
+    uint64_t row_w = (uint64_t)s * (uint64_t)fl->cam.width;
+    if (y_end > fl->cam.height) {
+        y_end = fl->cam.height;
+    }
     if (s == 1) {
-        for (y = gb->y0; y < gb->y1 && y < img->height; y++) {
-            for (x = 0; x < img->width && x < gb->width; x++) {
-                put_px(img, x, y, gb_sample(fl, gb, x, y, row_w));
+        for (y = (gb->y0 > y_first) ? gb->y0 : y_first; y < gb->y1 && y < y_end; y++) {
+            for (x = 0; x < rows->width && x < gb->width; x++) {
+                put_px(rows, x, y, y_first, gb_sample(fl, gb, x, y, row_w));
             }
         }
         return;
     }
     /* The pixels whose S sample rows are all in the band. */
-    for (y = (gb->y0 + s - 1) / s; y < gb->y1 / s && y < img->height; y++) {
-        for (x = 0; x < img->width && x < gb->width / s; x++) {
+    y = (gb->y0 + s - 1) / s;
+    for (y = (y > y_first) ? y : y_first; y < gb->y1 / s && y < y_end; y++) {
+        for (x = 0; x < rows->width && x < gb->width / s; x++) {
             gr_vec3 sum = gb_sample(fl, gb, s * x, s * y, row_w);
             int i = 0;
             for (i = 1; i < s * s; i++) { /* sub-row i / s, sub-column i % s */
                 sum = gr_v3_add(sum, gb_sample(fl, gb, (s * x) + (i % s), (s * y) + (i / s), row_w));
             }
-            put_px(img, x, y, mean_of(sum, s));
+            put_px(rows, x, y, y_first, mean_of(sum, s));
         }
     }
+}
+
+void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
+{
+    gr_fl_shade_gbuffer_into(fl, gb, img, 0);
 }
 
 void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
@@ -488,24 +500,33 @@ static GR_INLINE gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint
     return pick(fl, &o);
 }
 
-void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
+void gr_fl_render_rows_into(const gr_first_light *fl, int y0, int y1, gr_image *rows, int y_first)
 {
     int x = 0, y = 0, s = fl->samples;
-    uint64_t row_w = (uint64_t)s * (uint64_t)img->width;
-    for (y = y0; y < y1 && y < img->height; y++) {
-        for (x = 0; x < img->width; x++) {
+    int y_end = y_first + rows->height;
+    uint64_t row_w = (uint64_t)s * (uint64_t)fl->cam.width;
+    if (y_end > fl->cam.height) {
+        y_end = fl->cam.height;
+    }
+    for (y = (y0 > y_first) ? y0 : y_first; y < y1 && y < y_end; y++) {
+        for (x = 0; x < rows->width && x < fl->cam.width; x++) {
             if (s == 1) {
-                put_px(img, x, y, ray_sample(fl, x, y, row_w));
+                put_px(rows, x, y, y_first, ray_sample(fl, x, y, row_w));
             } else {
                 gr_vec3 sum = ray_sample(fl, s * x, s * y, row_w);
                 int i = 0;
                 for (i = 1; i < s * s; i++) { /* sub-row i / s, sub-column i % s */
                     sum = gr_v3_add(sum, ray_sample(fl, (s * x) + (i % s), (s * y) + (i / s), row_w));
                 }
-                put_px(img, x, y, mean_of(sum, s));
+                put_px(rows, x, y, y_first, mean_of(sum, s));
             }
         }
     }
+}
+
+void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
+{
+    gr_fl_render_rows_into(fl, y0, y1, img, 0);
 }
 
 static const char *const aov_names[GR_AOV_COUNT] = {

@@ -62,9 +62,10 @@ typedef enum gr_primary {
 } gr_primary;
 
 /* Progress of a long step: what ("precompute", "sun map", "multiple
- * scattering", "sky light", "rendering"), fraction 0 when it begins and 1
- * when it ends (both on the caller's thread), values between from the
- * threads running items (serialise inside the hook if they run at once). */
+ * scattering", "sky light", "rendering"), fraction exactly 0 when it
+ * begins and 1 when it ends (both on the caller's thread), values strictly
+ * between from the threads running items, not always increasing (serialise
+ * inside the hook if the threads run at once). */
 typedef void (*gr_progress_fn)(void *user, const char *what, double fraction);
 
 typedef struct gr_renderer_desc {

@@ -9,6 +9,7 @@
 #include "grotto/scene.h"
 #include "grotto/sky.h"
 #include "grotto/raster.h"
+#include "grotto/render.h"
 #include "grotto/shade.h"
 #include "grotto/water.h"
 
@@ -47,6 +48,9 @@ typedef struct cli_world {
 
 /* Loads the cave and the sky and builds the cave's BVH. */
 gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err);
+/* Only the files: the OBJ cave (w->mesh, w->obj) and the env map; the
+ * built-in cave, the sky and the BVH are the renderer's (grotto/render.h). */
+gr_status cli_load_files(const gr_scene *s, cli_world *w, gr_error *err);
 void cli_free_world(cli_world *w);
 
 /* Progress on stderr: only when stderr is a terminal and not quiet. */
@@ -55,6 +59,17 @@ typedef struct cli_progress {
     const char *what;
     double start, last;
 } cli_progress;
+
+/* The renderer's progress hook (gr_progress_fn) over a cli_progress. */
+typedef struct cli_progress_hooked {
+    cli_progress p;
+    int quiet;
+    double best;
+} cli_progress_hooked;
+void cli_progress_hook(void *user, const char *what, double fraction);
+/* The renderer's thread hook: OpenMP over *n threads (serial without it);
+ * *n must outlive the renderer. */
+gr_threads cli_threads(int *n);
 
 void cli_progress_begin(cli_progress *p, const char *what, int quiet);
 void cli_progress_update(cli_progress *p, double fraction);
@@ -78,38 +93,6 @@ void *cli_alloc16(size_t n);
 const gr_allocator *cli_allocator(void);
 /* *out = a * b; 0 (and *out untouched) if it overflows size_t. */
 int cli_mul(size_t a, size_t b, size_t *out);
-
-/* One frame of `grotto render` (frame.c): waves, primary visibility by
- * ray casting or by the rasterizer, shading. */
-typedef struct cli_frame {
-    const gr_scene *scene;
-    cli_world *w;
-    gr_first_light *fl;
-    int raster;                      /* 1: rasterize the grid and the cave */
-    int n_threads;
-    void *waves_mem;
-    gr_waves *waves;
-    int grid_n;                      /* vertices per side of the grid */
-    gr_vec3 *gpos, *gnrm;            /* the grid's vertices and normals */
-    uint32_t *gidx;
-    gr_mesh grid;
-    gr_raster_vertex *xf_cave, *xf_grid; /* transformed vertices */
-    gr_gbuffer *gbs;          /* one G-buffer band per thread */
-    void **gb_mem;
-    void *bin_mem;            /* gr_raster_bin's memory, sized once */
-    size_t bin_size;
-    int sub_w, sub_h;         /* the sample grid: S width x S height */
-    int band_rows;            /* sample rows a raster band (whole pixel rows) */
-    /* --stats: seconds of the last frame's rasterizing and shading, per
-     * thread (summed over its bands) */
-    double *raster_s, *shade_s;
-} cli_frame;
-
-gr_status cli_frame_init(cli_frame *f, const gr_scene *s, cli_world *w, gr_first_light *fl,
-                         int raster, int n_threads, gr_error *err);
-gr_status cli_frame_render(cli_frame *f, double t, gr_image *img, cli_progress *prog,
-                           gr_error *err);
-void cli_frame_free(cli_frame *f);
 
 /* The paper's transmission for `grotto render` (transport_cmd.c): the
  * fields loaded from the cache file or precomputed (and then saved to

@@ -11,6 +11,9 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#if GR_OPENMP
+#include <omp.h>
+#endif
 
 gr_status cli_load_scene(const cli_scene_opts *o, gr_scene *s, gr_error *err)
 {
@@ -65,23 +68,13 @@ static void blame_key(const gr_scene *s, int line, const char *key, gr_error *er
     err->msg[n] = '\0';
 }
 
-gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
+gr_status cli_load_files(const gr_scene *s, cli_world *w, gr_error *err)
 {
     gr_status st = GR_OK;
     char path[GR_PATH_MAX];
 
     memset(w, 0, sizeof *w);
-    if (s->cave.builtin) {
-        uint32_t nv = 0, nt = 0;
-        gr_cave_builtin_counts(&nv, &nt);
-        w->builtin_verts = (gr_vec3 *)cli_malloc(sizeof(gr_vec3) * nv);
-        w->builtin_idx = (uint32_t *)cli_malloc(sizeof(uint32_t) * 3u * nt);
-        if (w->builtin_verts == NULL || w->builtin_idx == NULL) {
-            cli_free_world(w);
-            return gr_error_set(err, GR_ENOMEM, "out of memory building the built-in cave");
-        }
-        gr_cave_builtin_build(w->builtin_verts, w->builtin_idx, &w->mesh);
-    } else if (!s->cave.none) {
+    if (!s->cave.builtin && !s->cave.none) {
         st = gr_scene_resolve_path(s, s->cave.obj, path, sizeof path, err);
         if (st == GR_OK) {
             st = gr_obj_load(path, cli_allocator(), &w->obj, err);
@@ -111,6 +104,26 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
             return st;
         }
     }
+    return GR_OK;
+}
+
+gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
+{
+    gr_status st = cli_load_files(s, w, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (s->cave.builtin) {
+        uint32_t nv = 0, nt = 0;
+        gr_cave_builtin_counts(&nv, &nt);
+        w->builtin_verts = (gr_vec3 *)cli_malloc(sizeof(gr_vec3) * nv);
+        w->builtin_idx = (uint32_t *)cli_malloc(sizeof(uint32_t) * 3u * nt);
+        if (w->builtin_verts == NULL || w->builtin_idx == NULL) {
+            cli_free_world(w);
+            return gr_error_set(err, GR_ENOMEM, "out of memory building the built-in cave");
+        }
+        gr_cave_builtin_build(w->builtin_verts, w->builtin_idx, &w->mesh);
+    }
     st = gr_sky_init(&w->sky, &s->sky, &s->sun, (s->sky.kind == GR_SKY_ENVMAP) ? &w->envmap : NULL,
                      err);
     if (st == GR_OK && w->mesh.n_tris > 0) {
@@ -122,6 +135,53 @@ gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err)
         cli_free_world(w);
     }
     return st;
+}
+
+/* ---- the renderer's hooks ----------------------------------------------------- */
+
+static void threads_run(void *user, uint32_t n, gr_task_fn body, void *ctx)
+{
+    long i = 0;
+    int nt = *(int *)user;
+    (void)nt;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+#endif
+    for (i = 0; i < (long)n; i++) {
+#if GR_OPENMP
+        body(ctx, (uint32_t)i, omp_get_thread_num());
+#else
+        body(ctx, (uint32_t)i, 0);
+#endif
+    }
+}
+
+gr_threads cli_threads(int *n)
+{
+    gr_threads t;
+    t.n = *n;
+    t.run = threads_run;
+    t.user = n;
+    return t;
+}
+
+void cli_progress_hook(void *user, const char *what, double f)
+{
+    cli_progress_hooked *h = (cli_progress_hooked *)user;
+    if (f <= 0.0) {
+        cli_progress_begin(&h->p, what, h->quiet);
+        h->best = 0.0;
+    } else if (f >= 1.0) {
+        cli_progress_end(&h->p);
+    } else {
+#if GR_OPENMP
+#pragma omp critical(grotto_progress)
+#endif
+        if (f > h->best) {
+            h->best = f;
+            cli_progress_update(&h->p, f);
+        }
+    }
 }
 
 int cli_parse_int(const char *s, long lo, long hi, int *out)

@@ -282,7 +282,7 @@ static unsigned long long peak_rss(void)
 }
 
 /* --stats: key=value lines on stdout, times in the medians over frames. */
-static void print_stats(const gr_scene *s, const cli_transport *ct, int threads, int raster,
+static void print_stats(const gr_scene *s, const gr_renderer_stats *rs, int threads, int raster,
                         double t_sky, long n, double *t_frame, double *t_raster, double *t_shade,
                         double *t_write, double stops)
 {
@@ -298,10 +298,10 @@ static void print_stats(const gr_scene *s, const cli_transport *ct, int threads,
            s->render.floor_grid[0], s->render.floor_grid[1], s->render.volume_grid[0],
            s->render.volume_grid[1], s->render.volume_grid[2], s->render.rays,
            s->render.sh_bands, s->render.steps, s->render.spp);
-    printf("cache=%s\n", ct->loaded ? "loaded" : "none");
-    printf("precompute_s=%.4f\n", ct->precompute_s);
-    printf("multiple_scattering_s=%.4f\n", ct->ms_s);
-    printf("sun_map_s=%.4f\n", ct->sunmap_s);
+    printf("cache=%s\n", rs->fields_loaded ? "loaded" : "none");
+    printf("precompute_s=%.4f\n", rs->precompute_s);
+    printf("multiple_scattering_s=%.4f\n", rs->ms_s);
+    printf("sun_map_s=%.4f\n", rs->sun_map_s);
     printf("sky_light_s=%.4f\n", t_sky);
     printf("frames=%ld\n", n);
     printf("frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));
@@ -309,7 +309,49 @@ static void print_stats(const gr_scene *s, const cli_transport *ct, int threads,
     printf("shade_cpu_ms=%.2f\n", 1000.0 * bench_median(t_shade, (int)n));
     printf("write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
     printf("exposure_stops=%.3f\n", stops);
+    printf("renderer_bytes=%zu\n", rs->bytes);
     printf("peak_rss_bytes=%llu\n", peak_rss());
+}
+
+/* The fast path's fields: from the cache file when it matches (keyed by
+ * a hash of every input that changes them, gr_transport_key, and checked
+ * in full by gr_cache_read), else precomputed and the file rewritten
+ * (atomically). Anything but a perfect match is recomputed, never
+ * trusted; a file that is not a grotto cache (FOREIGN) or cannot be read
+ * is not overwritten. Failing to save is a notice, not an error. */
+static void cli_fields(gr_renderer *r, const char *cache)
+{
+    gr_cache_section sec[GR_RENDER_SECTIONS];
+    uint64_t key = 0;
+    int n = gr_renderer_sections(r, sec, &key);
+    if (n == 0) {
+        return;
+    }
+    if (cache != NULL) {
+        gr_cache_result why = GR_CACHE_OK;
+        gr_error e;
+        if (gr_cache_read(cache, key, sec, n, &why, &e) == GR_OK) {
+            gr_renderer_fields_loaded(r);
+            return;
+        }
+        if (why == GR_CACHE_FOREIGN || why == GR_CACHE_ERROR) {
+            /* Not a grotto cache (perhaps the scene or an image, named by
+             * mistake), or not readable (a directory, no permission): it
+             * is left as it is, never overwritten. */
+            fprintf(stderr, "grotto: %s; recomputing, without writing the cache\n", e.msg);
+            cache = NULL;
+        } else if (why != GR_CACHE_MISSING) {
+            /* Even with --quiet: a cache that cannot be used is news. */
+            fprintf(stderr, "grotto: %s; recomputing\n", e.msg);
+        }
+    }
+    gr_renderer_precompute(r);
+    if (cache != NULL) {
+        gr_error e;
+        if (gr_cache_write(cache, key, sec, n, &e) != GR_OK) {
+            fprintf(stderr, "grotto: %s (the render goes on without a cache)\n", e.msg);
+        }
+    }
 }
 
 int cli_render(int argc, char **argv)
@@ -319,7 +361,10 @@ int cli_render(int argc, char **argv)
     const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
-    cli_transport ct;
+    gr_renderer rd;
+    gr_renderer_desc desc;
+    cli_progress_hooked hook;
+    void *rmem = NULL;
     int aov_i = 0;
     int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0, stats = 0;
     double t_sky = 0, *t_frame = NULL, *t_raster = NULL, *t_shade = NULL, *t_write = NULL;
@@ -330,16 +375,12 @@ int cli_render(int argc, char **argv)
     gr_scene scene;
     gr_error err;
     cli_world w;
-    cli_frame fr;
-    gr_first_light fl;
     gr_image img;
-    gr_vec3 *normals = NULL;
-    gr_real *skyvis = NULL;
-    cli_progress prog;
     gr_status st = GR_OK;
 
     memset(&o, 0, sizeof o);
-    memset(&fr, 0, sizeof fr);
+    memset(&desc, 0, sizeof desc);
+    memset(&hook, 0, sizeof hook);
     gr_error_clear(&err);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -508,7 +549,7 @@ int cli_render(int argc, char **argv)
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
-    st = cli_load_world(&scene, &w, &err);
+    st = cli_load_files(&scene, &w, &err);
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
@@ -518,45 +559,59 @@ int cli_render(int argc, char **argv)
 #endif
     img.width = scene.image.width;
     img.height = scene.image.height;
+    img.rgb = NULL;
     {
         /* Checked products: 16384 x 16384 x 12 bytes overflows a 32-bit
          * size_t. */
-        size_t px = 0, ib = 0, nb = 0, sb = 0, nv1 = (size_t)w.mesh.n_verts + 1u;
+        size_t px = 0, ib = 0;
         if (!cli_mul((size_t)img.width, (size_t)img.height, &px) ||
-            !cli_mul(px, 3u * sizeof(float), &ib) || !cli_mul(nv1, sizeof(gr_vec3), &nb) ||
-            !cli_mul(nv1, 6u * sizeof(gr_real), &sb)) {
+            !cli_mul(px, 3u * sizeof(float), &ib)) {
             cli_free_world(&w);
-            return cli_fail(GR_ERANGE, "the image or the mesh is too large for this machine's "
-                                       "address space");
+            return cli_fail(GR_ERANGE, "the image is too large for this machine's address space");
         }
         img.rgb = (float *)cli_malloc(ib);
-        normals = (gr_vec3 *)cli_malloc(nb);
-        skyvis = (gr_real *)cli_malloc(sb);
     }
-    if (img.rgb == NULL || normals == NULL || skyvis == NULL) {
-        free(img.rgb);
-        free(normals);
-        free(skyvis);
+    if (img.rgb == NULL) {
         cli_free_world(&w);
         return cli_fail(GR_ENOMEM, "out of memory for the image");
     }
-    st = gr_fl_init(&fl, &scene, &w.mesh, w.bvh, &w.sky, img.width, img.height, normals, skyvis,
-                    &err);
-    if (st == GR_OK) {
-        st = cli_frame_init(&fr, &scene, &w, &fl, raster, n_threads, &err);
-    }
-    memset(&ct, 0, sizeof ct);
-    fl.aov = (gr_aov)aov_i;
-    if (st == GR_OK && scene.render.method != GR_METHOD_FIRST_LIGHT) {
-        st = cli_transport_setup(&ct, &scene, &w, cache, n_threads, quiet, &err);
+    /* The whole pipeline is the library's (grotto/render.h): the CLI gives
+     * it the files it loaded, its memory, OpenMP and a progress line, and
+     * keeps the cache file. */
+    desc.scene = &scene;
+    desc.mesh = (!scene.cave.builtin && !scene.cave.none) ? &w.mesh : NULL;
+    desc.envmap = (scene.sky.kind == GR_SKY_ENVMAP) ? &w.envmap : NULL;
+    desc.primary = raster ? GR_PRIMARY_RASTER : GR_PRIMARY_RAYCAST;
+    desc.aov = (gr_aov)aov_i;
+    desc.threads = cli_threads(&n_threads);
+    hook.quiet = quiet;
+    desc.progress = cli_progress_hook;
+    desc.progress_user = &hook;
+    desc.clock = cli_now;
+    {
+        size_t bytes = 0;
+        st = gr_renderer_size(&desc, &bytes, &err);
         if (st == GR_OK) {
-            gr_fl_set_transport(&fl, &ct.tr, scene.render.method == GR_METHOD_REFERENCE,
-                                scene.render.spp);
+            rmem = cli_alloc16(bytes);
+            if (rmem == NULL) {
+                st = gr_error_set(&err, GR_ENOMEM, "out of memory for the renderer (%zu bytes)",
+                                  bytes);
+            }
+        }
+        if (st == GR_OK) {
+            st = gr_renderer_init(&rd, &desc, rmem, bytes, &err);
+        }
+    }
+    if (st == GR_OK && scene.render.method != GR_METHOD_FIRST_LIGHT) {
+        gr_error note;
+        if (gr_transport_advise(&scene, &rd.mesh, &note)) {
+            fprintf(stderr, "grotto: notice: %s\n", note.msg);
         }
     }
     if (st == GR_OK) {
-        int n_verts = (int)w.mesh.n_verts, v = 0;
-        double ts = cli_now();
+        cli_fields(&rd, cache);
+    }
+    if (st == GR_OK) {
         size_t nf = (size_t)(f_last - f_first + 1);
         if (frames_s == NULL) {
             nf = 1;
@@ -570,15 +625,8 @@ int cli_render(int argc, char **argv)
                 stats = 0; /* the render goes on without them */
             }
         }
-        cli_progress_begin(&prog, "sky light", quiet);
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 8) num_threads(n_threads)
-#endif
-        for (v = 0; v < n_verts; v++) {
-            gr_fl_prepare_range(&fl, (uint32_t)v, (uint32_t)v + 1u);
-        }
-        cli_progress_end(&prog);
-        t_sky = cli_now() - ts;
+        gr_renderer_prepare(&rd);
+        t_sky = rd.stats.sky_light_s;
         if (frames_s == NULL) {
             f_first = f_last = 0;
         }
@@ -596,16 +644,11 @@ int cli_render(int argc, char **argv)
                 snprintf(name, sizeof name, "%s", out);
             }
             double tf = cli_now(), tw = 0;
-            cli_progress_begin(&prog, "rendering", quiet);
-            st = cli_frame_render(&fr, t, &img, &prog, &err);
-            cli_progress_end(&prog);
+            st = gr_renderer_frame(&rd, t, &img, &err);
             if (stats) {
-                int k = 0;
                 t_frame[n_done] = cli_now() - tf;
-                for (k = 0; k < fr.n_threads; k++) {
-                    t_raster[n_done] += fr.raster_s[k];
-                    t_shade[n_done] += fr.shade_s[k];
-                }
+                t_raster[n_done] = rd.stats.raster_s;
+                t_shade[n_done] = rd.stats.shade_s;
             }
             if (st != GR_OK) {
                 code = cli_fail(st, err.msg);
@@ -613,11 +656,11 @@ int cli_render(int argc, char **argv)
             }
             if (!have_stops) {
                 /* The water mask is 0 or 1: shown as it is. */
-                if (fl.aov != GR_AOV_WATER_MASK) {
+                if (desc.aov != GR_AOV_WATER_MASK) {
                     (void)gr_image_auto_exposure(&img, &stops);
                 }
                 have_stops = 1;
-                if (prog.enabled) {
+                if (hook.p.enabled) {
                     fprintf(stderr, "grotto: exposure auto: %.2f stops%s\n", (double)stops,
                             (frames_s != NULL) ? ", from the first frame, for every frame" : "");
                 }
@@ -638,18 +681,15 @@ int cli_render(int argc, char **argv)
         code = cli_fail(st, err.msg);
     }
     if (stats && code == 0 && n_done > 0) {
-        print_stats(&scene, &ct, fr.n_threads, raster, t_sky, n_done, t_frame, t_raster, t_shade,
-                    t_write, (double)stops);
+        print_stats(&scene, &rd.stats, n_threads, raster, t_sky, n_done, t_frame, t_raster,
+                    t_shade, t_write, (double)stops);
     }
     free(t_frame);
     free(t_raster);
     free(t_shade);
     free(t_write);
-    cli_frame_free(&fr);
-    cli_transport_free(&ct);
+    free(rmem);
     free(img.rgb);
-    free(normals);
-    free(skyvis);
     cli_free_world(&w);
     return code;
 }

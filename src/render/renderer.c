@@ -203,6 +203,9 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
     /* A band image: the pixel rows of one band. */
     p->band_bytes = mul(mul((size_t)s->image.width, 3u * sizeof(float), &ok),
                         (size_t)(p->raster ? (p->band_rows / s->render.samples) : BAND_ROWS), &ok);
+    /* whole multiples of ALIGN, so that part i starts at i * bytes */
+    p->gb_bytes = (p->gb_bytes + (ALIGN - 1u)) & ~(size_t)(ALIGN - 1u);
+    p->band_bytes = (p->band_bytes + (ALIGN - 1u)) & ~(size_t)(ALIGN - 1u);
     p->o_frame = l.n;
     p->o_gb_mem = p->o_frame;
     for (i = 0; i < p->n_threads && p->raster; i++) {
@@ -281,7 +284,8 @@ static void step_item(void *ctx, uint32_t i, int thread)
     (void)thread;
     s->fn(s->r, i);
     if ((i & 15u) == 0u) {
-        progress(s->r, s->what, (double)i / (double)s->n);
+        /* strictly between 0 (begin) and 1 (end) */
+        progress(s->r, s->what, (double)(i + 1u) / (double)(s->n + 1u));
     }
 }
 
@@ -606,7 +610,7 @@ static void band_item(void *ctx, uint32_t i, int me)
     }
     /* by band index, not a shared count (threads would race on it): the
      * display may step back a little when bands finish out of order */
-    progress(r, "rendering", (double)(b + 1) / (double)f->n_bands);
+    progress(r, "rendering", (double)(b + 1) / (double)(f->n_bands + 1));
 }
 
 /* The frame's per-frame set-up: waves, grid, transform, bins. */

@@ -39,11 +39,9 @@ gr_vec3 bt_part(const gr_fl_pixel *p, int k);
 typedef struct bt_ctx {
     gr_scene s;
     cli_world w;
-    cli_transport ct;
-    gr_first_light fl;
-    gr_vec3 *normals;
-    gr_real *skyvis;
-    int have_ct;
+    gr_renderer r;  /* ray cast, at the size bt_setup was given */
+    void *mem;      /* r's block */
+    int threads;
 } bt_ctx;
 
 /* Sets up c->s at w x h over the world c->w (the caller loaded it), the

@@ -326,7 +326,7 @@ static gr_status measure(const gr_scene *base, cli_world *world, const pt_settin
         st = bt_setup(&c, w, h, threads, NULL, err);
     }
     if (st == GR_OK) {
-        pt->pre_s = c.ct.precompute_s + c.ct.sunmap_s + c.ct.ms_s;
+        pt->pre_s = c.r.stats.precompute_s + c.r.stats.sun_map_s + c.r.stats.ms_s;
         for (r = 0; r < runs; r++) {
             double t0 = cli_now();
             bt_parts(&c, w, h, threads, px);

@@ -77,47 +77,45 @@ void cli_help_bench_transport(void)
 
 void bt_free(bt_ctx *c)
 {
-    if (c->have_ct) {
-        cli_transport_free(&c->ct);
-    }
-    free(c->normals);
-    free(c->skyvis);
-    c->have_ct = 0;
-    c->normals = NULL;
-    c->skyvis = NULL;
+    free(c->mem);
+    c->mem = NULL;
 }
 
-/* Sets up the shading context of c->s at w x h over the world c->w (which
- * the caller loaded), with the fields precomputed (timed into *pre_s). */
+/* Sets up the renderer of c->s at w x h over the files of the world c->w
+ * (which the caller loaded), with the fields precomputed (timed into
+ * *pre_s) and everything per sky prepared. */
 gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error *err)
 {
+    gr_renderer_desc d;
+    size_t bytes = 0;
     gr_status st = GR_OK;
-    int n = (int)c->w.mesh.n_verts, v = 0;
-    c->normals = (gr_vec3 *)malloc(sizeof(gr_vec3) * ((size_t)n + 1u));
-    c->skyvis = (gr_real *)malloc(sizeof(gr_real) * 6u * ((size_t)n + 1u));
-    if (c->normals == NULL || c->skyvis == NULL) {
-        return gr_error_set(err, GR_ENOMEM, "out of memory");
-    }
-    st = gr_fl_init(&c->fl, &c->s, &c->w.mesh, c->w.bvh, &c->w.sky, w, h, c->normals, c->skyvis,
-                    err);
+    memset(&d, 0, sizeof d);
+    c->mem = NULL;
+    c->s.image.width = w;
+    c->s.image.height = h;
+    c->threads = threads;
+    d.scene = &c->s;
+    d.mesh = (!c->s.cave.builtin && !c->s.cave.none) ? &c->w.mesh : NULL;
+    d.envmap = (c->s.sky.kind == GR_SKY_ENVMAP) ? &c->w.envmap : NULL;
+    d.primary = GR_PRIMARY_RAYCAST;
+    d.threads = cli_threads(&c->threads);
+    d.clock = cli_now;
+    st = gr_renderer_size(&d, &bytes, err);
     if (st == GR_OK) {
-        st = cli_transport_setup(&c->ct, &c->s, &c->w, NULL, threads, 1, err);
+        c->mem = malloc(bytes);
+        if (c->mem == NULL) {
+            return gr_error_set(err, GR_ENOMEM, "out of memory (%zu bytes)", bytes);
+        }
+        st = gr_renderer_init(&c->r, &d, c->mem, bytes, err);
     }
     if (st != GR_OK) {
         return st;
     }
-    c->have_ct = 1;
+    gr_renderer_precompute(&c->r);
     if (pre_s != NULL) {
-        *pre_s = c->ct.precompute_s;
+        *pre_s = c->r.stats.precompute_s;
     }
-    gr_fl_set_transport(&c->fl, &c->ct.tr, c->s.render.method == GR_METHOD_REFERENCE,
-                        c->s.render.spp);
-#if GR_OPENMP
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
-#endif
-    for (v = 0; v < n; v++) {
-        gr_fl_prepare_range(&c->fl, (uint32_t)v, (uint32_t)v + 1u);
-    }
+    gr_renderer_prepare(&c->r);
     return GR_OK;
 }
 
@@ -132,7 +130,7 @@ void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
     for (y = 0; y < h; y++) {
         int x = 0;
         for (x = 0; x < w; x++) {
-            gr_fl_pixel_parts(&c->fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
+            gr_fl_pixel_parts(&c->r.fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
         }
     }
 }

@@ -94,25 +94,6 @@ const gr_allocator *cli_allocator(void);
 /* *out = a * b; 0 (and *out untouched) if it overflows size_t. */
 int cli_mul(size_t a, size_t b, size_t *out);
 
-/* The paper's transmission for `grotto render` (transport_cmd.c): the
- * fields loaded from the cache file or precomputed (and then saved to
- * it), and the sky projected. */
-typedef struct cli_transport {
-    gr_transport tr;
-    void *mem;
-    double precompute_s; /* seconds spent precomputing; 0 if loaded */
-    double ms_s;         /* seconds spent on the multiple-scattering grid */
-    double sunmap_s;     /* seconds spent on the sun map */
-    int loaded;          /* 1: the fields came from the cache file */
-} cli_transport;
-
-/* cache: a path or NULL (always precompute, never save). A stale or
- * damaged cache file is recomputed with a one-line notice on stderr
- * (even when quiet); failing to save it is a notice too, not an error. */
-gr_status cli_transport_setup(cli_transport *ct, const gr_scene *s, cli_world *w,
-                              const char *cache, int n_threads, int quiet, gr_error *err);
-void cli_transport_free(cli_transport *ct);
-
 int cli_render(int argc, char **argv);
 int cli_scene(int argc, char **argv);
 int cli_mesh(int argc, char **argv);

@@ -46,6 +46,7 @@ CC := $(CROSS_COMPILE)gcc
 AR := $(CROSS_COMPILE)ar
 endif
 AR ?= ar
+NM ?= $(if $(CROSS_COMPILE),$(CROSS_COMPILE)nm,nm)
 BUILD ?= build
 V ?= 0
 ifeq ($(V),1)
@@ -255,12 +256,41 @@ test: tests
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/oom.sh; fi
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
 	@CC="$(CC)" sh tests/check_float_eval.sh
+	@$(MAKE) --no-print-directory board-test
 	@$(MAKE) --no-print-directory check-install
 	@echo "all tests passed"
 
 golden: $(BUILD)/tests/shade/test_golden $(CLI)
 	GR_GOLDEN_UPDATE=1 $(RUN) ./$(BUILD)/tests/shade/test_golden
 	GR_GOLDEN_UPDATE=1 BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
+
+# demos/board.c on the host: the fields precomputed by the CLI into a cache
+# file, compiled into the binary (tools/bin2c.sh), the freestanding library
+# only (no io/); its PPM must be the CLI's bytes, and board.o must call no
+# allocator.
+BOARD := $(BUILD)/board
+.PHONY: board board-test
+board: $(BOARD)/board
+$(BOARD)/fields.cache $(BOARD)/cli.ppm: $(CLI) demos/board.ini
+	@mkdir -p $(BOARD)
+	$(Q)$(RUN) ./$(CLI) render demos/board.ini --threads 1 --quiet --cache $(BOARD)/fields.cache \
+	    -o $(BOARD)/cli.ppm
+$(BOARD)/fields.c: $(BOARD)/fields.cache tools/bin2c.sh
+	$(Q)sh tools/bin2c.sh $< board_fields >$@
+$(BOARD)/board.o: demos/board.c $(FLAGS_STAMP)
+	@mkdir -p $(BOARD)
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -c $< -o $@
+$(BOARD)/fields.o: $(BOARD)/fields.c
+	$(Q)$(CC) -std=c99 $(CFLAGS) $(ARCH_CFLAGS) -c $< -o $@
+$(BOARD)/board: $(BOARD)/board.o $(BOARD)/fields.o $(BUILD)/libgrotto-core.a
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $^ -o $@
+board-test: $(BOARD)/board $(BOARD)/cli.ppm
+	@if $(NM) -u $(BOARD)/board.o | grep -E ' (malloc|calloc|realloc|free|fopen|open)$$'; then \
+	  echo "board-test: FAIL: board.o calls the allocator or opens files"; exit 1; fi
+	@$(RUN) ./$(BOARD)/board >$(BOARD)/board.ppm
+	@cmp $(BOARD)/board.ppm $(BOARD)/cli.ppm || { echo "board-test: FAIL: demos/board.c's image is not the CLI's ($(BOARD)/board.ppm, $(BOARD)/cli.ppm)"; exit 1; }
+	@echo "board-test: demos/board.c rendered from its compiled-in fields, no heap: the CLI's bytes"
 
 # Installs into a scratch prefix and builds demos/hello.c through pkg-config.
 check-install: $(LIB) $(CLI)

@@ -1,0 +1,113 @@
+/*
+ * board.c - grotto as a board runs it: no file system, no heap, no
+ * threads. The paper's precomputed fields were made on a host
+ * (`grotto render demos/board.ini --cache fields.cache`) and are compiled
+ * into the binary (tools/bin2c.sh makes board_fields[] of the file); the
+ * renderer lives in one static array; the frame is rendered in bands of
+ * rows, each tone mapped and sent out as it is done, so the image is never
+ * whole in memory. The output is a binary PPM on stdout: on a host the C
+ * library's, on a bare-metal board semihosting's (make board-m4).
+ *
+ * The scene is demos/board.ini's, set in code; if the two ever differ, the
+ * fields' key does not match and the board says so (and exits 1) rather
+ * than render with fields of another scene.
+ *
+ * Build on the host (make test does, and compares the bytes with the CLI's):
+ *   make board && ./build/board/board > board.ppm
+ */
+#include <grotto/render.h>
+
+#include <stdio.h>
+
+extern const unsigned char board_fields[];
+extern const unsigned long board_fields_len;
+
+#define W 96
+#define H 72
+
+/* The renderer's block: gr_renderer_size of this scene is about 0.8 MB
+ * on a 64-bit host (main() checks; BOARD_MEM overrides). */
+#ifndef BOARD_MEM
+#define BOARD_MEM (1200u * 1024u)
+#endif
+static unsigned char mem[BOARD_MEM];
+static gr_renderer r;
+static uint8_t rgb8[3 * W * 16]; /* one band of 8-bit pixels */
+
+static void board_scene(gr_scene *s)
+{
+    gr_scene_default(s); /* the built-in Blue Grotto, render.method fast */
+    s->image.width = W;
+    s->image.height = H;
+    s->image.exposure = GR_R(5.5);
+    s->image.exposure_auto = 0;
+    s->render.floor_grid[0] = s->render.floor_grid[1] = 16;
+    s->render.volume_grid[0] = s->render.volume_grid[1] = 16;
+    s->render.volume_grid[2] = 2;
+    s->render.rays = 48;
+    s->render.steps = 8;
+    s->render.sun_map = 0; /* sun_visibility = traced */
+    s->waves.grid = 64;
+}
+
+static int put(const void *p, size_t n)
+{
+    return fwrite(p, 1, n, stdout) == n;
+}
+
+/* A band of rows: tone mapped as the PPM writer does, then out. */
+static gr_status band(void *user, const gr_image *rows, int y0, gr_error *err)
+{
+    const gr_scene *s = (const gr_scene *)user;
+    (void)y0;
+    if ((size_t)rows->width * (size_t)rows->height * 3u > sizeof rgb8) {
+        return gr_error_set(err, GR_ERANGE, "board: a band of %d rows is over the buffer",
+                            rows->height);
+    }
+    gr_image_to_srgb8_tone(rows, (float)s->image.exposure, (gr_tone)s->image.tone, rgb8);
+    if (!put(rgb8, (size_t)rows->width * (size_t)rows->height * 3u)) {
+        return gr_error_set(err, GR_EIO, "board: cannot write the image");
+    }
+    return GR_OK;
+}
+
+int main(void)
+{
+    static gr_scene scene;
+    gr_renderer_desc desc = {0};
+    gr_error err;
+    gr_cache_result why = GR_CACHE_OK;
+    size_t need = 0;
+    char head[32];
+    int n = 0;
+
+    board_scene(&scene);
+    desc.scene = &scene; /* the built-in cave, one thread, the rasterizer */
+    if (gr_renderer_size(&desc, &need, &err) != GR_OK) {
+        goto fail;
+    }
+    if (need > sizeof mem) {
+        fprintf(stderr, "board: the renderer needs %lu bytes, BOARD_MEM is %lu\n",
+                (unsigned long)need, (unsigned long)sizeof mem);
+        return 1;
+    }
+    if (gr_renderer_init(&r, &desc, mem, sizeof mem, &err) != GR_OK ||
+        gr_renderer_load_fields(&r, board_fields, (size_t)board_fields_len, &why, &err) != GR_OK) {
+        goto fail;
+    }
+    n = sprintf(head, "P6\n%d %d\n255\n", W, H);
+    if (n <= 0 || !put(head, (size_t)n)) {
+        fprintf(stderr, "board: cannot write the image\n");
+        return 1;
+    }
+    if (gr_renderer_frame_bands(&r, 0.0, band, &scene, &err) != GR_OK) {
+        goto fail;
+    }
+    fflush(stdout);
+    fprintf(stderr, "board: %dx%d from %lu bytes of fields, %lu of renderer (of %lu), no heap\n",
+            W, H, board_fields_len, (unsigned long)need, (unsigned long)sizeof mem);
+    return 0;
+fail:
+    fprintf(stderr, "board: %s\n", err.msg);
+    return 1;
+}

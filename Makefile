@@ -188,6 +188,8 @@ check:
 	    BUILD=$(BUILD)/m4 && \
 	  echo "check: the freestanding core and the whole library build for Cortex-M4F (arm-none-eabi)"; \
 	else echo "check: skipped the Cortex-M4F core build: no arm-none-eabi-gcc (apt-get install gcc-arm-none-eabi)"; fi
+	@$(MAKE) --no-print-directory board-m4
+	@$(MAKE) --no-print-directory board-m0plus
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
@@ -291,6 +293,53 @@ board-test: $(BOARD)/board $(BOARD)/cli.ppm
 	@$(RUN) ./$(BOARD)/board >$(BOARD)/board.ppm
 	@cmp $(BOARD)/board.ppm $(BOARD)/cli.ppm || { echo "board-test: FAIL: demos/board.c's image is not the CLI's ($(BOARD)/board.ppm, $(BOARD)/cli.ppm)"; exit 1; }
 	@echo "board-test: demos/board.c rendered from its compiled-in fields, no heap: the CLI's bytes"
+
+# demos/board.c on bare metal under QEMU (make board-m4, board-m0plus): the
+# core library and the board built with TOOLCHAIN=arm-none-eabi (Cortex-M4F,
+# its single-precision FPU) or arm-none-eabi-m0plus (no FPU: soft float),
+# linked with demos/mps2/ (start-up, memory map, semihosting), fed the
+# host's fields, run on QEMU's MPS2 (mps2-an386: M4; mps2-an385: an M3
+# running the M0+'s Thumb code); its PPM on stdout must be the host CLI's
+# bytes. make size prints both ELFs' sizes. Skipped, saying what to
+# install, without the cross compiler, newlib or qemu-system-arm.
+BOARD_FIELDS ?= $(BOARD)/fields.c
+.PHONY: board-m4 board-m0plus size
+$(BOARD)/board.elf: demos/board.c demos/mps2/startup.c demos/mps2/mps2.ld $(BOARD_FIELDS) \
+                    $(BUILD)/libgrotto-core.a
+	@mkdir -p $(BOARD)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DBOARD_SEMIHOST=1 \
+	    -nostartfiles -T demos/mps2/mps2.ld -Wl,--gc-sections demos/board.c demos/mps2/startup.c \
+	    $(BOARD_FIELDS) $(BUILD)/libgrotto-core.a -lc -lgcc -o $@
+BARE_MISSING = $(shell command -v arm-none-eabi-gcc >/dev/null 2>&1 || echo gcc-arm-none-eabi; \
+    printf '$(HASH)include <string.h>\n' | arm-none-eabi-gcc -x c -fsyntax-only - >/dev/null 2>&1 || \
+    echo libnewlib-arm-none-eabi; command -v qemu-system-arm >/dev/null 2>&1 || echo qemu-system-arm)
+define board_run
+	@if [ -n "$(strip $(BARE_MISSING))" ]; then \
+	  echo "$(1): skipped: missing $(strip $(BARE_MISSING)) (apt-get install $(strip $(BARE_MISSING)))"; \
+	else \
+	  $(MAKE) --no-print-directory $(BUILD)/$(1)/board/board.elf TOOLCHAIN=$(2) BUILD=$(BUILD)/$(1) \
+	      BOARD_FIELDS=$(CURDIR)/$(BOARD)/fields.c || { echo "$(1): FAIL: the build"; exit 1; }; \
+	  timeout 600 qemu-system-arm -M $(3) -nographic -monitor none -serial none \
+	      -semihosting-config enable=on,target=native -kernel $(BUILD)/$(1)/board/board.elf \
+	      >$(BUILD)/$(1)/board.ppm 2>$(BUILD)/$(1)/board.err; rc=$$?; \
+	  if [ $$rc -ne 0 ]; then echo "$(1): FAIL: the board exited $$rc: $$(cat $(BUILD)/$(1)/board.err)"; exit 1; fi; \
+	  cmp -s $(BUILD)/$(1)/board.ppm $(BOARD)/cli.ppm || \
+	    { echo "$(1): FAIL: $(BUILD)/$(1)/board.ppm is not the host CLI's $(BOARD)/cli.ppm"; exit 1; }; \
+	  echo "$(1): demos/board.c on $(3) under qemu-system-arm: the host CLI's bytes"; \
+	fi
+endef
+board-m4: $(BOARD)/fields.c $(BOARD)/cli.ppm
+	$(call board_run,board-m4,arm-none-eabi,mps2-an386)
+board-m0plus: $(BOARD)/fields.c $(BOARD)/cli.ppm
+	$(call board_run,board-m0plus,arm-none-eabi-m0plus,mps2-an385)
+size: board-m4 board-m0plus
+	@for b in board-m4 board-m0plus; do \
+	  [ -f $(BUILD)/$$b/board/board.elf ] && { echo "$$b: demos/board.c (text: code and read-only data, the fields' $$(wc -c <$(BOARD)/fields.cache) bytes among them; bss: the renderer's static block)"; \
+	    arm-none-eabi-size $(BUILD)/$$b/board/board.elf; \
+	    echo "$$b: the library alone (libgrotto-core.a, every object)"; \
+	    arm-none-eabi-size -t $(BUILD)/$$b/libgrotto-core.a | tail -n 1; }; \
+	done; true
 
 # Installs into a scratch prefix and builds demos/hello.c through pkg-config.
 check-install: $(LIB) $(CLI)

@@ -6,7 +6,8 @@
  * renderer lives in one static array; the frame is rendered in bands of
  * rows, each tone mapped and sent out as it is done, so the image is never
  * whole in memory. The output is a binary PPM on stdout: on a host the C
- * library's, on a bare-metal board semihosting's (make board-m4).
+ * library's, on a bare-metal board (BOARD_SEMIHOST=1) semihosting's, with
+ * demos/mps2/ as the board's start-up and memory map (make board-m4).
  *
  * The scene is demos/board.ini's, set in code; if the two ever differ, the
  * fields' key does not match and the board says so (and exits 1) rather
@@ -17,7 +18,22 @@
  */
 #include <grotto/render.h>
 
+#include <string.h>
+
+#ifndef BOARD_SEMIHOST
+#define BOARD_SEMIHOST 0
+#endif
+#if BOARD_SEMIHOST
+/* demos/mps2/startup.c: semihosting's SYS_WRITE to the host's fd */
+int board_write(int fd, const void *p, size_t n);
+#else
 #include <stdio.h>
+static int board_write(int fd, const void *p, size_t n)
+{
+    FILE *f = (fd == 2) ? stderr : stdout;
+    return fwrite(p, 1, n, f) == n && fflush(f) == 0;
+}
+#endif
 
 extern const unsigned char board_fields[];
 extern const unsigned long board_fields_len;
@@ -52,7 +68,28 @@ static void board_scene(gr_scene *s)
 
 static int put(const void *p, size_t n)
 {
-    return fwrite(p, 1, n, stdout) == n;
+    return board_write(1, p, n);
+}
+
+/* A line on stderr: the three strings, then a newline. */
+static void say(const char *a, const char *b, const char *c)
+{
+    (void)board_write(2, a, strlen(a));
+    (void)board_write(2, b, strlen(b));
+    (void)board_write(2, c, strlen(c));
+    (void)board_write(2, "\n", 1);
+}
+
+/* v in decimal at the end of buf[0 .. 24); returns its first character. */
+static char *dec(unsigned long v, char buf[24])
+{
+    char *p = buf + 23;
+    *p = '\0';
+    do {
+        *--p = (char)('0' + (v % 10u));
+        v /= 10u;
+    } while (v != 0 && p > buf);
+    return p;
 }
 
 /* A band of rows: tone mapped as the PPM writer does, then out. */
@@ -78,8 +115,8 @@ int main(void)
     gr_error err;
     gr_cache_result why = GR_CACHE_OK;
     size_t need = 0;
-    char head[32];
-    int n = 0;
+    char b1[24], b2[24];
+    static const char head[] = "P6\n96 72\n255\n"; /* W and H */
 
     board_scene(&scene);
     desc.scene = &scene; /* the built-in cave, one thread, the rasterizer */
@@ -87,27 +124,25 @@ int main(void)
         goto fail;
     }
     if (need > sizeof mem) {
-        fprintf(stderr, "board: the renderer needs %lu bytes, BOARD_MEM is %lu\n",
-                (unsigned long)need, (unsigned long)sizeof mem);
+        say("board: the renderer needs ", dec((unsigned long)need, b1), " bytes, over BOARD_MEM");
         return 1;
     }
     if (gr_renderer_init(&r, &desc, mem, sizeof mem, &err) != GR_OK ||
         gr_renderer_load_fields(&r, board_fields, (size_t)board_fields_len, &why, &err) != GR_OK) {
         goto fail;
     }
-    n = sprintf(head, "P6\n%d %d\n255\n", W, H);
-    if (n <= 0 || !put(head, (size_t)n)) {
-        fprintf(stderr, "board: cannot write the image\n");
+    if (!put(head, sizeof head - 1)) {
+        say("board: cannot write the image", "", "");
         return 1;
     }
     if (gr_renderer_frame_bands(&r, 0.0, band, &scene, &err) != GR_OK) {
         goto fail;
     }
-    fflush(stdout);
-    fprintf(stderr, "board: %dx%d from %lu bytes of fields, %lu of renderer (of %lu), no heap\n",
-            W, H, board_fields_len, (unsigned long)need, (unsigned long)sizeof mem);
+    say("board: 96x72, no heap; bytes of fields: ", dec(board_fields_len, b1),
+        "");
+    say("board: bytes of renderer: ", dec((unsigned long)need, b2), "");
     return 0;
 fail:
-    fprintf(stderr, "board: %s\n", err.msg);
+    say("board: ", err.msg, "");
     return 1;
 }

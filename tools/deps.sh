@@ -2,9 +2,10 @@
 # Installs what a build or the tests need and the machine lacks, through
 # apt-get (non-interactive; needs root). Does nothing when all is present.
 #   tools/deps.sh build   the PNG writer's header (libstb-dev)
-#   tools/deps.sh test    also cmocka, pkg-config, clang, python3, and the
+#   tools/deps.sh test    also cmocka, pkg-config, clang, python3, the
 #                         aarch64 cross compiler (and its C library) with
-#                         qemu-user
+#                         qemu-user, and arm-none-eabi-gcc with newlib and
+#                         qemu-system-arm (the bare-metal board demo)
 set -eu
 what=${1:-build}
 pkgs=""
@@ -25,6 +26,10 @@ if [ "$what" = test ]; then
     # compiler, and we install without recommends.
     need libc6-dev-arm64-cross sh -c 'printf "#include <limits.h>\n" | aarch64-linux-gnu-gcc -x c -fsyntax-only -'
     need qemu-user command -v qemu-aarch64
+    # demos/board.c on bare metal (make board-m4, board-m0plus)
+    need gcc-arm-none-eabi command -v arm-none-eabi-gcc
+    need libnewlib-arm-none-eabi sh -c 'printf "#include <string.h>\n" | arm-none-eabi-gcc -x c -fsyntax-only -'
+    need qemu-system-arm command -v qemu-system-arm
 fi
 [ -z "$pkgs" ] && exit 0
 if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null 2>&1; then

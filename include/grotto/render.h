@@ -101,7 +101,7 @@ typedef struct gr_renderer {
     gr_mesh mesh;            /* the cave (the built-in one lives in the block) */
     const gr_bvh *bvh;       /* NULL when the cave is empty */
     gr_sky sky;
-    gr_first_light fl;
+    gr_shader fl;
     gr_transport tr;         /* used when has_transport */
     int has_transport;       /* render.method fast or reference */
     int fields_ready;        /* the fast path's fields are computed or loaded */

@@ -1,14 +1,16 @@
 /*
  * grotto/shade.h - per-pixel radiance.
  *
- * First light (issue 2): a pinhole camera casts a ray per pixel against the
- * cave mesh (through its BVH) and the flat water plane y = 0. Water
- * shows L = R L_R with exact unpolarised Fresnel R, where L_R is the sky
- * and the sun disc along the mirror direction, or, when an occlusion ray
- * toward the mirror direction hits the cave, the rock's radiance there.
- * Rock is diffuse, lit by the sun (with a shadow ray) and by the sky through
- * a per-vertex sky visibility precomputed with a fixed set of rays. Under
- * the water the first light shows nothing yet (transmission is issue 6).
+ * gr_shader shades every method: what a camera ray (or a G-buffer sample
+ * of the rasterizer) sees. Water shows L_v = R L_R + T L_T (eq. 1): exact
+ * unpolarised Fresnel R, L_R the sky and the sun disc along the mirror
+ * direction or, when an occlusion ray toward it hits the cave, the rock's
+ * radiance there; T L_T the transmitted light of the transport set with
+ * gr_shader_set_transport (the fast path or the reference; none with
+ * render.method = first_light, the reflection only). Rock is diffuse, lit
+ * by the sun (with a shadow ray), by the sky through a per-vertex sky
+ * visibility precomputed with a fixed set of rays, and under the water by
+ * the transport's light.
  *
  * Pixels are areas: with render.samples = S each pixel is the mean of S x S
  * samples at the centres of its S x S sub-cells (a box filter, no jitter),
@@ -17,8 +19,8 @@
  * sum (the samples of pixel (x, y) are the larger image's pixels
  * (S x + a, S y + b), with the same camera rays and the same random keys).
  *
- * Memory: the caller owns every array; gr_first_light holds pointers.
- * Threads: gr_fl_render_rows is read-only on the context and writes only
+ * Memory: the caller owns every array; gr_shader holds pointers.
+ * Threads: gr_shader_render_rows is read-only on the context and writes only
  * its own rows, so rows may be rendered concurrently; the result does not
  * depend on how rows are split between threads.
  */
@@ -62,9 +64,9 @@ GR_API const char *gr_aov_name(gr_aov a);
 GR_API int gr_aov_from_name(const char *name);
 
 /* Rays per vertex of the sky-visibility precompute. */
-#define GR_FL_SKYVIS_RAYS 64
+#define GR_SHADER_SKYVIS_RAYS 64
 
-typedef struct gr_first_light {
+typedef struct gr_shader {
     const gr_scene *scene;
     const gr_mesh *mesh;   /* may have 0 triangles (open sea) */
     const gr_bvh *bvh;     /* over mesh; NULL: the exhaustive loops (the
@@ -78,19 +80,19 @@ typedef struct gr_first_light {
                             * pixel (S x + a, S y + b); equal to cam at S = 1 */
     const gr_waves *waves; /* NULL, or a flat model: a still mirror; else
                             * reflection uses the wavy normal of
-                            * gr_waves_sample (set by gr_fl_set_waves) */
+                            * gr_waves_sample (set by gr_shader_set_waves) */
     gr_vec3 *normals;      /* n_verts, caller-owned, filled by prepare */
     /* n_verts * 6: sky irradiance (RGB) at each vertex on the side its
      * normal points to, then on the other side; double-sided, because an
      * OBJ's winding may face either way. */
     gr_real *skyvis;
-    /* The paper's transmission (set by gr_fl_set_transport; NULL: none,
-     * the first light of issue 2) and how to evaluate it. */
+    /* The paper's transmission (set by gr_shader_set_transport; NULL: none,
+     * reflection only) and how to evaluate it. */
     const gr_transport *tr;
     int reference; /* 1: brute force (gr_transport_reference) */
     int spp;       /* samples per integral of the reference */
     gr_aov aov;    /* what the image shows */
-} gr_first_light;
+} gr_shader;
 
 /* Sets up the context for an image of width x height, with
  * scene->render.samples samples a side per pixel. bvh, if not NULL,
@@ -98,20 +100,20 @@ typedef struct gr_first_light {
  * point at n_verts and 6 * n_verts elements the caller owns. Does not yet
  * run the precompute. GR_OK, GR_EINVAL (bad camera, render.samples outside
  * [1, GR_SAMPLES_MAX]) or GR_ERANGE (S width or S height beyond an int). */
-GR_API gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
+GR_API gr_status gr_shader_init(gr_shader *fl, const gr_scene *scene, const gr_mesh *mesh,
                             const gr_bvh *bvh, const gr_sky *sky, int width, int height,
                             gr_vec3 *normals, gr_real *skyvis, gr_error *err);
 
 /* Precomputes the sky irradiance of vertices [v0, v1). Independent per
  * vertex: may be called concurrently on disjoint ranges. */
-GR_API void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1);
+GR_API void gr_shader_prepare_range(gr_shader *fl, uint32_t v0, uint32_t v1);
 
 /* Adds the transmitted light of tr (which must outlive the context and
  * have its fields precomputed or loaded, and its sky set) to the water,
  * and light under the water to the rock: fast (reference 0) or by brute
- * force with spp samples per integral. Call before gr_fl_prepare_range.
- * tr NULL: first light again. */
-GR_API void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int reference,
+ * force with spp samples per integral. Call before gr_shader_prepare_range.
+ * tr NULL: reflection only again. */
+GR_API void gr_shader_set_transport(gr_shader *fl, const gr_transport *tr, int reference,
                                 int spp);
 
 /* Renders rows [y0, y1) into img (width and height as given to init):
@@ -119,50 +121,50 @@ GR_API void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int 
  * pixel centres (one ray through the pixel's centre at S = 1), summed in
  * row-major order (sub-row b outer, sub-column a inner) and divided by
  * S * S, in linear radiance of the AOV chosen. */
-GR_API void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img);
+GR_API void gr_shader_render_rows(const gr_shader *fl, int y0, int y1, gr_image *img);
 
 /* Lets reflection use the wavy normal of waves (at the time of its last
  * gr_waves_update) where a view ray meets the mean surface y = 0; NULL
  * restores the still mirror. Transmission (a later issue) keeps the flat
  * surface, as in the paper. waves must outlive the context. */
-GR_API void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves);
+GR_API void gr_shader_set_waves(gr_shader *fl, const gr_waves *waves);
 
 /* Shades the band gb holds, from what the rasterizer saw at each sample:
  * GR_GB_ROCK samples (triangle id = cave triangle index) as rock,
  * GR_GB_WATER samples (the surface grid: world position and interpolated
  * wavy normal) as water, and the rest along the camera ray as
- * gr_fl_radiance does (the sea beyond the grid, the sky). gb is drawn with
+ * gr_shader_radiance does (the sea beyond the grid, the sky). gb is drawn with
  * the sample grid's camera (fl->sub: S width columns, and rows gb->y0 ..
  * gb->y1 of its S height rows); the pixels of img whose S sample rows all
  * lie in the band get the mean of their S x S samples, in the order of
- * gr_fl_render_rows, so bands should start and end on multiples of S. At
+ * gr_shader_render_rows, so bands should start and end on multiples of S. At
  * S = 1 the band's rows are img's rows. */
-GR_API void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img);
+GR_API void gr_shader_shade_gbuffer(const gr_shader *fl, const gr_gbuffer *gb, gr_image *img);
 
-/* gr_fl_render_rows and gr_fl_shade_gbuffer into part of an image: rows
+/* gr_shader_render_rows and gr_shader_shade_gbuffer into part of an image: rows
  * holds the image's rows y_first .. y_first + rows->height - 1 (its width
  * the image's), and only those are written (a band of a frame that is
  * never whole in memory). The same values as into the whole image. */
-GR_API void gr_fl_render_rows_into(const gr_first_light *fl, int y0, int y1, gr_image *rows,
+GR_API void gr_shader_render_rows_into(const gr_shader *fl, int y0, int y1, gr_image *rows,
                                    int y_first);
-GR_API void gr_fl_shade_gbuffer_into(const gr_first_light *fl, const gr_gbuffer *gb,
+GR_API void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb,
                                      gr_image *rows, int y_first);
 
 /* Everything one pixel shows, in parts (what the AOVs pick from). */
-typedef struct gr_fl_pixel {
+typedef struct gr_shader_pixel {
     gr_tr_parts w; /* water: R L_R and the transmitted parts (zero if none) */
     gr_vec3 rock;  /* rock seen directly */
     gr_vec3 other; /* sky and sun seen directly */
     int water;     /* 1 if the pixel sees the water */
-} gr_fl_pixel;
+} gr_shader_pixel;
 
 /* The parts of pixel (x, y) along the camera ray through its centre (the
- * ray-cast path, as gr_fl_render_rows at S = 1; one ray whatever
+ * ray-cast path, as gr_shader_render_rows at S = 1; one ray whatever
  * render.samples; for measurements). */
-GR_API void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out);
+GR_API void gr_shader_pixel_parts(const gr_shader *fl, int x, int y, gr_shader_pixel *out);
 
 /* Radiance along one camera ray (for tests and probes). */
-GR_API gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray);
+GR_API gr_vec3 gr_shader_radiance(const gr_shader *fl, const gr_ray *ray);
 
 #ifdef __cplusplus
 }

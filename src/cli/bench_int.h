@@ -33,7 +33,7 @@ void cli_help_bench_paper(void);
  * floor-sky, scatter-sun, scatter-sky, rock-below, multiple. */
 #define BT_N_PARTS 8
 extern const char *const bt_part_names[BT_N_PARTS];
-gr_vec3 bt_part(const gr_fl_pixel *p, int k);
+gr_vec3 bt_part(const gr_shader_pixel *p, int k);
 
 /* A scene's shading context with its transport. */
 typedef struct bt_ctx {
@@ -50,16 +50,16 @@ typedef struct bt_ctx {
 gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error *err);
 void bt_free(bt_ctx *c);
 /* Every pixel's parts into px[w * h], at the pixel centres. */
-void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px);
+void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_shader_pixel *px);
 /* The parts of scene s at w x h into a fresh array (free()); the seconds
  * of the pixels (not the setup) in *secs (may be NULL). */
-gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
+gr_shader_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
                        double *secs, gr_error *err);
 /* sqrt(sum |a - b|^2 / sum |b|^2) of part k over b's water pixels. */
-double bt_rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int k);
+double bt_rel_rmse(const gr_shader_pixel *a, const gr_shader_pixel *b, size_t n, int k);
 /* The mean of part k (channels averaged) over the water pixels of mask
  * (NULL: all of them). */
-double bt_region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k);
+double bt_region_mean(const gr_shader_pixel *a, const unsigned char *mask, size_t n, int k);
 /* The scene of o and its world, for the fast path; *all: the threads the
  * benchmarks run on. */
 gr_status bt_load(const cli_scene_opts *o, gr_scene *s, cli_world *world, int *all,

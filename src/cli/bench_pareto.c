@@ -147,7 +147,7 @@ static uint64_t scene_key(const gr_scene *s, const cli_world *world, int w, int 
  * scatter-sun, scatter-sky, rock-below, multiple). */
 #define PT_FLOATS (1 + 7 * 3)
 
-static void pack(const gr_fl_pixel *p, float *f)
+static void pack(const gr_shader_pixel *p, float *f)
 {
     const gr_vec3 v[7] = {p->w.refl,     p->w.floor_sun,  p->w.floor_sky, p->w.scat_sun,
                           p->w.scat_sky, p->w.rock_below, p->w.multi};
@@ -160,7 +160,7 @@ static void pack(const gr_fl_pixel *p, float *f)
     }
 }
 
-static void unpack(const float *f, gr_fl_pixel *p)
+static void unpack(const float *f, gr_shader_pixel *p)
 {
     gr_vec3 *v[7];
     int k = 0;
@@ -180,12 +180,12 @@ static void unpack(const float *f, gr_fl_pixel *p)
 
 /* The converged reference of s at w x h: read from the cache directory,
  * or rendered and written there (a failure to write is a notice). */
-static gr_fl_pixel *converged(const gr_scene *base, cli_world *world, int w, int h, int spp,
+static gr_shader_pixel *converged(const gr_scene *base, cli_world *world, int w, int h, int spp,
                               int threads, const char *cache, gr_error *err)
 {
     gr_scene t = *base;
     size_t n = (size_t)w * (size_t)h, i = 0;
-    gr_fl_pixel *px = NULL;
+    gr_shader_pixel *px = NULL;
     float *f = NULL;
     char path[4096];
     uint64_t key = 0;
@@ -205,7 +205,7 @@ static gr_fl_pixel *converged(const gr_scene *base, cli_world *world, int w, int
     sec.count = (uint64_t)PT_FLOATS * n;
     sec.data = f;
     if (gr_cache_read(path, key, &sec, 1, &why, &e2) == GR_OK) {
-        px = (gr_fl_pixel *)cli_malloc(sizeof(gr_fl_pixel) * n);
+        px = (gr_shader_pixel *)cli_malloc(sizeof(gr_shader_pixel) * n);
         for (i = 0; px != NULL && i < n; i++) {
             unpack(&f[i * PT_FLOATS], &px[i]);
         }
@@ -239,7 +239,7 @@ static int cmp_double(const void *a, const void *b)
  * or of the transmission (refl 0), and its 99th-percentile pixel error
  * (the channels' mean absolute difference over the reference's mean),
  * over the reference's water pixels. */
-static void sum_error(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int refl,
+static void sum_error(const gr_shader_pixel *a, const gr_shader_pixel *b, size_t n, int refl,
                       double *rmse, double *p99)
 {
     double num = 0.0, den = 0.0, mean = 0.0;
@@ -304,11 +304,11 @@ static gr_status apply_setting(const gr_scene *base, const pt_setting *ps, gr_sc
 
 /* Measures setting ps of scene base against ref into *pt. */
 static gr_status measure(const gr_scene *base, cli_world *world, const pt_setting *ps, int w,
-                         int h, int runs, int threads, const gr_fl_pixel *ref, pt_point *pt,
+                         int h, int runs, int threads, const gr_shader_pixel *ref, pt_point *pt,
                          gr_error *err)
 {
     bt_ctx c;
-    gr_fl_pixel *px = NULL;
+    gr_shader_pixel *px = NULL;
     double fr[16];
     size_t n = (size_t)w * (size_t)h;
     int r = 0, k = 0;
@@ -318,7 +318,7 @@ static gr_status measure(const gr_scene *base, cli_world *world, const pt_settin
     c.w = *world;
     pt->set = ps;
     pt->key = scene_key(&c.s, world, w, h);
-    px = (gr_fl_pixel *)cli_malloc(sizeof(gr_fl_pixel) * n);
+    px = (gr_shader_pixel *)cli_malloc(sizeof(gr_shader_pixel) * n);
     if (st == GR_OK && px == NULL) {
         st = gr_error_set(err, GR_ENOMEM, "out of memory for %dx%d pixels", w, h);
     }
@@ -549,7 +549,7 @@ int cli_bench_pareto(int argc, char **argv)
         cli_scene_opts o;
         gr_scene s;
         cli_world world;
-        gr_fl_pixel *ref = NULL;
+        gr_shader_pixel *ref = NULL;
         pt_point pt[PT_MAX_POINTS];
         unsigned char ff[PT_MAX_POINTS], ft[PT_MAX_POINTS];
         char name[256];

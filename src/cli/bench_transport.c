@@ -37,7 +37,7 @@ const char *const bt_part_names[BT_N_PARTS] = {"reflection", "transmission", "fl
                                                 "floor-sky",  "scatter-sun",  "scatter-sky",
                                                 "rock-below", "multiple"};
 
-gr_vec3 bt_part(const gr_fl_pixel *p, int k)
+gr_vec3 bt_part(const gr_shader_pixel *p, int k)
 {
     const gr_tr_parts *w = &p->w;
     switch (k) {
@@ -120,7 +120,7 @@ gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error
 }
 
 /* Every pixel's parts into px[w * h]. */
-void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
+void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_shader_pixel *px)
 {
     int y = 0;
     (void)threads;
@@ -130,13 +130,13 @@ void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_fl_pixel *px)
     for (y = 0; y < h; y++) {
         int x = 0;
         for (x = 0; x < w; x++) {
-            gr_fl_pixel_parts(&c->r.fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
+            gr_shader_pixel_parts(&c->r.fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
         }
     }
 }
 
 /* sqrt(sum |a - b|^2 / sum |b|^2) of part k over the water pixels. */
-double bt_rel_rmse(const gr_fl_pixel *a, const gr_fl_pixel *b, size_t n, int k)
+double bt_rel_rmse(const gr_shader_pixel *a, const gr_shader_pixel *b, size_t n, int k)
 {
     double num = 0.0, den = 0.0;
     size_t i = 0;
@@ -190,7 +190,7 @@ static size_t under_roof(const gr_scene *s, const cli_world *world, int w, int h
 
 /* Mean of part k (channels averaged) over the water pixels of mask
  * (NULL: all of them). */
-double bt_region_mean(const gr_fl_pixel *a, const unsigned char *mask, size_t n, int k)
+double bt_region_mean(const gr_shader_pixel *a, const unsigned char *mask, size_t n, int k)
 {
     double sum = 0.0;
     size_t i = 0, m = 0;
@@ -215,11 +215,11 @@ static int shared_part(const gr_scene *s, int k)
 }
 
 /* The parts of scene s (with its method) at w x h into a fresh array. */
-gr_fl_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
+gr_shader_pixel *bt_render(const gr_scene *s, cli_world *world, int w, int h, int threads,
                               double *secs, gr_error *err)
 {
     bt_ctx c;
-    gr_fl_pixel *px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)w * (size_t)h);
+    gr_shader_pixel *px = (gr_shader_pixel *)malloc(sizeof(gr_shader_pixel) * (size_t)w * (size_t)h);
     double t0 = 0;
     memset(&c, 0, sizeof c);
     c.s = *s;
@@ -274,7 +274,7 @@ int cli_bench_transport(int argc, char **argv)
     double roof_ref[BT_N_PARTS], roof_ref2[BT_N_PARTS], roof_fast[BT_N_PARTS];
     size_t n_roof = 0;
     unsigned char *mask = NULL;
-    gr_fl_pixel *ref = NULL, *ref2 = NULL, *fast = NULL, *grid = NULL, *paper = NULL,
+    gr_shader_pixel *ref = NULL, *ref2 = NULL, *fast = NULL, *grid = NULL, *paper = NULL,
                 *occl = NULL;
     gr_status st = GR_OK;
 
@@ -334,13 +334,13 @@ int cli_bench_transport(int argc, char **argv)
         for (pass = 0; pass < 2 && st == GR_OK; pass++) {
             int th = (pass == 0) ? 1 : all;
             bt_ctx c;
-            gr_fl_pixel *px = NULL;
+            gr_shader_pixel *px = NULL;
             double pre = 0, t0 = 0;
             memset(&c, 0, sizeof c);
             c.s = s;
             c.w = world;
             st = bt_setup(&c, fw, fh, th, &pre, &err);
-            px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)fw * (size_t)fh);
+            px = (gr_shader_pixel *)malloc(sizeof(gr_shader_pixel) * (size_t)fw * (size_t)fh);
             if (st == GR_OK && px == NULL) {
                 st = gr_error_set(&err, GR_ENOMEM, "out of memory");
             }
@@ -616,7 +616,7 @@ int cli_bench_paper(int argc, char **argv)
         }
         if (st == GR_OK) {
             bt_ctx c;
-            gr_fl_pixel *px = (gr_fl_pixel *)malloc(sizeof(gr_fl_pixel) * (size_t)fw * (size_t)fh);
+            gr_shader_pixel *px = (gr_shader_pixel *)malloc(sizeof(gr_shader_pixel) * (size_t)fw * (size_t)fh);
             double t0 = 0;
             memset(&c, 0, sizeof c);
             c.s = s;

@@ -361,7 +361,7 @@ gr_status gr_renderer_init(gr_renderer *r, const gr_renderer_desc *desc, void *m
     st = gr_sky_init(&r->sky, &s->sky, &s->sun,
                      (s->sky.kind == GR_SKY_ENVMAP) ? desc->envmap : NULL, err);
     if (st == GR_OK) {
-        st = gr_fl_init(&r->fl, s, &r->mesh, r->bvh, &r->sky, s->image.width, s->image.height,
+        st = gr_shader_init(&r->fl, s, &r->mesh, r->bvh, &r->sky, s->image.width, s->image.height,
                         (gr_vec3 *)(void *)(m + p.o_normals), (gr_real *)(void *)(m + p.o_skyvis),
                         err);
     }
@@ -510,7 +510,7 @@ static void ms_item(gr_renderer *r, uint32_t i)
 
 static void sky_light_item(gr_renderer *r, uint32_t v)
 {
-    gr_fl_prepare_range(&r->fl, v, v + 1u);
+    gr_shader_prepare_range(&r->fl, v, v + 1u);
 }
 
 void gr_renderer_prepare(gr_renderer *r)
@@ -539,7 +539,7 @@ void gr_renderer_prepare(gr_renderer *r)
         gr_transport_set_sky(&r->tr, &r->sky);
     }
     if (r->has_transport) {
-        gr_fl_set_transport(&r->fl, &r->tr, r->scene->render.method == GR_METHOD_REFERENCE,
+        gr_shader_set_transport(&r->fl, &r->tr, r->scene->render.method == GR_METHOD_REFERENCE,
                             r->scene->render.spp);
     }
     r->stats.sky_light_s = run_step(r, "sky light", r->mesh.n_verts, sky_light_item);
@@ -594,7 +594,7 @@ static void band_item(void *ctx, uint32_t i, int me)
         tb = now(r);
         r->raster_s[me] += tb - ta;
         if (st == GR_OK) {
-            gr_fl_shade_gbuffer_into(&r->fl, &r->gbs[me], out, y_first);
+            gr_shader_shade_gbuffer_into(&r->fl, &r->gbs[me], out, y_first);
             r->shade_s[me] += now(r) - tb;
         } else if (r->fail[me].code == GR_OK || b < r->fail_band[me]) {
             r->fail[me] = e;
@@ -605,7 +605,7 @@ static void band_item(void *ctx, uint32_t i, int me)
         int y0 = b * BAND_ROWS;
         int y1 = (y0 + BAND_ROWS < h) ? (y0 + BAND_ROWS) : h;
         double ta = now(r);
-        gr_fl_render_rows_into(&r->fl, y0, y1, out, y_first);
+        gr_shader_render_rows_into(&r->fl, y0, y1, out, y_first);
         r->shade_s[me] += now(r) - ta;
     }
     /* by band index, not a shared count (threads would race on it): the
@@ -626,7 +626,7 @@ static gr_status frame_begin(gr_renderer *r, double t, frame_ctx *f, gr_error *e
     for (i = 0; i < r->n_threads; i++) {
         r->raster_s[i] = r->shade_s[i] = 0.0;
     }
-    gr_fl_set_waves(&r->fl, r->waves);
+    gr_shader_set_waves(&r->fl, r->waves);
     if (r->d.primary != GR_PRIMARY_RASTER) {
         f->n_bands = (s->image.height + BAND_ROWS - 1) / BAND_ROWS;
         return GR_OK;

@@ -58,28 +58,28 @@ static void unload(world *w) { gr_test_world_free(w); }
  * loops. */
 static void render(world *w, gr_image *img, int reverse, int oracle)
 {
-    gr_first_light fl;
+    gr_shader fl;
     gr_error err;
     int y = 0;
     img->width = W;
     img->height = H;
     img->rgb = malloc(sizeof(float) * 3 * W * H);
     assert_non_null(img->rgb);
-    assert_int_equal(gr_fl_init(&fl, &w->scene, &w->mesh, oracle ? NULL : w->bvh, &w->sky, W, H,
+    assert_int_equal(gr_shader_init(&fl, &w->scene, &w->mesh, oracle ? NULL : w->bvh, &w->sky, W, H,
                                 w->normals, w->skyvis, &err),
                      GR_OK);
     if (reverse) {
         uint32_t v = w->mesh.n_verts;
         while (v > 0) {
             v--;
-            gr_fl_prepare_range(&fl, v, v + 1);
+            gr_shader_prepare_range(&fl, v, v + 1);
         }
         for (y = H - 1; y >= 0; y--) {
-            gr_fl_render_rows(&fl, y, y + 1, img);
+            gr_shader_render_rows(&fl, y, y + 1, img);
         }
     } else {
-        gr_fl_prepare_range(&fl, 0, w->mesh.n_verts);
-        gr_fl_render_rows(&fl, 0, H, img);
+        gr_shader_prepare_range(&fl, 0, w->mesh.n_verts);
+        gr_shader_render_rows(&fl, 0, H, img);
     }
 }
 

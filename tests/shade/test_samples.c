@@ -3,8 +3,8 @@
  * samples per pixel, at the centres of its S x S sub-cells.
  *
  * Checked:
- *  - the ray caster (gr_fl_render_rows) and the G-buffer shader
- *    (gr_fl_shade_gbuffer, from rasterized bands) at S give the bits of the
+ *  - the ray caster (gr_shader_render_rows) and the G-buffer shader
+ *    (gr_shader_shade_gbuffer, from rasterized bands) at S give the bits of the
  *    image S times as wide and as tall rendered at S = 1 and averaged in
  *    S x S blocks here, with the float sum in the library's order (sub-row
  *    outer, sub-column inner, divided by S * S): the samples are that
@@ -61,17 +61,17 @@ static void unload(world *w) { gr_test_world_free(w); }
 
 /* A first-light context for a width x height image at s samples a side,
  * its sky light precomputed. */
-static void context(world *w, gr_first_light *fl, int width, int height, int s)
+static void context(world *w, gr_shader *fl, int width, int height, int s)
 {
     gr_error err;
     w->scene.render.samples = s;
-    assert_int_equal(gr_fl_init(fl, &w->scene, &w->mesh, w->bvh, &w->sky, width, height,
+    assert_int_equal(gr_shader_init(fl, &w->scene, &w->mesh, w->bvh, &w->sky, width, height,
                                 w->normals, w->skyvis, &err),
                      GR_OK);
     assert_int_equal(fl->samples, s);
     assert_int_equal(fl->sub.width, s * width);
     assert_int_equal(fl->sub.height, s * height);
-    gr_fl_prepare_range(fl, 0, w->mesh.n_verts);
+    gr_shader_prepare_range(fl, 0, w->mesh.n_verts);
 }
 
 static void image(gr_image *img, int width, int height)
@@ -120,7 +120,7 @@ static void assert_same_image(const gr_image *a, const gr_image *b)
  * image at S = 1. */
 static void raycast_case(world *w, int width, int height, int s, gr_aov aov)
 {
-    gr_first_light fs, fb;
+    gr_shader fs, fb;
     gr_image small, big, mean;
     int y = 0;
     context(w, &fs, width, height, s);
@@ -130,9 +130,9 @@ static void raycast_case(world *w, int width, int height, int s, gr_aov aov)
     image(&big, s * width, s * height);
     image(&mean, width, height);
     for (y = height - 1; y >= 0; y--) {
-        gr_fl_render_rows(&fs, y, y + 1, &small);
+        gr_shader_render_rows(&fs, y, y + 1, &small);
     }
-    gr_fl_render_rows(&fb, 0, s * height, &big);
+    gr_shader_render_rows(&fb, 0, s * height, &big);
     box_mean(&big, s, &mean);
     assert_same_image(&small, &mean);
     free(small.rgb);
@@ -154,7 +154,7 @@ static void raycast_equals_larger_image(void **state)
 
 /* Draws the cave into g (the sample grid of fl) band by band, bands of
  * rows sample rows, in reverse order if reverse, shading each into img. */
-static void raster_render(world *w, const gr_first_light *fl, int rows, int reverse, gr_image *img)
+static void raster_render(world *w, const gr_shader *fl, int rows, int reverse, gr_image *img)
 {
     gr_raster_frame fr;
     gr_raster_mesh m;
@@ -178,7 +178,7 @@ static void raster_render(world *w, const gr_first_light *fl, int rows, int reve
         int b = reverse ? (n - 1 - k) : k;
         int y0 = b * rows, y1 = (y0 + rows < fl->sub.height) ? (y0 + rows) : fl->sub.height;
         assert_int_equal(gr_raster_band(&fr, &m, 1, y0, y1, &gb, &err), GR_OK);
-        gr_fl_shade_gbuffer(fl, &gb, img);
+        gr_shader_shade_gbuffer(fl, &gb, img);
     }
     free(mem);
     free(xf);
@@ -187,7 +187,7 @@ static void raster_render(world *w, const gr_first_light *fl, int rows, int reve
 static void gbuffer_equals_larger_image(void **state)
 {
     world w;
-    gr_first_light fs, fb;
+    gr_shader fs, fb;
     gr_image small, again, big, mean;
     const int W = 16, H = 12, S = 3;
     (void)state;
@@ -216,7 +216,7 @@ static void gbuffer_equals_larger_image(void **state)
 static void gbuffer_partial_band(void **state)
 {
     world w;
-    gr_first_light fl;
+    gr_shader fl;
     gr_raster_frame fr;
     gr_raster_mesh m;
     gr_raster_vertex *xf = NULL;
@@ -245,7 +245,7 @@ static void gbuffer_partial_band(void **state)
     m.id_offset = 0;
     m.what = GR_GB_ROCK;
     assert_int_equal(gr_raster_band(&fr, &m, 1, 4, 13, &gb, &err), GR_OK);
-    gr_fl_shade_gbuffer(&fl, &gb, &img);
+    gr_shader_shade_gbuffer(&fl, &gb, &img);
     for (y = 0; y < H; y++) {
         if (y == 2 || y == 3) {
             assert_memory_equal(&img.rgb[y * row], &whole.rgb[y * row], sizeof(float) * row);
@@ -419,14 +419,14 @@ static void horizon_coverage(void **state)
     w.scene.camera.vfov = 30.0f;
     for (i = 0; i < N_COUNTS; i++) {
         int s = sample_counts[i];
-        gr_first_light fl;
+        gr_shader fl;
         gr_image img;
         half h;
         coverage cv;
         context(&w, &fl, W, H, s);
         fl.aov = GR_AOV_WATER_MASK;
         image(&img, W, H);
-        gr_fl_render_rows(&fl, 0, H, &img);
+        gr_shader_render_rows(&fl, 0, H, &img);
         {
             /* d.y of gr_camera_ray at image point (x, y): fwd.y + sx right.y
              * + sy up.y, sx = (2x/W - 1) aspect t, sy = (1 - 2y/H) t. */
@@ -465,7 +465,7 @@ static void triangle_coverage(void **state)
     w.scene.camera.vfov = 30.0f;
     for (i = 0; i < N_COUNTS; i++) {
         int s = sample_counts[i];
-        gr_first_light fl;
+        gr_shader fl;
         gr_raster_frame fr;
         gr_raster_vertex xf[3];
         gr_raster_mesh m;
@@ -536,7 +536,7 @@ static void triangle_coverage(void **state)
         for (y0 = 0; y0 < fl.sub.height; y0 += rows) {
             int y1 = (y0 + rows < fl.sub.height) ? (y0 + rows) : fl.sub.height;
             assert_int_equal(gr_raster_band(&fr, &m, 1, y0, y1, &gb, &err), GR_OK);
-            gr_fl_shade_gbuffer(&fl, &gb, &img);
+            gr_shader_shade_gbuffer(&fl, &gb, &img);
         }
         /* The edges are the rasterizer's own (exact in double): only a
          * centre on an edge, which the top-left rule decides, is
@@ -554,22 +554,22 @@ static void triangle_coverage(void **state)
 static void samples_out_of_range(void **state)
 {
     world w;
-    gr_first_light fl;
+    gr_shader fl;
     gr_error err;
     (void)state;
     load(&w, 0);
     w.scene.render.samples = 0;
-    assert_int_equal(gr_fl_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 8, 6, w.normals, w.skyvis,
+    assert_int_equal(gr_shader_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 8, 6, w.normals, w.skyvis,
                                 &err),
                      GR_EINVAL);
     assert_string_equal(err.msg, "render.samples = 0: out of range [1, 16]");
     w.scene.render.samples = 17;
-    assert_int_equal(gr_fl_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 8, 6, w.normals, w.skyvis,
+    assert_int_equal(gr_shader_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 8, 6, w.normals, w.skyvis,
                                 &err),
                      GR_EINVAL);
     assert_string_equal(err.msg, "render.samples = 17: out of range [1, 16]");
     w.scene.render.samples = 16;
-    assert_int_equal(gr_fl_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 200000000, 6, w.normals,
+    assert_int_equal(gr_shader_init(&fl, &w.scene, &w.mesh, NULL, &w.sky, 200000000, 6, w.normals,
                                 w.skyvis, &err),
                      GR_ERANGE);
     assert_string_equal(err.msg, "render.samples = 16: the sample grid of a 200000000 x 6 image "

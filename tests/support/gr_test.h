@@ -103,7 +103,7 @@ uint64_t gr_test_fnv_word(uint64_t h, uint32_t w);
 
 /* ---- a scene's world for the shading tests ----------------------------------- */
 
-/* What gr_fl_init needs besides the scene: the cave's mesh and BVH, the
+/* What gr_shader_init needs besides the scene: the cave's mesh and BVH, the
  * per-vertex arrays first light fills, and the sky. */
 typedef struct gr_test_world {
     gr_scene scene;

@@ -1,8 +1,9 @@
 /*
- * first_light.c - the first renderer: a ray per pixel against the cave and
- * the flat sea, occluded reflection of sky and sun, plainly shaded rock.
+ * shader.c - what a camera ray or a G-buffer sample sees, for every
+ * method: occluded reflection of sky and sun, the rock, and the transport's
+ * transmitted light where one is set (src/transport/).
  *
- * What it computes (Kakuta et al. eq. 1-3 with T L_T left out):
+ * What it computes (Kakuta et al. eq. 1-3; T L_T from the transport):
  *   water (y = 0, flat, normal +y):  L = R(cos_i) L_R, with R the exact
  *     unpolarised Fresnel reflectance air -> water and L_R the sky and the
  *     sun disc along the mirror direction, or, where an occlusion ray along
@@ -12,19 +13,19 @@
  *     E_sun = L^sun cos(theta) V(sun) with a shadow ray; E_sky from a
  *     per-vertex precompute (below), interpolated with the hit's
  *     barycentrics; E_ambient the scene's cave.ambient stand-in for the
- *     light the water sends up, which first light does not compute: the
+ *     light the water sends up, which the model does not compute: the
  *     irradiance from a uniform glowing plane below, cave.ambient on a
  *     surface facing down, scaled by the view factor (1 - n.y) / 2.
- *   under the water (y < 0): nothing yet (transmission is issue 6), so
- *     rock below the waterline is black.
+ *   under the water (y < 0): the transport's light (gr_tr_rock_fn); with
+ *     no transport set, none: rock below the waterline is black.
  * Sky irradiance per vertex: E = integral of L_sky V cos over the
- * hemisphere, estimated with GR_FL_SKYVIS_RAYS cosine-distributed rays
+ * hemisphere, estimated with GR_SHADER_SKYVIS_RAYS cosine-distributed rays
  * (E ~ pi / n * sum of L_sky over unoccluded rays), stratified on an 8 x 8
  * grid with jitter from a hash of (seed, vertex, ray): the same numbers on
  * every machine and thread count. Both sides of every vertex are
  * precomputed, since a mesh's winding may face either way.
  * Self-intersection policy: secondary rays start at the hit point moved
- * GR_FL_EPS along the normal on the side they leave from, with tmin 0.
+ * GR_SHADER_EPS along the normal on the side they leave from, with tmin 0.
  * Pixels are areas (render.samples = S): a pixel is the mean of the S x S
  * samples at its sub-cell centres, which are the pixels of the sample grid
  * (an image S times as large, camera fl->sub) with that image's camera
@@ -36,10 +37,10 @@
 #include "grotto/shade.h"
 #include "grotto/optics.h"
 
-#define GR_FL_EPS GR_R(1e-3) /* m: offset of secondary ray origins */
-#define GR_FL_FAR GR_R(1e30) /* "infinite" tmax */
+#define GR_SHADER_EPS GR_R(1e-3) /* m: offset of secondary ray origins */
+#define GR_SHADER_FAR GR_R(1e30) /* "infinite" tmax */
 
-gr_status gr_fl_init(gr_first_light *fl, const gr_scene *scene, const gr_mesh *mesh,
+gr_status gr_shader_init(gr_shader *fl, const gr_scene *scene, const gr_mesh *mesh,
                      const gr_bvh *bvh, const gr_sky *sky, int width, int height,
                      gr_vec3 *normals, gr_real *skyvis, gr_error *err)
 {
@@ -96,7 +97,7 @@ static void basis(gr_vec3 n, gr_vec3 *t, gr_vec3 *b)
 
 /* The two ray queries, through the BVH or (bvh NULL) the exhaustive
  * loops, which give the same bits. */
-static int closest(const gr_first_light *fl, const gr_ray *r, gr_hit *h)
+static int closest(const gr_shader *fl, const gr_ray *r, gr_hit *h)
 {
     if (fl->mesh->n_tris == 0) {
         return 0;
@@ -104,7 +105,7 @@ static int closest(const gr_first_light *fl, const gr_ray *r, gr_hit *h)
     return (fl->bvh != NULL) ? gr_bvh_intersect(fl->bvh, r, h) : gr_mesh_intersect(fl->mesh, r, h);
 }
 
-static int occluded(const gr_first_light *fl, gr_vec3 org, gr_vec3 dir)
+static int occluded(const gr_shader *fl, gr_vec3 org, gr_vec3 dir)
 {
     gr_ray r;
     if (fl->mesh->n_tris == 0) {
@@ -113,22 +114,22 @@ static int occluded(const gr_first_light *fl, gr_vec3 org, gr_vec3 dir)
     r.org = org;
     r.dir = dir;
     r.tmin = GR_R(0.0);
-    r.tmax = GR_FL_FAR;
+    r.tmax = GR_SHADER_FAR;
     return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
 }
 
 /* Sky irradiance on the side n of a point p. */
-static gr_vec3 sky_irradiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, uint32_t vertex,
+static gr_vec3 sky_irradiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, uint32_t vertex,
                               uint32_t side)
 {
     gr_vec3 t, b, sum = gr_v3(0.0f, 0.0f, 0.0f);
-    gr_vec3 org = gr_v3_madd(p, n, GR_FL_EPS);
+    gr_vec3 org = gr_v3_madd(p, n, GR_SHADER_EPS);
     uint64_t key = ((uint64_t)fl->scene->render.seed << 32) ^ ((uint64_t)vertex << 1) ^ side;
     int i = 0;
-    const int grid = 8; /* grid * grid == GR_FL_SKYVIS_RAYS */
+    const int grid = 8; /* grid * grid == GR_SHADER_SKYVIS_RAYS */
 
     basis(n, &t, &b);
-    for (i = 0; i < GR_FL_SKYVIS_RAYS; i++) {
+    for (i = 0; i < GR_SHADER_SKYVIS_RAYS; i++) {
         uint64_t h = gr_hash64(gr_hash64(key) + (uint64_t)i);
         gr_real u1 = (GR_R((i % grid)) + gr_hash_unit(h)) / GR_R(8.0);
         gr_real u2 = (GR_R((i / grid)) + gr_hash_unit(gr_hash64(h))) / GR_R(8.0);
@@ -151,10 +152,10 @@ static gr_vec3 sky_irradiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, ui
             sum = gr_v3_add(sum, gr_sky_radiance(fl->sky, d));
         }
     }
-    return gr_v3_scale(sum, GR_PIF / (gr_real)GR_FL_SKYVIS_RAYS);
+    return gr_v3_scale(sum, GR_PIF / (gr_real)GR_SHADER_SKYVIS_RAYS);
 }
 
-void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
+void gr_shader_prepare_range(gr_shader *fl, uint32_t v0, uint32_t v1)
 {
     uint32_t v = 0;
     for (v = v0; v < v1 && v < fl->mesh->n_verts; v++) {
@@ -163,7 +164,7 @@ void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
         uint32_t side = 0;
         for (side = 0; side < 2; side++) {
             gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
-            /* Under the water first light has no light at all; the
+            /* Under the water without a transport there is no light; the
              * transport brings the sky through the surface. */
             if (p.y >= GR_R(0.0) || fl->tr != NULL) {
                 e = sky_irradiance(fl, p, (side == 0) ? n : gr_v3_scale(n, GR_R(-1.0)), v, side);
@@ -177,7 +178,7 @@ void gr_fl_prepare_range(gr_first_light *fl, uint32_t v0, uint32_t v1)
 
 /* Radiance leaving the rock at p on triangle prim (barycentrics u, v of
  * its vertices 1 and 2) toward -d (d the direction it is seen along). */
-static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim, gr_real u,
+static gr_vec3 rock_radiance(const gr_shader *fl, gr_vec3 p, uint32_t prim, gr_real u,
                              gr_real v, gr_vec3 d)
 {
     const gr_mesh *m = fl->mesh;
@@ -229,11 +230,11 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
         }
     }
     if (p.y < GR_R(0.0)) {
-        e = gr_v3_add(e, gr_transport_sun_irradiance(fl->tr, gr_v3_madd(p, n, GR_FL_EPS), n));
+        e = gr_v3_add(e, gr_transport_sun_irradiance(fl->tr, gr_v3_madd(p, n, GR_SHADER_EPS), n));
         return gr_v3_scale(gr_v3_mul(e, s->cave.albedo), GR_R(1.0) / GR_PIF);
     }
     cos_sun = gr_v3_dot(n, fl->sun.dir);
-    if (cos_sun > GR_R(0.0) && !occluded(fl, gr_v3_madd(p, n, GR_FL_EPS), fl->sun.dir)) {
+    if (cos_sun > GR_R(0.0) && !occluded(fl, gr_v3_madd(p, n, GR_SHADER_EPS), fl->sun.dir)) {
         e = gr_v3_madd(e, fl->sun.irradiance, cos_sun);
     }
     return gr_v3_scale(gr_v3_mul(e, s->cave.albedo), GR_R(1.0) / GR_PIF);
@@ -242,7 +243,7 @@ static gr_vec3 rock_radiance(const gr_first_light *fl, gr_vec3 p, uint32_t prim,
 /* Light arriving along ray from what it meets first: rock, or the sky and
  * the sun disc. Water is not considered (the caller handles the sea).
  * *rock is set to 1 when it met rock. */
-static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray, int *rock)
+static gr_vec3 trace_above(const gr_shader *fl, const gr_ray *ray, int *rock)
 {
     gr_hit h;
     if (closest(fl, ray, &h)) {
@@ -256,11 +257,11 @@ static gr_vec3 trace_above(const gr_first_light *fl, const gr_ray *ray, int *roc
 /* Rock met by a refracted view ray under the water (gr_tr_rock_fn). */
 static gr_vec3 rock_below(const void *ctx, gr_vec3 p, const gr_hit *h, gr_vec3 d)
 {
-    return rock_radiance((const gr_first_light *)ctx, p, h->prim, h->u, h->v, d);
+    return rock_radiance((const gr_shader *)ctx, p, h->prim, h->u, h->v, d);
 }
 
 /* What one pixel shows, in parts, before the AOV is chosen. */
-typedef gr_fl_pixel px_parts;
+typedef gr_shader_pixel px_parts;
 
 static void px_zero(px_parts *o)
 {
@@ -282,7 +283,7 @@ static void px_zero(px_parts *o)
  * into the water (which would meet the next wave) is mirrored back up
  * about the horizontal. For a flat sea neither happens. key: the pixel,
  * for the reference's random numbers. */
-static void water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d, uint64_t key,
+static void water_radiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d, uint64_t key,
                            px_parts *o)
 {
     gr_real c = -gr_v3_dot(d, n);
@@ -304,10 +305,10 @@ static void water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_ve
     if (r.y < GR_R(0.0)) {
         r.y = -r.y;
     }
-    refl.org = gr_v3_madd(p, gr_v3(0.0f, 1.0f, 0.0f), GR_FL_EPS);
+    refl.org = gr_v3_madd(p, gr_v3(0.0f, 1.0f, 0.0f), GR_SHADER_EPS);
     refl.dir = r;
     refl.tmin = GR_R(0.0);
-    refl.tmax = GR_FL_FAR;
+    refl.tmax = GR_SHADER_FAR;
     lr = trace_above(fl, &refl, &rock);
     if (rock && fl->scene->render.black_reflection) {
         lr = gr_v3(0.0f, 0.0f, 0.0f); /* the paper: V(x, w_ref) = 0 */
@@ -315,21 +316,21 @@ static void water_radiance(const gr_first_light *fl, gr_vec3 p, gr_vec3 n, gr_ve
     o->w.refl = gr_v3_scale(lr, gr_fresnel_dielectric(c, fl->scene->water.ior));
 }
 
-void gr_fl_set_waves(gr_first_light *fl, const gr_waves *waves)
+void gr_shader_set_waves(gr_shader *fl, const gr_waves *waves)
 {
     fl->waves = (waves != NULL && gr_waves_model(waves) != GR_WAVES_FLAT) ? waves : NULL;
 }
 
-void gr_fl_set_transport(gr_first_light *fl, const gr_transport *tr, int reference, int spp)
+void gr_shader_set_transport(gr_shader *fl, const gr_transport *tr, int reference, int spp)
 {
     fl->tr = tr;
     fl->reference = (tr != NULL) && reference;
     fl->spp = (spp > 0) ? spp : 1;
 }
 
-static void radiance_parts(const gr_first_light *fl, const gr_ray *ray, uint64_t key, px_parts *o)
+static void radiance_parts(const gr_shader *fl, const gr_ray *ray, uint64_t key, px_parts *o)
 {
-    gr_real t_water = GR_FL_FAR;
+    gr_real t_water = GR_SHADER_FAR;
     gr_hit h;
     int rock = 0;
 
@@ -346,7 +347,7 @@ static void radiance_parts(const gr_first_light *fl, const gr_ray *ray, uint64_t
         o->rock = rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
         return;
     }
-    if (t_water < GR_FL_FAR) {
+    if (t_water < GR_SHADER_FAR) {
         gr_vec3 n = gr_v3(0.0f, 1.0f, 0.0f);
         gr_vec3 p = gr_v3_madd(ray->org, ray->dir, t_water);
         p.y = GR_R(0.0);
@@ -366,7 +367,7 @@ static void radiance_parts(const gr_first_light *fl, const gr_ray *ray, uint64_t
 }
 
 /* The AOV the context asks for. */
-static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
+static gr_vec3 pick(const gr_shader *fl, const px_parts *o)
 {
     const gr_tr_parts *w = &o->w;
     gr_vec3 tr = gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky),
@@ -400,7 +401,7 @@ static gr_vec3 pick(const gr_first_light *fl, const px_parts *o)
     }
 }
 
-gr_vec3 gr_fl_radiance(const gr_first_light *fl, const gr_ray *ray)
+gr_vec3 gr_shader_radiance(const gr_shader *fl, const gr_ray *ray)
 {
     px_parts o;
     radiance_parts(fl, ray, 0, &o);
@@ -426,7 +427,7 @@ static gr_vec3 mean_of(gr_vec3 sum, int s)
 /* Sample (x, y) of the sample grid (pixel (x, y) at S = 1) from the
  * G-buffer band gb; row_w samples a row (the key of the random numbers is
  * the sample's index in the grid). */
-static GR_INLINE gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *gb, int x, int y,
+static GR_INLINE gr_vec3 gb_sample(const gr_shader *fl, const gr_gbuffer *gb, int x, int y,
                          uint64_t row_w)
 {
     size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
@@ -448,7 +449,7 @@ static GR_INLINE gr_vec3 gb_sample(const gr_first_light *fl, const gr_gbuffer *g
     return pick(fl, &o);
 }
 
-void gr_fl_shade_gbuffer_into(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *rows,
+void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb, gr_image *rows,
                               int y_first)
 {
     int x = 0, y = 0, s = fl->samples;
@@ -479,12 +480,12 @@ void gr_fl_shade_gbuffer_into(const gr_first_light *fl, const gr_gbuffer *gb, gr
     }
 }
 
-void gr_fl_shade_gbuffer(const gr_first_light *fl, const gr_gbuffer *gb, gr_image *img)
+void gr_shader_shade_gbuffer(const gr_shader *fl, const gr_gbuffer *gb, gr_image *img)
 {
-    gr_fl_shade_gbuffer_into(fl, gb, img, 0);
+    gr_shader_shade_gbuffer_into(fl, gb, img, 0);
 }
 
-void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
+void gr_shader_pixel_parts(const gr_shader *fl, int x, int y, gr_shader_pixel *out)
 {
     gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
     radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, out);
@@ -492,7 +493,7 @@ void gr_fl_pixel_parts(const gr_first_light *fl, int x, int y, gr_fl_pixel *out)
 
 /* Sample (x, y) of the sample grid along its camera ray; row_w as for
  * gb_sample. */
-static GR_INLINE gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint64_t row_w)
+static GR_INLINE gr_vec3 ray_sample(const gr_shader *fl, int x, int y, uint64_t row_w)
 {
     gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
     px_parts o;
@@ -500,7 +501,7 @@ static GR_INLINE gr_vec3 ray_sample(const gr_first_light *fl, int x, int y, uint
     return pick(fl, &o);
 }
 
-void gr_fl_render_rows_into(const gr_first_light *fl, int y0, int y1, gr_image *rows, int y_first)
+void gr_shader_render_rows_into(const gr_shader *fl, int y0, int y1, gr_image *rows, int y_first)
 {
     int x = 0, y = 0, s = fl->samples;
     int y_end = y_first + rows->height;
@@ -524,9 +525,9 @@ void gr_fl_render_rows_into(const gr_first_light *fl, int y0, int y1, gr_image *
     }
 }
 
-void gr_fl_render_rows(const gr_first_light *fl, int y0, int y1, gr_image *img)
+void gr_shader_render_rows(const gr_shader *fl, int y0, int y1, gr_image *img)
 {
-    gr_fl_render_rows_into(fl, y0, y1, img, 0);
+    gr_shader_render_rows_into(fl, y0, y1, img, 0);
 }
 
 static const char *const aov_names[GR_AOV_COUNT] = {

@@ -191,15 +191,21 @@ check:
 	@$(MAKE) --no-print-directory board-m4
 	@$(MAKE) --no-print-directory board-m0plus
 	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
+	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=arm-linux-gnueabihf BUILD=$(BUILD)/armhf
+	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=riscv64-linux-gnu BUILD=$(BUILD)/riscv64
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
 	  ./$(BUILD)/simd/tests/geom/test_bvh; fi
-	@echo "check: every test passed with gcc, clang, without OpenMP and SSE, and on aarch64"
+	@echo "check: every test passed with gcc, clang, without OpenMP and SSE; the goldens on aarch64, armhf and riscv64; the board on Cortex-M4F and M0+"
 
 # The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the
-# same bytes as the host: bit-exactness across architectures.
+# same bytes as the host, and demos/board.c runs there: bit-exactness across
+# architectures (make check runs it for aarch64, armhf and riscv64). The
+# cmocka unit tests stay on the host: the target's libcmocka is not a
+# cross package.
 cross-check: $(CLI)
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
+	@$(MAKE) --no-print-directory board-test
 
 $(BUILD)/obj/src/io/%.o: src/io/%.c
 	@mkdir -p $(dir $@)

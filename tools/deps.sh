@@ -3,8 +3,8 @@
 # apt-get (non-interactive; needs root). Does nothing when all is present.
 #   tools/deps.sh build   the PNG writer's header (libstb-dev)
 #   tools/deps.sh test    also cmocka, pkg-config, clang, python3, the
-#                         aarch64 cross compiler (and its C library) with
-#                         qemu-user, and arm-none-eabi-gcc with newlib and
+#                         aarch64, armhf and riscv64 cross compilers (and
+#                         their C libraries) with qemu-user, and arm-none-eabi-gcc with newlib and
 #                         qemu-system-arm (the bare-metal board demo)
 set -eu
 what=${1:-build}
@@ -25,6 +25,10 @@ if [ "$what" = test ]; then
     # The cross C library headers are only a Recommends of the cross
     # compiler, and we install without recommends.
     need libc6-dev-arm64-cross sh -c 'printf "#include <limits.h>\n" | aarch64-linux-gnu-gcc -x c -fsyntax-only -'
+    need gcc-arm-linux-gnueabihf command -v arm-linux-gnueabihf-gcc
+    need libc6-dev-armhf-cross sh -c 'printf "#include <limits.h>\n" | arm-linux-gnueabihf-gcc -x c -fsyntax-only -'
+    need gcc-riscv64-linux-gnu command -v riscv64-linux-gnu-gcc
+    need libc6-dev-riscv64-cross sh -c 'printf "#include <limits.h>\n" | riscv64-linux-gnu-gcc -x c -fsyntax-only -'
     need qemu-user command -v qemu-aarch64
     # demos/board.c on bare metal (make board-m4, board-m0plus)
     need gcc-arm-none-eabi command -v arm-none-eabi-gcc

@@ -347,6 +347,32 @@ size: board-m4 board-m0plus
 	    arm-none-eabi-size -t $(BUILD)/$$b/libgrotto-core.a | tail -n 1; }; \
 	done; true
 
+# The determinism matrix (docs/embedded.md): the CLI built with gcc and
+# clang at -O0, -O2 and -O3, without OpenMP, and for aarch64, armhf and
+# riscv64 (under qemu-user) renders the same cases as PPM and PFM with 1, 2
+# and 7 threads; tests/determinism.sh prints their CRCs side by side and
+# fails on any difference. About 10 minutes on 2 cores; make check runs the
+# part that fits in CI (the goldens with clang, without OpenMP, and on the
+# three targets).
+DET := $(BUILD)/det
+.PHONY: check-determinism
+check-determinism: $(CLI)
+	@for v in gcc-O0:gcc:-O0 gcc-O3:gcc:-O3 clang-O0:clang:-O0 clang-O2:clang:-O2 clang-O3:clang:-O3; do \
+	  n=$${v%%:*}; r=$${v#*:}; c=$${r%%:*}; o=$${r#*:}; \
+	  $(MAKE) --no-print-directory $(DET)/$$n/grotto CC=$$c CFLAGS=$$o BUILD=$(DET)/$$n >/dev/null || exit 1; \
+	done
+	@$(MAKE) --no-print-directory $(DET)/serial/grotto OPENMP=0 BUILD=$(DET)/serial >/dev/null
+	@for t in aarch64-linux-gnu arm-linux-gnueabihf riscv64-linux-gnu; do \
+	  $(MAKE) --no-print-directory $(DET)/$$t/grotto TOOLCHAIN=$$t BUILD=$(DET)/$$t >/dev/null || exit 1; \
+	done
+	@printf '%s\n' "gcc-O2 $(BUILD) -" "gcc-O0 $(DET)/gcc-O0 -" "gcc-O3 $(DET)/gcc-O3 -" \
+	  "clang-O0 $(DET)/clang-O0 -" "clang-O2 $(DET)/clang-O2 -" "clang-O3 $(DET)/clang-O3 -" \
+	  "gcc-O2-no-openmp $(DET)/serial -" \
+	  "aarch64-gcc-O2 $(DET)/aarch64-linux-gnu qemu-aarch64 -L /usr/aarch64-linux-gnu" \
+	  "armhf-gcc-O2 $(DET)/arm-linux-gnueabihf qemu-arm -L /usr/arm-linux-gnueabihf" \
+	  "riscv64-gcc-O2 $(DET)/riscv64-linux-gnu qemu-riscv64 -L /usr/riscv64-linux-gnu" | \
+	  sh tests/determinism.sh
+
 # Installs into a scratch prefix and builds demos/hello.c through pkg-config.
 check-install: $(LIB) $(CLI)
 	@rm -rf $(BUILD)/stage

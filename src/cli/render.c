@@ -33,7 +33,9 @@ void cli_help_render(void)
            "\n"
            "  -o FILE         output image; the extension picks the format: .png (8-bit,\n"
            "                  tone mapped), .ppm (8-bit P6, tone mapped) or .pfm (linear\n"
-           "                  float radiance); default grotto.png. 8-bit output is\n"
+           "                  float radiance); default grotto.png; - writes PPM to\n"
+           "                  stdout (band by band as rendered, unless the exposure is\n"
+           "                  auto, which needs the whole image). 8-bit output is\n"
            "                  exposed by image.exposure: auto (default; from the first\n"
            "                  image's own radiance) or stops, e.g. --set image.exposure=2\n"
            "  --size WxH      image size in pixels (image.width, image.height)\n"
@@ -282,35 +284,36 @@ static unsigned long long peak_rss(void)
 }
 
 /* --stats: key=value lines on stdout, times in the medians over frames. */
-static void print_stats(const gr_scene *s, const gr_renderer_stats *rs, int threads, int raster,
+static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs, int threads,
+                        int raster,
                         double t_sky, long n, double *t_frame, double *t_raster, double *t_shade,
                         double *t_write, double stops)
 {
     const char *method = (s->render.method == GR_METHOD_FAST)        ? "fast"
                          : (s->render.method == GR_METHOD_REFERENCE) ? "reference"
                                                                      : "first_light";
-    printf("threads=%d\n", threads);
-    printf("width=%d\nheight=%d\nsamples=%d\n", s->image.width, s->image.height,
+    fprintf(o, "threads=%d\n", threads);
+    fprintf(o, "width=%d\nheight=%d\nsamples=%d\n", s->image.width, s->image.height,
            s->render.samples);
-    printf("method=%s\nscattering=%s\nprimary=%s\n", method,
+    fprintf(o, "method=%s\nscattering=%s\nprimary=%s\n", method,
            s->render.multiple ? "multiple" : "single", raster ? "raster" : "raycast");
-    printf("floor_grid=%d %d\nvolume_grid=%d %d %d\nrays=%d\nsh_bands=%d\nsteps=%d\nspp=%d\n",
+    fprintf(o, "floor_grid=%d %d\nvolume_grid=%d %d %d\nrays=%d\nsh_bands=%d\nsteps=%d\nspp=%d\n",
            s->render.floor_grid[0], s->render.floor_grid[1], s->render.volume_grid[0],
            s->render.volume_grid[1], s->render.volume_grid[2], s->render.rays,
            s->render.sh_bands, s->render.steps, s->render.spp);
-    printf("cache=%s\n", rs->fields_loaded ? "loaded" : "none");
-    printf("precompute_s=%.4f\n", rs->precompute_s);
-    printf("multiple_scattering_s=%.4f\n", rs->ms_s);
-    printf("sun_map_s=%.4f\n", rs->sun_map_s);
-    printf("sky_light_s=%.4f\n", t_sky);
-    printf("frames=%ld\n", n);
-    printf("frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));
-    printf("raster_cpu_ms=%.2f\n", 1000.0 * bench_median(t_raster, (int)n));
-    printf("shade_cpu_ms=%.2f\n", 1000.0 * bench_median(t_shade, (int)n));
-    printf("write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
-    printf("exposure_stops=%.3f\n", stops);
-    printf("renderer_bytes=%zu\n", rs->bytes);
-    printf("peak_rss_bytes=%llu\n", peak_rss());
+    fprintf(o, "cache=%s\n", rs->fields_loaded ? "loaded" : "none");
+    fprintf(o, "precompute_s=%.4f\n", rs->precompute_s);
+    fprintf(o, "multiple_scattering_s=%.4f\n", rs->ms_s);
+    fprintf(o, "sun_map_s=%.4f\n", rs->sun_map_s);
+    fprintf(o, "sky_light_s=%.4f\n", t_sky);
+    fprintf(o, "frames=%ld\n", n);
+    fprintf(o, "frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));
+    fprintf(o, "raster_cpu_ms=%.2f\n", 1000.0 * bench_median(t_raster, (int)n));
+    fprintf(o, "shade_cpu_ms=%.2f\n", 1000.0 * bench_median(t_shade, (int)n));
+    fprintf(o, "write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
+    fprintf(o, "exposure_stops=%.3f\n", stops);
+    fprintf(o, "renderer_bytes=%zu\n", rs->bytes);
+    fprintf(o, "peak_rss_bytes=%llu\n", peak_rss());
 }
 
 /* The fast path's fields: from the cache file when it matches (keyed by
@@ -354,6 +357,68 @@ static void cli_fields(gr_renderer *r, const char *cache)
     }
 }
 
+/* -o -: the 8-bit PPM on stdout (binary). */
+static gr_status write_ppm_stdout(const gr_image *img, float stops, gr_tone tone, gr_error *err)
+{
+    unsigned char *buf = NULL;
+    size_t n = 0;
+    gr_status st = gr_ppm_encode_tone(img, stops, tone, cli_allocator(), &buf, &n, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (fwrite(buf, 1, n, stdout) != n || fflush(stdout) != 0) {
+        st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
+    }
+    free(buf);
+    return st;
+}
+
+/* A band of the streamed PPM: tone mapped into a row buffer, written. */
+typedef struct stream_ctx {
+    const gr_scene *s;
+    unsigned char *rgb8;
+    size_t cap;
+} stream_ctx;
+
+static gr_status stream_band(void *user, const gr_image *rows, int y0, gr_error *err)
+{
+    stream_ctx *c = (stream_ctx *)user;
+    size_t n = (size_t)rows->width * (size_t)rows->height * 3u;
+    (void)y0;
+    if (n > c->cap) {
+        return gr_error_set(err, GR_ERANGE, "-: a band larger than its buffer");
+    }
+    gr_image_to_srgb8_tone(rows, (float)c->s->image.exposure, (gr_tone)c->s->image.tone, c->rgb8);
+    if (fwrite(c->rgb8, 1, n, stdout) != n) {
+        return gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
+    }
+    return GR_OK;
+}
+
+/* The frame at time t as PPM on stdout, band by band (exposure in stops). */
+static gr_status stream_ppm(gr_renderer *r, double t, const gr_scene *s, gr_error *err)
+{
+    stream_ctx c;
+    gr_status st = GR_OK;
+    c.s = s;
+    c.cap = (size_t)s->image.width * (size_t)gr_renderer_band_rows(r) * 3u;
+    c.rgb8 = (unsigned char *)cli_malloc(c.cap);
+    if (c.rgb8 == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for a band of the image");
+    }
+    if (printf("P6\n%d %d\n255\n", s->image.width, s->image.height) < 0) {
+        st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
+    }
+    if (st == GR_OK) {
+        st = gr_renderer_frame_bands(r, t, stream_band, &c, err);
+    }
+    if (st == GR_OK && fflush(stdout) != 0) {
+        st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
+    }
+    free(c.rgb8);
+    return st;
+}
+
 int cli_render(int argc, char **argv)
 {
     cli_scene_opts o;
@@ -367,6 +432,7 @@ int cli_render(int argc, char **argv)
     void *rmem = NULL;
     int aov_i = 0;
     int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0, stats = 0;
+    int to_stdout = 0, stream = 0;
     double t_sky = 0, *t_frame = NULL, *t_raster = NULL, *t_shade = NULL, *t_write = NULL;
     long n_done = 0;
     float stops = 0.0f;
@@ -485,8 +551,13 @@ int cli_render(int argc, char **argv)
     } else if (fps_s != NULL) {
         return cli_usage("--fps needs --frames%s", "");
     }
-    if (!has_ext(out, ".png") && !has_ext(out, ".ppm") && !has_ext(out, ".pfm")) {
-        return cli_usage("%s: unknown image format (use .png, .ppm or .pfm)", out);
+    to_stdout = (strcmp(out, "-") == 0);
+    if (to_stdout && frames_s != NULL) {
+        return cli_usage("-o -: one image to stdout, not --frames%s", "");
+    }
+    if (!to_stdout && !has_ext(out, ".png") && !has_ext(out, ".ppm") && !has_ext(out, ".pfm")) {
+        return cli_usage("%s: unknown image format (use .png, .ppm or .pfm, or - for PPM on stdout)",
+                         out);
     }
     if (has_ext(out, ".png") && !gr_png_available()) {
         return cli_usage("%s: PNG output needs stb_image_write (Debian package libstb-dev); "
@@ -500,7 +571,7 @@ int cli_render(int argc, char **argv)
         }
     }
 
-    if (!out_dir_ok(out)) {
+    if (!to_stdout && !out_dir_ok(out)) {
         return EXIT_RUNTIME;
     }
 
@@ -560,7 +631,10 @@ int cli_render(int argc, char **argv)
     img.width = scene.image.width;
     img.height = scene.image.height;
     img.rgb = NULL;
-    {
+    /* -o - with an exposure in stops: the image goes out band by band as
+     * it is rendered and is never whole in memory (auto needs it whole). */
+    stream = to_stdout && !scene.image.exposure_auto;
+    if (!stream) {
         /* Checked products: 16384 x 16384 x 12 bytes overflows a 32-bit
          * size_t. */
         size_t px = 0, ib = 0;
@@ -571,7 +645,7 @@ int cli_render(int argc, char **argv)
         }
         img.rgb = (float *)cli_malloc(ib);
     }
-    if (img.rgb == NULL) {
+    if (!stream && img.rgb == NULL) {
         cli_free_world(&w);
         return cli_fail(GR_ENOMEM, "out of memory for the image");
     }
@@ -644,6 +718,24 @@ int cli_render(int argc, char **argv)
                 snprintf(name, sizeof name, "%s", out);
             }
             double tf = cli_now(), tw = 0;
+            if (stream) {
+                st = stream_ppm(&rd, t, &scene, &err);
+                tw = cli_now();
+                if (stats) {
+                    t_frame[n_done] = tw - tf;
+                    t_raster[n_done] = rd.stats.raster_s;
+                    t_shade[n_done] = rd.stats.shade_s;
+                    t_write[n_done++] = 0.0; /* inside the frame */
+                }
+                if (st == GR_EIO) {
+                    /* the input was fine: a runtime failure, as for a file */
+                    fprintf(stderr, "grotto: %s\n", err.msg);
+                    code = EXIT_RUNTIME;
+                } else if (st != GR_OK) {
+                    code = cli_fail(st, err.msg);
+                }
+                break;
+            }
             st = gr_renderer_frame(&rd, t, &img, &err);
             if (stats) {
                 t_frame[n_done] = cli_now() - tf;
@@ -666,7 +758,8 @@ int cli_render(int argc, char **argv)
                 }
             }
             tw = cli_now();
-            st = gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err);
+            st = to_stdout ? write_ppm_stdout(&img, stops, (gr_tone)scene.image.tone, &err)
+                           : gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err);
             if (stats) {
                 t_write[n_done++] = cli_now() - tw;
             }
@@ -681,8 +774,9 @@ int cli_render(int argc, char **argv)
         code = cli_fail(st, err.msg);
     }
     if (stats && code == 0 && n_done > 0) {
-        print_stats(&scene, &rd.stats, n_threads, raster, t_sky, n_done, t_frame, t_raster,
-                    t_shade, t_write, (double)stops);
+        /* with -o -, stdout carries the image: the stats go to stderr */
+        print_stats(to_stdout ? stderr : stdout, &scene, &rd.stats, n_threads, raster, t_sky,
+                    n_done, t_frame, t_raster, t_shade, t_write, (double)stops);
     }
     free(t_frame);
     free(t_raster);

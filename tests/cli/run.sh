@@ -48,6 +48,25 @@ expect 2 '^grotto: unknown command' -- $G frobnicate
 expect 2 '^grotto: unknown option' -- $G render --frob
 expect 2 '^grotto: ' -- $G
 
+# -o -: PPM on stdout, the bytes of the file; streamed band by band with an
+# exposure in stops (the fast path on small grids), whole with auto; stats
+# then on stderr; no --frames; a full stdout is a runtime failure (exit 1)
+# of one line.
+QI="$(pwd)/tests/golden/quick.ini --size 40x30 --quiet"
+$G render $QI -o "$T/so.ppm" && $G render $QI -o - >"$T/so-stream.ppm" 2>"$T/err" &&
+    cmp -s "$T/so.ppm" "$T/so-stream.ppm" && ok || bad "-o - (streamed) is not the file's bytes"
+$G render $SMALL -o "$T/sa.ppm" && $G render $SMALL -o - >"$T/sa-stdout.ppm" 2>"$T/err" &&
+    cmp -s "$T/sa.ppm" "$T/sa-stdout.ppm" && ok || bad "-o - (auto exposure) is not the file's bytes"
+$G render $QI -o - --stats >"$T/so-stats.ppm" 2>"$T/err" && cmp -s "$T/so.ppm" "$T/so-stats.ppm" &&
+    grep -q '^renderer_bytes=' "$T/err" && ok || bad "-o - --stats: the image on stdout, the stats on stderr"
+expect 2 '^grotto: -o -: one image to stdout, not --frames' -- $G render $SMALL -o - --frames 0:1
+if [ -w /dev/full ]; then
+    expect 1 '^grotto: -: cannot write the image to stdout' -- sh -c "$G render $QI -o - >/dev/full"
+    expect 1 '^grotto: -: cannot write the image to stdout' -- sh -c "$G render $SMALL -o - >/dev/full"
+else
+    echo "cli: skipped the /dev/full checks of -o -: no writable /dev/full"
+fi
+
 # Renders in every format, with the sizes asked for.
 expect 0 '' -- $G render $SMALL -o "$T/a.ppm"
 head -c 15 "$T/a.ppm" | grep -q 'P6' && ok || bad "PPM magic"

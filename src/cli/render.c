@@ -13,6 +13,9 @@
 #include "grotto/shade.h"
 
 #include <errno.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -283,7 +286,30 @@ static unsigned long long peak_rss(void)
     return kb * 1024ull;
 }
 
+/* The heap in use now (glibc 2.33+: mallinfo2's allocated bytes, in the
+ * arenas and mmapped), or 0 where that is not known. --stats reports the
+ * largest of its samples after the set-up and after every frame, when
+ * every block of the render is live (the peak, but for the short-lived
+ * blocks between samples: a PNG's encoding buffer, the OBJ reader's). */
+static unsigned long long heap_now(void)
+{
+#if defined(__GLIBC__) && defined(__GLIBC_MINOR__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)
+    struct mallinfo2 m = mallinfo2();
+    return (unsigned long long)m.uordblks + (unsigned long long)m.hblkhd;
+#else
+    return 0;
+#endif
+}
+
 /* --stats: key=value lines on stdout, times in the medians over frames. */
+static unsigned long long heap_peak = 0;
+
+static void heap_sample(void)
+{
+    unsigned long long h = heap_now();
+    heap_peak = (h > heap_peak) ? h : heap_peak;
+}
+
 static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs, int threads,
                         int raster,
                         double t_sky, long n, double *t_frame, double *t_raster, double *t_shade,
@@ -313,6 +339,11 @@ static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs,
     fprintf(o, "write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
     fprintf(o, "exposure_stops=%.3f\n", stops);
     fprintf(o, "renderer_bytes=%zu\n", rs->bytes);
+    if (heap_peak > 0) {
+        fprintf(o, "peak_heap_bytes=%llu\n", heap_peak);
+    } else {
+        fprintf(o, "peak_heap_bytes=unknown\n");
+    }
     fprintf(o, "peak_rss_bytes=%llu\n", peak_rss());
 }
 
@@ -411,6 +442,7 @@ static gr_status stream_ppm(gr_renderer *r, double t, const gr_scene *s, gr_erro
     }
     if (st == GR_OK) {
         st = gr_renderer_frame_bands(r, t, stream_band, &c, err);
+        heap_sample(); /* with the band buffer */
     }
     if (st == GR_OK && fflush(stdout) != 0) {
         st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
@@ -700,6 +732,7 @@ int cli_render(int argc, char **argv)
             }
         }
         gr_renderer_prepare(&rd);
+        heap_sample();
         t_sky = rd.stats.sky_light_s;
         if (frames_s == NULL) {
             f_first = f_last = 0;
@@ -720,6 +753,7 @@ int cli_render(int argc, char **argv)
             double tf = cli_now(), tw = 0;
             if (stream) {
                 st = stream_ppm(&rd, t, &scene, &err);
+                heap_sample();
                 tw = cli_now();
                 if (stats) {
                     t_frame[n_done] = tw - tf;
@@ -737,6 +771,7 @@ int cli_render(int argc, char **argv)
                 break;
             }
             st = gr_renderer_frame(&rd, t, &img, &err);
+            heap_sample();
             if (stats) {
                 t_frame[n_done] = cli_now() - tf;
                 t_raster[n_done] = rd.stats.raster_s;

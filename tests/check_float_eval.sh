@@ -3,7 +3,8 @@
 # (include/grotto/config.h): such a build would silently give other
 # results than every other one. Checked by compiling the public header as
 # if FLT_EVAL_METHOD were 2 (the x87's), and 0. Also FIXED=1 (not
-# implemented) must stop with its own message, not build the float library.
+# implemented) must stop with its own message, not build the float library,
+# and so must -ffast-math.
 set -u
 CC=${CC:-cc}
 T=$(mktemp -d)
@@ -29,5 +30,12 @@ elif ! grep -q 'FIXED=1 (Q16.16 gr_real) is not implemented yet' "$T/errf"; then
     echo "check-float-eval: FAIL: FIXED=1's refusal does not say why: $(head -c 300 "$T/errf")"
     fail=1
 fi
-[ $fail -eq 0 ] && echo "check-float-eval: wider float evaluation and FIXED=1 are refused with their reasons"
+if $CC -std=c99 -Iinclude -ffast-math -c "$T/a.c" -o "$T/d.o" 2>"$T/errm"; then
+    echo "check-float-eval: FAIL: a build with -ffast-math was not refused"
+    fail=1
+elif ! grep -q 'built with -ffast-math' "$T/errm"; then
+    echo "check-float-eval: FAIL: the -ffast-math refusal does not say why: $(head -c 300 "$T/errm")"
+    fail=1
+fi
+[ $fail -eq 0 ] && echo "check-float-eval: wider float evaluation, -ffast-math and FIXED=1 are refused with their reasons"
 exit $fail

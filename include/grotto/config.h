@@ -55,4 +55,13 @@
 #error "grotto: this compiler evaluates float in wider precision (FLT_EVAL_METHOD != 0), so results would differ from every other build; make it round to float (i686: -msse2 -mfpmath=sse)"
 #endif
 
+/* -ffast-math (or -Ofast) lets the compiler reassociate sums, drop NaN and
+ * infinity checks and use approximate reciprocals: other bits on every
+ * compiler, and the robustness checks (non-finite inputs) gone. Refused;
+ * -ffp-contract=off, which the Makefile always passes last, already
+ * overrides a -ffp-contract=fast in CFLAGS. */
+#if defined(__FAST_MATH__)
+#error "grotto: built with -ffast-math (or -Ofast), which reorders float arithmetic: results would differ from every other build; leave it out"
+#endif
+
 #endif /* GROTTO_CONFIG_H */

@@ -3,7 +3,8 @@
 #   make                 build/grotto (the CLI) and build/libgrotto.a
 #   make render          install what is missing, build, render grotto.png
 #   make check           install what is missing, then `make test` with gcc,
-#                        with clang, and without OpenMP
+#                        with clang, and without OpenMP (gcc -O3); the
+#                        -O0 build, the cross builds and the board
 #   make test            build and run every test (unit, golden, CLI, install)
 #   make golden          regenerate tests/golden/ (say why in the commit)
 #   make install PREFIX=/usr/local DESTDIR=
@@ -180,7 +181,7 @@ check:
 	@CC=$(CC) sh tools/deps.sh test
 	@$(MAKE) --no-print-directory test
 	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang CLI_ONCE=1
-	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 BUILD=$(BUILD)/serial CLI_ONCE=1
+	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 CFLAGS=-O3 BUILD=$(BUILD)/serial CLI_ONCE=1
 	@$(MAKE) --no-print-directory all DEBUG=1 BUILD=$(BUILD)/debug
 	@echo "check: the DEBUG=1 (-O0) build links"
 	@if command -v arm-none-eabi-gcc >/dev/null 2>&1; then \

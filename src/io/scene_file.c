@@ -944,8 +944,12 @@ static gr_status parse_line(gr_scene *s, pstate *ps, char *raw, size_t n, int li
     ki = find_key(ps->section, key);
     if (ki < 0) {
         char head[sizeof(((gr_error *)0)->msg)];
-        snprintf(head, sizeof head, "%s:%d: unknown key '%s' in [%s]", ps->name, line, key,
-                 sections[ps->section]);
+        /* cut at the message's length, as every message is (the return
+         * value is looked at, so gcc -O3 does not call it a mistake) */
+        if (snprintf(head, sizeof head, "%s:%d: unknown key '%s' in [%s]", ps->name, line, key,
+                     sections[ps->section]) < 0) {
+            head[0] = '\0';
+        }
         return unknown_key(err, head, ps->section);
     }
     k = &keys[ki];
@@ -1134,8 +1138,10 @@ gr_status gr_scene_set(gr_scene *s, const char *assignment, gr_error *err)
     ki = find_key(sec, key);
     if (ki < 0) {
         char head[sizeof(((gr_error *)0)->msg)];
-        snprintf(head, sizeof head, "--set %s: unknown key '%s' in [%s]", assignment, key,
-                 sections[sec]);
+        if (snprintf(head, sizeof head, "--set %s: unknown key '%s' in [%s]", assignment, key,
+                     sections[sec]) < 0) {
+            head[0] = '\0';
+        }
         return unknown_key(err, head, sec);
     }
     if (vn == 0) {

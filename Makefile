@@ -27,7 +27,8 @@
 #                         (both anchors of `grotto bench raster` only, bench/)
 #   BUILD=build           where every object and binary goes
 #   CLI_ONCE=1            `make test` without the slow end-to-end scripts
-#                         (kill, bad inputs, out of memory), which test the
+#                         (kill, bad inputs, out of memory, convergence),
+#                         which test the
 #                         program, not the compiler: `make check` runs them
 #                         once, in its gcc pass
 #   RASTER_SSE=0          the rasterizer without its SSE2 path (x86-64); make
@@ -263,6 +264,7 @@ test: tests
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/kill.sh; fi
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/errors/run.sh; fi
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/oom.sh; fi
+	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/convergence.sh; fi
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
 	@CC="$(CC)" sh tests/check_float_eval.sh
 	@$(MAKE) --no-print-directory board-test

@@ -38,48 +38,53 @@ typedef struct pt_setting {
     int reference; /* 1: the reference at spp, else the fast path */
     int spp;
     const char *sets[PT_MAX_SETS];
+    /* The convergence chart: the knob's size (points, rays, coefficients,
+     * steps, samples: what its cost grows with) and the part whose error
+     * it drives (an index of bt_part_names; -1: not an ordered knob). */
+    double size;
+    int part;
 } pt_setting;
 
 static const pt_setting pt_full[] = {
-    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}},
-    {"SH bands", "3 bands", 0, 0, {"render.sh_bands=3", NULL}},
-    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}},
-    {"SH bands", "6 bands", 0, 0, {"render.sh_bands=6", NULL}},
-    {"rays M", "M 192", 0, 0, {"render.rays=192", NULL}},
-    {"rays M", "M 768", 0, 0, {"render.rays=768", NULL}},
-    {"rays M", "M 3072", 0, 0, {"render.rays=3072", NULL}},
-    {"volume levels", "K 32x32x2", 0, 0, {"render.volume_grid=32 32 2", NULL}},
-    {"volume levels", "K 32x32x4", 0, 0, {"render.volume_grid=32 32 4", NULL}},
-    {"volume levels", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}},
-    {"volume levels", "K 32x32x16", 0, 0, {"render.volume_grid=32 32 16", NULL}},
-    {"volume grid", "K 16x16x8", 0, 0, {"render.volume_grid=16 16 8", NULL}},
-    {"volume grid", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}},
-    {"volume grid", "K 48x48x8", 0, 0, {"render.volume_grid=48 48 8", NULL}},
-    {"floor grid N", "N 8x8", 0, 0, {"render.floor_grid=8 8", NULL}},
-    {"floor grid N", "N 16x16", 0, 0, {"render.floor_grid=16 16", NULL}},
-    {"floor grid N", "N 32x32", 0, 0, {"render.floor_grid=32 32", NULL}},
-    {"floor grid N", "N 64x64", 0, 0, {"render.floor_grid=64 64", NULL}},
-    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}},
-    {"steps", "16 steps", 0, 0, {"render.steps=16", NULL}},
-    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}},
-    {"steps", "64 steps", 0, 0, {"render.steps=64", NULL}},
-    {"sun visibility", "grid", 0, 0, {"render.sun_visibility=grid", NULL}},
-    {"sun visibility", "map", 0, 0, {"render.sun_visibility=map", NULL}},
-    {"sun visibility", "traced", 0, 0, {"render.sun_visibility=traced", NULL}},
-    {"reference", "4 spp", 1, 4, {NULL, NULL}},
-    {"reference", "16 spp", 1, 16, {NULL, NULL}},
-    {"reference", "64 spp", 1, 64, {NULL, NULL}},
-    {"reference", "256 spp", 1, 256, {NULL, NULL}},
+    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3},
+    {"SH bands", "3 bands", 0, 0, {"render.sh_bands=3", NULL}, 9, 3},
+    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3},
+    {"SH bands", "6 bands", 0, 0, {"render.sh_bands=6", NULL}, 36, 3},
+    {"rays M", "M 192", 0, 0, {"render.rays=192", NULL}, 192, 3},
+    {"rays M", "M 768", 0, 0, {"render.rays=768", NULL}, 768, 3},
+    {"rays M", "M 3072", 0, 0, {"render.rays=3072", NULL}, 3072, 3},
+    {"volume levels", "K 32x32x2", 0, 0, {"render.volume_grid=32 32 2", NULL}, 2048, 5},
+    {"volume levels", "K 32x32x4", 0, 0, {"render.volume_grid=32 32 4", NULL}, 4096, 5},
+    {"volume levels", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5},
+    {"volume levels", "K 32x32x16", 0, 0, {"render.volume_grid=32 32 16", NULL}, 16384, 5},
+    {"volume grid", "K 16x16x8", 0, 0, {"render.volume_grid=16 16 8", NULL}, 2048, 5},
+    {"volume grid", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5},
+    {"volume grid", "K 48x48x8", 0, 0, {"render.volume_grid=48 48 8", NULL}, 18432, 5},
+    {"floor grid N", "N 8x8", 0, 0, {"render.floor_grid=8 8", NULL}, 64, 3},
+    {"floor grid N", "N 16x16", 0, 0, {"render.floor_grid=16 16", NULL}, 256, 3},
+    {"floor grid N", "N 32x32", 0, 0, {"render.floor_grid=32 32", NULL}, 1024, 3},
+    {"floor grid N", "N 64x64", 0, 0, {"render.floor_grid=64 64", NULL}, 4096, 3},
+    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4},
+    {"steps", "16 steps", 0, 0, {"render.steps=16", NULL}, 16, 4},
+    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4},
+    {"steps", "64 steps", 0, 0, {"render.steps=64", NULL}, 64, 4},
+    {"sun visibility", "grid", 0, 0, {"render.sun_visibility=grid", NULL}, 0, -1},
+    {"sun visibility", "map", 0, 0, {"render.sun_visibility=map", NULL}, 0, -1},
+    {"sun visibility", "traced", 0, 0, {"render.sun_visibility=traced", NULL}, 0, -1},
+    {"reference", "4 spp", 1, 4, {NULL, NULL}, 4, 1},
+    {"reference", "16 spp", 1, 16, {NULL, NULL}, 16, 1},
+    {"reference", "64 spp", 1, 64, {NULL, NULL}, 64, 1},
+    {"reference", "256 spp", 1, 256, {NULL, NULL}, 256, 1},
 };
 
 /* --quick: a smoke test of the whole command (numbers meaningless). */
 static const pt_setting pt_quick[] = {
-    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}},
-    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}},
-    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}},
-    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}},
-    {"reference", "2 spp", 1, 2, {NULL, NULL}},
-    {"reference", "8 spp", 1, 8, {NULL, NULL}},
+    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3},
+    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3},
+    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4},
+    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4},
+    {"reference", "2 spp", 1, 2, {NULL, NULL}, 2, 1},
+    {"reference", "8 spp", 1, 8, {NULL, NULL}, 8, 1},
 };
 
 #define PT_MAX_POINTS 64
@@ -100,15 +105,17 @@ void cli_help_bench_pareto(void)
            "                           [--ref-spp N] [--runs N] [--quick]\n"
            "                           [--set section.key=value]...\n"
            "\n"
-           "Speed against accuracy (docs/bench.md): for each scene (default: the built-in\n"
-           "grotto, demos/paper.ini, demos/open-sea.ini and\n"
+           "Speed against accuracy (docs/bench.md): for each scene (a file, or builtin;\n"
+           "default: the built-in grotto, demos/paper.ini, demos/open-sea.ini and\n"
            "tests/scenes/underwater-opening.ini, from the source tree), the fast path's\n"
            "knobs swept one at a time (SH bands, M, K, N, steps, the sun's visibility)\n"
            "and the reference's spp, each measured for its precompute, its frame (median\n"
            "of --runs, default 3, at --size, default 160x120, all threads) and its error\n"
            "against the converged reference (--ref-spp, default 4096; kept in --cache,\n"
            "default build/pareto-cache, so reruns only measure). Writes DIR/pareto.csv\n"
-           "and DIR/pareto-SCENE-frame.svg and -total.svg (default DIR: build/pareto).\n"
+           "and DIR/pareto-SCENE-frame.svg and -total.svg, and DIR/convergence-SCENE.svg:\n"
+           "each knob's error (of the part it drives) against its size (default DIR:\n"
+           "build/pareto; docs/limits.md).\n"
            "--set applies to every scene. --quick: a smoke test (numbers meaningless).\n");
 }
 
@@ -455,6 +462,54 @@ static gr_status charts(const char *out, const char *name, const pt_point *pt, i
     return st;
 }
 
+/* The convergence chart of one scene: for every ordered knob, the error
+ * of the part it drives against its size relative to the smallest tried
+ * (docs/limits.md, Convergence). */
+static gr_status convergence_chart(const char *out, const char *name, const pt_point *pt, int np,
+                                   int w, int h, double noise, gr_error *err)
+{
+    bench_series ser[PT_MAX_SERIES];
+    double x[PT_MAX_POINTS], y[PT_MAX_POINTS];
+    const char *labels[PT_MAX_POINTS];
+    char names[PT_MAX_SERIES][96];
+    int ns = 0, i = 0, k = 0;
+    double first = 1.0;
+    const char *cur = NULL;
+    char path[4096], title[512];
+    for (i = 0; i < np; i++) {
+        const pt_setting *ps = pt[i].set;
+        if (ps->part < 0 || ps->size <= 0.0) {
+            continue;
+        }
+        if (cur == NULL || strcmp(cur, ps->series) != 0) {
+            if (ns == PT_MAX_SERIES) {
+                break;
+            }
+            snprintf(names[ns], sizeof names[ns], "%s: %s", ps->series, bt_part_names[ps->part]);
+            ser[ns].name = names[ns];
+            ser[ns].n = 0;
+            ser[ns].x = &x[k];
+            ser[ns].y = &y[k];
+            ser[ns].labels = &labels[k];
+            first = ps->size;
+            cur = ps->series;
+            ns++;
+        }
+        x[k] = ps->size / first;
+        y[k] = pt[i].err[ps->part];
+        labels[k] = ps->label;
+        ser[ns - 1].n++;
+        k++;
+    }
+    snprintf(path, sizeof path, "%s/convergence-%s.svg", out, name);
+    snprintf(title, sizeof title, "%s: each knob's error as it grows (%dx%d)", name, w, h);
+    return bench_svg_chart(path, title,
+                           "the knob's size / the smallest tried (points, rays, coefficients, "
+                           "steps, samples)",
+                           "the part it drives: relative RMSE, water pixels", ser, ns, NULL, noise,
+                           "the reference's own noise in the transmission", err);
+}
+
 int cli_bench_pareto(int argc, char **argv)
 {
     static const char *const defaults[] = {NULL, "demos/paper.ini", "demos/open-sea.ini",
@@ -507,7 +562,8 @@ int cli_bench_pareto(int argc, char **argv)
             if (n_scenes >= PT_MAX_SCENES) {
                 return cli_usage("at most 16 scenes (at '%s')", a);
             }
-            scenes[n_scenes++] = a;
+            /* "builtin": the built-in scene */
+            scenes[n_scenes++] = (strcmp(a, "builtin") == 0) ? NULL : a;
         } else {
             return cli_usage("unknown argument '%s' for bench pareto", a);
         }
@@ -542,7 +598,7 @@ int cli_bench_pareto(int argc, char **argv)
     for (i = 0; i < BT_N_PARTS; i++) {
         bench_put(&csv, ",err_%s", bt_part_names[i]);
     }
-    bench_put(&csv, ",front_frame,front_total\n");
+    bench_put(&csv, ",knob_size,knob_part,front_frame,front_total\n");
     printf("grotto bench pareto: %dx%d, reference %d spp, frames median of %d\n", w, h, ref_spp,
            runs);
     for (sc = 0; sc < n_scenes && st == GR_OK; sc++) {
@@ -599,6 +655,9 @@ int cli_bench_pareto(int argc, char **argv)
             gr_scene t = s;
             double noise = summary(name, pt, np_set, scene_key(&t, &world, w, h), ref_spp);
             st = charts(out, name, pt, np_set, w, h, noise, ff, ft, &err);
+            if (st == GR_OK) {
+                st = convergence_chart(out, name, pt, np_set, w, h, noise, &err);
+            }
         }
         for (p = 0; p < np_set && st == GR_OK; p++) {
             bench_put(&csv, "%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g", name, settings[p].series,
@@ -607,7 +666,8 @@ int cli_bench_pareto(int argc, char **argv)
             for (i = 0; i < BT_N_PARTS; i++) {
                 bench_put(&csv, ",%.6g", pt[p].err[i]);
             }
-            bench_put(&csv, ",%d,%d\n", ff[p], ft[p]);
+            bench_put(&csv, ",%.6g,%s,%d,%d\n", settings[p].size,
+                      (settings[p].part >= 0) ? bt_part_names[settings[p].part] : "-", ff[p], ft[p]);
         }
         free(ref);
         cli_free_world(&world);
@@ -623,6 +683,6 @@ int cli_bench_pareto(int argc, char **argv)
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
     }
-    printf("wrote %s/pareto.csv and two charts a scene in %s\n", out, out);
+    printf("wrote %s/pareto.csv and three charts a scene in %s\n", out, out);
     return 0;
 }

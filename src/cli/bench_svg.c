@@ -265,11 +265,13 @@ gr_status bench_svg_chart(const char *path, const char *title, const char *xlabe
         put_text(&b, s[i].name);
         put(&b, "</text>\n</g>\n");
     }
-    put(&b, "<polyline fill=\"none\" stroke=\"black\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\" "
-            "points=\"%d,%d %d,%d\"/>\n",
-        SVG_W - SVG_R + 8, SVG_T + 4 + 18 * ns, SVG_W - SVG_R + 24, SVG_T + 4 + 18 * ns);
-    put(&b, "<text x=\"%d\" y=\"%d\">Pareto front</text>\n", SVG_W - SVG_R + 30,
-        SVG_T + 8 + 18 * ns);
+    if (front != NULL) {
+        put(&b, "<polyline fill=\"none\" stroke=\"black\" stroke-width=\"1.5\" "
+                "stroke-dasharray=\"5 3\" points=\"%d,%d %d,%d\"/>\n",
+            SVG_W - SVG_R + 8, SVG_T + 4 + 18 * ns, SVG_W - SVG_R + 24, SVG_T + 4 + 18 * ns);
+        put(&b, "<text x=\"%d\" y=\"%d\">Pareto front</text>\n", SVG_W - SVG_R + 30,
+            SVG_T + 8 + 18 * ns);
+    }
     put(&b, "</svg>\n");
 #undef PX
 #undef PY

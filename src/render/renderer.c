@@ -689,6 +689,17 @@ static gr_status frame_run(gr_renderer *r, frame_ctx *f, int b0, int n, gr_error
     return GR_OK;
 }
 
+/* The frame's raster and shade seconds, summed over the threads. */
+static void sum_timers(gr_renderer *r)
+{
+    int i = 0;
+    r->stats.raster_s = r->stats.shade_s = 0.0;
+    for (i = 0; i < r->n_threads; i++) {
+        r->stats.raster_s += r->raster_s[i];
+        r->stats.shade_s += r->shade_s[i];
+    }
+}
+
 gr_status gr_renderer_frame(gr_renderer *r, double t, gr_image *img, gr_error *err)
 {
     frame_ctx f;
@@ -706,14 +717,7 @@ gr_status gr_renderer_frame(gr_renderer *r, double t, gr_image *img, gr_error *e
     progress(r, "rendering", 0.0);
     st = frame_run(r, &f, 0, f.n_bands, err);
     progress(r, "rendering", 1.0);
-    r->stats.raster_s = r->stats.shade_s = 0.0;
-    {
-        int i = 0;
-        for (i = 0; i < r->n_threads; i++) {
-            r->stats.raster_s += r->raster_s[i];
-            r->stats.shade_s += r->shade_s[i];
-        }
-    }
+    sum_timers(r);
     return st;
 }
 
@@ -738,7 +742,8 @@ gr_status gr_renderer_frame_bands(gr_renderer *r, double t, gr_band_fn band, voi
     f.img = NULL;
     progress(r, "rendering", 0.0);
     /* As many bands at a time as there are band images (one a thread);
-     * then handed to the callback in order. */
+     * then handed to the callback in order. The timers add up over the
+     * runs. */
     for (b = 0; b < f.n_bands && st == GR_OK; b += r->n_threads) {
         int n = (f.n_bands - b < r->n_threads) ? (f.n_bands - b) : r->n_threads, i = 0;
         st = frame_run(r, &f, b, n, err);
@@ -750,5 +755,6 @@ gr_status gr_renderer_frame_bands(gr_renderer *r, double t, gr_band_fn band, voi
         }
     }
     progress(r, "rendering", 1.0);
+    sum_timers(r);
     return st;
 }

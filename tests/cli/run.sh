@@ -719,8 +719,8 @@ expect 2 '^grotto: --out: the directory cannot be made' -- $G bench pareto --qui
 expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
 [ "$(grep -c . "$T/pareto/pareto.csv")" -eq 25 ] && ok || bad "bench pareto: the CSV has not 24 rows and a header"
 for sc in builtin paper open-sea underwater-opening; do
-    for c in frame total; do
-        f="$T/pareto/pareto-$sc-$c.svg"
+    for c in pareto-$sc-frame pareto-$sc-total convergence-$sc; do
+        f="$T/pareto/$c.svg"
         head -c 5 "$f" 2>/dev/null | grep -q '<?xml' && tail -c 8 "$f" | grep -q '</svg>' && ok ||
             bad "bench pareto: $f is not a whole SVG"
     done

@@ -63,8 +63,11 @@ GR_API const char *gr_aov_name(gr_aov a);
 /* The AOV of a name, or -1. */
 GR_API int gr_aov_from_name(const char *name);
 
-/* Rays per vertex of the sky-visibility precompute. */
+/* Rays per vertex of the sky-visibility precompute, and of the water's
+ * light on the rock above it (more: the bright water near an entrance is a
+ * small source). */
 #define GR_SHADER_SKYVIS_RAYS 64
+#define GR_SHADER_WATER_RAYS 256
 
 typedef struct gr_shader {
     const gr_scene *scene;
@@ -86,6 +89,10 @@ typedef struct gr_shader {
      * normal points to, then on the other side; double-sided, because an
      * OBJ's winding may face either way. */
     gr_real *skyvis;
+    /* NULL, or n_verts * 6 like skyvis: the light the water sends up onto
+     * each vertex above it, both sides (gr_shader_prepare_water_range);
+     * caller-owned, set by gr_shader_set_water_light. */
+    gr_real *waterlight;
     /* The paper's transmission (set by gr_shader_set_transport; NULL: none,
      * reflection only) and how to evaluate it. */
     const gr_transport *tr;
@@ -107,6 +114,19 @@ GR_API gr_status gr_shader_init(gr_shader *fl, const gr_scene *scene, const gr_m
 /* Precomputes the sky irradiance of vertices [v0, v1). Independent per
  * vertex: may be called concurrently on disjoint ranges. */
 GR_API void gr_shader_prepare_range(gr_shader *fl, uint32_t v0, uint32_t v1);
+
+/* The light the water sends up onto the rock above it (docs/transport.md,
+ * The water's light on the walls): with a transport set, each vertex above
+ * the water gets, on both sides, the irradiance of the water surface it
+ * sees, R L_R + T L_T along each of its cosine-distributed rays that reaches
+ * the water unoccluded, with the rock it shows (in the reflection, and
+ * below the water) lit as gr_shader_prepare_range left it: one bounce.
+ * waterlight: n_verts * 6 values the caller owns (NULL: none, the rock
+ * above the water sees no light from it). Then gr_shader_prepare_water_range
+ * over every vertex, after gr_shader_prepare_range is done for all of them;
+ * independent per vertex (it reads skyvis only). */
+GR_API void gr_shader_set_water_light(gr_shader *fl, gr_real *waterlight);
+GR_API void gr_shader_prepare_water_range(gr_shader *fl, uint32_t v0, uint32_t v1);
 
 /* Adds the transmitted light of tr (which must outlive the context and
  * have its fields precomputed or loaded, and its sky set) to the water,

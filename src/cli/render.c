@@ -332,6 +332,7 @@ static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs,
     fprintf(o, "multiple_scattering_s=%.4f\n", rs->ms_s);
     fprintf(o, "sun_map_s=%.4f\n", rs->sun_map_s);
     fprintf(o, "sky_light_s=%.4f\n", t_sky);
+    fprintf(o, "water_light_s=%.4f\n", rs->water_light_s);
     fprintf(o, "frames=%ld\n", n);
     fprintf(o, "frame_ms=%.2f\n", 1000.0 * bench_median(t_frame, (int)n));
     fprintf(o, "raster_cpu_ms=%.2f\n", 1000.0 * bench_median(t_raster, (int)n));

@@ -74,7 +74,7 @@ static int band_rows_of(int s)
 typedef struct plan {
     uint32_t nv, nt;          /* the cave's counts */
     int builtin;
-    size_t o_verts, o_idx, o_normals, o_skyvis;
+    size_t o_verts, o_idx, o_normals, o_skyvis, o_water;
     size_t o_tree, tree_bytes, scratch_bytes;
     size_t o_tr, tr_bytes;
     size_t o_waves, waves_bytes;
@@ -148,6 +148,10 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
     /* one more than the vertices: never a zero-sized part */
     p->o_normals = take(&l, mul((size_t)p->nv + 1u, sizeof(gr_vec3), &ok));
     p->o_skyvis = take(&l, mul((size_t)p->nv + 1u, 6u * sizeof(gr_real), &ok));
+    if (p->transport) {
+        /* the water's light on the rock above it */
+        p->o_water = take(&l, mul((size_t)p->nv + 1u, 6u * sizeof(gr_real), &ok));
+    }
     if (p->nt > 0) {
         st = gr_bvh_build_size(p->nt, NULL, &p->tree_bytes, &p->scratch_bytes, err);
         if (st != GR_OK) {
@@ -375,6 +379,7 @@ gr_status gr_renderer_init(gr_renderer *r, const gr_renderer_desc *desc, void *m
             return st;
         }
         r->has_transport = 1;
+        gr_shader_set_water_light(&r->fl, (gr_real *)(void *)(m + p.o_water));
         /* The reference integrates by rays alone: no fields to compute. */
         r->fields_ready = (s->render.method == GR_METHOD_REFERENCE);
     } else {
@@ -513,6 +518,11 @@ static void sky_light_item(gr_renderer *r, uint32_t v)
     gr_shader_prepare_range(&r->fl, v, v + 1u);
 }
 
+static void water_light_item(gr_renderer *r, uint32_t v)
+{
+    gr_shader_prepare_water_range(&r->fl, v, v + 1u);
+}
+
 void gr_renderer_prepare(gr_renderer *r)
 {
     if (r->prepared) {
@@ -543,6 +553,10 @@ void gr_renderer_prepare(gr_renderer *r)
                             r->scene->render.spp);
     }
     r->stats.sky_light_s = run_step(r, "sky light", r->mesh.n_verts, sky_light_item);
+    if (r->fl.waterlight != NULL) {
+        /* after every vertex's sky light: the water shows that rock */
+        r->stats.water_light_s = run_step(r, "water light", r->mesh.n_verts, water_light_item);
+    }
     r->prepared = 1;
 }
 

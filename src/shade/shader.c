@@ -54,6 +54,7 @@ gr_status gr_shader_init(gr_shader *fl, const gr_scene *scene, const gr_mesh *me
     fl->waves = NULL;
     fl->normals = normals;
     fl->skyvis = skyvis;
+    fl->waterlight = NULL;
     fl->tr = NULL;
     fl->reference = 0;
     fl->spp = 1;
@@ -118,6 +119,36 @@ static int occluded(const gr_shader *fl, gr_vec3 org, gr_vec3 dir)
     return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
 }
 
+/* Any rock on the ray from org along dir over [0, tmax]. */
+static int occluded_to(const gr_shader *fl, gr_vec3 org, gr_vec3 dir, gr_real tmax)
+{
+    gr_ray r;
+    if (fl->mesh->n_tris == 0) {
+        return 0;
+    }
+    r.org = org;
+    r.dir = dir;
+    r.tmin = GR_R(0.0);
+    r.tmax = tmax;
+    return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
+}
+
+/* The i-th of grid * grid cosine-distributed directions about n (frame
+ * t, b) for key: stratified on a grid x grid grid, jittered. */
+static gr_vec3 cosine_dir(gr_vec3 n, gr_vec3 t, gr_vec3 b, uint64_t key, int i, int grid)
+{
+    uint64_t h = gr_hash64(gr_hash64(key) + (uint64_t)i);
+    gr_real u1 = (GR_R((i % grid)) + gr_hash_unit(h)) / (gr_real)grid;
+    gr_real u2 = (GR_R((i / grid)) + gr_hash_unit(gr_hash64(h))) / (gr_real)grid;
+    /* Malley's method: uniform on the disc, projected up to the
+     * hemisphere. */
+    gr_real r = gr_sqrtf(u1);
+    gr_real phi = GR_R(2.0) * GR_PIF * u2;
+    gr_real x = r * gr_cosf(phi), y = r * gr_sinf(phi);
+    gr_real z = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - u1));
+    return gr_v3_add(gr_v3_add(gr_v3_scale(t, x), gr_v3_scale(b, y)), gr_v3_scale(n, z));
+}
+
 /* Sky irradiance on the side n of a point p. */
 static gr_vec3 sky_irradiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, uint32_t vertex,
                               uint32_t side)
@@ -126,20 +157,10 @@ static gr_vec3 sky_irradiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, uint32_
     gr_vec3 org = gr_v3_madd(p, n, GR_SHADER_EPS);
     uint64_t key = ((uint64_t)fl->scene->render.seed << 32) ^ ((uint64_t)vertex << 1) ^ side;
     int i = 0;
-    const int grid = 8; /* grid * grid == GR_SHADER_SKYVIS_RAYS */
 
     basis(n, &t, &b);
     for (i = 0; i < GR_SHADER_SKYVIS_RAYS; i++) {
-        uint64_t h = gr_hash64(gr_hash64(key) + (uint64_t)i);
-        gr_real u1 = (GR_R((i % grid)) + gr_hash_unit(h)) / GR_R(8.0);
-        gr_real u2 = (GR_R((i / grid)) + gr_hash_unit(gr_hash64(h))) / GR_R(8.0);
-        /* Cosine-distributed direction (Malley's method: uniform on the
-         * disc, projected up to the hemisphere). */
-        gr_real r = gr_sqrtf(u1);
-        gr_real phi = GR_R(2.0) * GR_PIF * u2;
-        gr_real x = r * gr_cosf(phi), y = r * gr_sinf(phi);
-        gr_real z = gr_sqrtf(gr_maxr(GR_R(0.0), GR_R(1.0) - u1));
-        gr_vec3 d = gr_v3_add(gr_v3_add(gr_v3_scale(t, x), gr_v3_scale(b, y)), gr_v3_scale(n, z));
+        gr_vec3 d = cosine_dir(n, t, b, key, i, 8); /* 8 x 8 == GR_SHADER_SKYVIS_RAYS */
         if (p.y < GR_R(0.0)) {
             /* Under the water: the sky through the surface (only rays
              * toward it carry light in a single-scattering model). */
@@ -148,7 +169,9 @@ static gr_vec3 sky_irradiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, uint32_
             if (e.x > GR_R(0.0) || e.y > GR_R(0.0) || e.z > GR_R(0.0)) {
                 sum = gr_v3_add(sum, gr_v3_mul(e, gr_sky_radiance(fl->sky, a)));
             }
-        } else if (!occluded(fl, org, d)) {
+        } else if (d.y >= GR_R(0.0) && !occluded(fl, org, d)) {
+            /* Above the water only rays that rise see the sky: the others
+             * meet the water (gr_shader_prepare_water_range) or rock. */
             sum = gr_v3_add(sum, gr_sky_radiance(fl->sky, d));
         }
     }
@@ -172,6 +195,108 @@ void gr_shader_prepare_range(gr_shader *fl, uint32_t v0, uint32_t v1)
             fl->skyvis[(6 * v) + (3 * side) + 0] = e.x;
             fl->skyvis[(6 * v) + (3 * side) + 1] = e.y;
             fl->skyvis[(6 * v) + (3 * side) + 2] = e.z;
+        }
+    }
+}
+
+static void px_zero(gr_shader_pixel *o);
+static gr_vec3 trace_above_sky(const gr_shader *fl, const gr_ray *ray);
+static gr_vec3 rock_below(const void *ctx, gr_vec3 p, const gr_hit *h, gr_vec3 d);
+
+void gr_shader_set_water_light(gr_shader *fl, gr_real *waterlight)
+{
+    fl->waterlight = waterlight;
+}
+
+/* The water's irradiance on the side n of p (above the water), by `one`
+ * (the shader without the water's light, so the rock it shows is lit by
+ * the sky and the sun only: one bounce, and nothing is read that another
+ * vertex is writing):
+ *  - the sun's mirror image, exactly: the flat water reflects the sun's
+ *    beam into the direction g = (s.x, -s.y, s.z) seen from p, so
+ *    E = R(s.y) E_sun max(0, -n.g) where the path p -> water -> sun is
+ *    clear (a cosine ray would find the sun's small disc only by chance);
+ *  - every cosine ray that meets the water unoccluded: what it sees there,
+ *    the Fresnel reflection of the sky or the rock (the sun's disc left
+ *    out: it is the term above) plus, with a transport, T L_T. */
+static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint32_t vertex,
+                                uint32_t side)
+{
+    gr_vec3 t, b, sum = gr_v3(0.0f, 0.0f, 0.0f), up = gr_v3(0.0f, 1.0f, 0.0f), glint;
+    gr_vec3 org = gr_v3_madd(p, n, GR_SHADER_EPS);
+    gr_vec3 s = one->sun.dir, g = gr_v3(s.x, -s.y, s.z);
+    uint64_t key = ((uint64_t)one->scene->render.seed << 32) ^ ((uint64_t)vertex << 1) ^ side;
+    gr_real eta = one->scene->water.ior;
+    int i = 0;
+    basis(n, &t, &b);
+    for (i = 0; i < GR_SHADER_WATER_RAYS; i++) {
+        gr_vec3 d = cosine_dir(n, t, b, key, i, 16); /* 16 x 16 == GR_SHADER_WATER_RAYS */
+        gr_real tw = 0, c = 0;
+        gr_vec3 x;
+        gr_ray refl;
+        gr_shader_pixel o;
+        if (!(d.y < GR_R(-1e-4)) || org.y < GR_R(0.0)) {
+            continue;
+        }
+        tw = -org.y / d.y;
+        if (occluded_to(one, org, d, tw)) {
+            continue;
+        }
+        x = gr_v3(org.x + (d.x * tw), GR_R(0.0), org.z + (d.z * tw));
+        px_zero(&o);
+        if (one->tr != NULL) {
+            /* The reference's random numbers: keys past every pixel's. */
+            uint64_t k = (UINT64_C(1) << 63) | ((uint64_t)vertex << 10) | ((uint64_t)side << 9) |
+                         (uint64_t)i;
+            if (one->reference) {
+                gr_transport_reference(one->tr, one->sky, x, d, one->spp, k, rock_below, one,
+                                       &o.w);
+            } else {
+                gr_transport_pixel(one->tr, x, d, rock_below, one, &o.w);
+            }
+        }
+        c = -d.y;
+        refl.org = gr_v3_madd(x, up, GR_SHADER_EPS);
+        refl.dir = gr_v3(d.x, -d.y, d.z);
+        refl.tmin = GR_R(0.0);
+        refl.tmax = GR_SHADER_FAR;
+        o.w.refl = gr_v3_scale(trace_above_sky(one, &refl), gr_fresnel_dielectric(c, eta));
+        sum = gr_v3_add(sum, gr_v3_add(gr_v3_add(gr_v3_add(o.w.refl, o.w.floor_sun),
+                                                 gr_v3_add(o.w.floor_sky, o.w.scat_sun)),
+                                       gr_v3_add(gr_v3_add(o.w.scat_sky, o.w.rock_below),
+                                                 o.w.multi)));
+    }
+    sum = gr_v3_scale(sum, GR_PIF / (gr_real)GR_SHADER_WATER_RAYS);
+    glint = gr_v3(0.0f, 0.0f, 0.0f);
+    if (s.y > GR_R(0.0) && gr_v3_dot(n, g) > GR_R(0.0) && org.y >= GR_R(0.0)) {
+        gr_real tw = org.y / s.y; /* along g down to the water */
+        gr_vec3 x = gr_v3(org.x + (g.x * tw), GR_R(0.0), org.z + (g.z * tw));
+        if (!occluded_to(one, org, g, tw) && !occluded(one, gr_v3_madd(x, up, GR_SHADER_EPS), s)) {
+            glint = gr_v3_scale(one->sun.irradiance,
+                                gr_fresnel_dielectric(s.y, eta) * gr_v3_dot(n, g));
+        }
+    }
+    return gr_v3_add(sum, glint);
+}
+
+void gr_shader_prepare_water_range(gr_shader *fl, uint32_t v0, uint32_t v1)
+{
+    gr_shader one = *fl;
+    uint32_t v = 0;
+    one.waterlight = NULL;
+    for (v = v0; fl->waterlight != NULL && v < v1 && v < fl->mesh->n_verts; v++) {
+        gr_vec3 p = fl->mesh->verts[v];
+        gr_vec3 n = fl->normals[v];
+        uint32_t side = 0;
+        for (side = 0; side < 2; side++) {
+            gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
+            if (p.y >= GR_R(0.0) && fl->tr != NULL) {
+                e = water_irradiance(&one, p, (side == 0) ? n : gr_v3_scale(n, GR_R(-1.0)), v,
+                                     side);
+            }
+            fl->waterlight[(6 * v) + (3 * side) + 0] = e.x;
+            fl->waterlight[(6 * v) + (3 * side) + 1] = e.y;
+            fl->waterlight[(6 * v) + (3 * side) + 2] = e.z;
         }
     }
 }
@@ -221,6 +346,10 @@ static gr_vec3 rock_radiance(const gr_shader *fl, gr_vec3 p, uint32_t prim, gr_r
     for (k = 0; k < 3; k++) {
         const gr_real *sv = &fl->skyvis[3 * side];
         gr_real add = (w0 * sv[(6 * i0) + k]) + (u * sv[(6 * i1) + k]) + (v * sv[(6 * i2) + k]);
+        if (fl->waterlight != NULL && p.y >= GR_R(0.0)) {
+            const gr_real *wl = &fl->waterlight[3 * side];
+            add += (w0 * wl[(6 * i0) + k]) + (u * wl[(6 * i1) + k]) + (v * wl[(6 * i2) + k]);
+        }
         if (k == 0) {
             e.x += add;
         } else if (k == 1) {
@@ -252,6 +381,17 @@ static gr_vec3 trace_above(const gr_shader *fl, const gr_ray *ray, int *rock)
     }
     *rock = 0;
     return gr_v3_add(gr_sky_radiance(fl->sky, ray->dir), gr_sun_radiance(&fl->sun, ray->dir));
+}
+
+/* trace_above without the sun's disc (the water's light on the rock takes
+ * the sun's reflection exactly instead). */
+static gr_vec3 trace_above_sky(const gr_shader *fl, const gr_ray *ray)
+{
+    gr_hit h;
+    if (closest(fl, ray, &h)) {
+        return rock_radiance(fl, gr_v3_madd(ray->org, ray->dir, h.t), h.prim, h.u, h.v, ray->dir);
+    }
+    return gr_sky_radiance(fl->sky, ray->dir);
 }
 
 /* Rock met by a refracted view ray under the water (gr_tr_rock_fn). */

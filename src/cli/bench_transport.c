@@ -204,14 +204,16 @@ double bt_region_mean(const gr_shader_pixel *a, const unsigned char *mask, size_
     return (m > 0) ? sum / (double)m : 0.0;
 }
 
-/* Parts that the fast path computes with the reference's own code, so
- * that their "error" is 0 by construction, not a measurement: the
- * reflection (one ray per pixel in both), the rock under the water (the
- * same hit and the same rock shading), and the floor's sun light when the
- * sun is a delta traced at the floor point in both. */
+/* Parts both methods compute with the same code (agreeing by
+ * construction, so printed as such, not as a measured 0): the reflection
+ * where there is no cave (with one, the rock it reflects is lit by the
+ * water's light, which each method computes with its own transmitted
+ * light), the rock under the water, and the floor's sun light for a delta
+ * sun traced at every step. */
 static int shared_part(const gr_scene *s, int k)
 {
-    return k == 0 || k == 6 || (k == 2 && !(s->sun.angular_radius > 0.0f) && !s->render.sun_grid);
+    return (k == 0 && s->cave.none) || k == 6 ||
+           (k == 2 && !(s->sun.angular_radius > 0.0f) && !s->render.sun_grid);
 }
 
 /* The parts of scene s (with its method) at w x h into a fresh array. */

@@ -171,7 +171,7 @@ static void test_sun_glint(void **state)
         for (c = 0; c < 3; c++) {
             double want = fresnel((double)r.fl.sun.dir.y, (double)s.water.ior) *
                           (double)sun[c] * (double)r.fl.sun.dir.y;
-            double got = r.fl.waterlight[(6 * v) + (3 * side) + c];
+            double got = (double)r.fl.waterlight[(6 * v) + (3 * side) + c];
             if (!(want > 0.0) || fabs(got - want) > 1e-5 * want) {
                 fail_msg("vertex %d channel %d: %.8g, want R E_sun sin e = %.8g", v, c, got, want);
             }

@@ -63,11 +63,12 @@ GR_API const char *gr_aov_name(gr_aov a);
 /* The AOV of a name, or -1. */
 GR_API int gr_aov_from_name(const char *name);
 
-/* Rays per vertex of the sky-visibility precompute, and of the water's
- * light on the rock above it (more: the bright water near an entrance is a
- * small source). */
+/* Rays per vertex of the sky-visibility precompute; the water's light on
+ * the rock above it takes g x g rays, g = sqrt(render.rays / 12) clamped to
+ * [4, GR_SHADER_WATER_GRID] (256 at the paper's M = 3072: the bright water
+ * near an entrance is a small source; 16 for the tests' small M). */
 #define GR_SHADER_SKYVIS_RAYS 64
-#define GR_SHADER_WATER_RAYS 256
+#define GR_SHADER_WATER_GRID 16
 
 typedef struct gr_shader {
     const gr_scene *scene;

@@ -216,7 +216,8 @@ void gr_shader_set_water_light(gr_shader *fl, gr_real *waterlight)
  *    beam into the direction g = (s.x, -s.y, s.z) seen from p, so
  *    E = R(s.y) E_sun max(0, -n.g) where the path p -> water -> sun is
  *    clear (a cosine ray would find the sun's small disc only by chance);
- *  - every cosine ray that meets the water unoccluded: what it sees there,
+ *  - every cosine ray (g x g of them, by render.rays: grotto/shade.h) that
+ *    meets the water unoccluded: what it sees there,
  *    the Fresnel reflection of the sky or the rock (the sun's disc left
  *    out: it is the term above) plus, with a transport, T L_T. */
 static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint32_t vertex,
@@ -227,10 +228,15 @@ static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint
     gr_vec3 s = one->sun.dir, g = gr_v3(s.x, -s.y, s.z);
     uint64_t key = ((uint64_t)one->scene->render.seed << 32) ^ ((uint64_t)vertex << 1) ^ side;
     gr_real eta = one->scene->water.ior;
-    int i = 0;
+    int i = 0, grid = 4, nrays = 0;
+    /* g x g rays with g = sqrt(M / 12) in [4, GR_SHADER_WATER_GRID] */
+    while (grid < GR_SHADER_WATER_GRID && (grid + 1) * (grid + 1) * 12 <= one->scene->render.rays) {
+        grid++;
+    }
+    nrays = grid * grid;
     basis(n, &t, &b);
-    for (i = 0; i < GR_SHADER_WATER_RAYS; i++) {
-        gr_vec3 d = cosine_dir(n, t, b, key, i, 16); /* 16 x 16 == GR_SHADER_WATER_RAYS */
+    for (i = 0; i < nrays; i++) {
+        gr_vec3 d = cosine_dir(n, t, b, key, i, grid);
         gr_real tw = 0, c = 0;
         gr_vec3 x;
         gr_ray refl;
@@ -266,7 +272,7 @@ static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint
                                        gr_v3_add(gr_v3_add(o.w.scat_sky, o.w.rock_below),
                                                  o.w.multi)));
     }
-    sum = gr_v3_scale(sum, GR_PIF / (gr_real)GR_SHADER_WATER_RAYS);
+    sum = gr_v3_scale(sum, GR_PIF / (gr_real)nrays);
     glint = gr_v3(0.0f, 0.0f, 0.0f);
     if (s.y > GR_R(0.0) && gr_v3_dot(n, g) > GR_R(0.0) && org.y >= GR_R(0.0)) {
         gr_real tw = org.y / s.y; /* along g down to the water */

@@ -40,7 +40,7 @@ static void plate_scene(gr_scene *s, gr_mesh *m, int method)
     s->render.floor_grid[0] = s->render.floor_grid[1] = 8;
     s->render.volume_grid[0] = s->render.volume_grid[1] = 8;
     s->render.volume_grid[2] = 2;
-    s->render.rays = 64;
+    s->render.rays = 3072; /* the paper's M: 256 rays for the water's light */
     s->render.steps = 16;
     s->waves.grid = 8;
     s->cave.ambient = gr_v3(0.0f, 0.0f, 0.0f); /* the stand-in would light the plate's image */

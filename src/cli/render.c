@@ -753,8 +753,7 @@ int cli_render(int argc, char **argv)
             }
             double tf = cli_now(), tw = 0;
             if (stream) {
-                st = stream_ppm(&rd, t, &scene, &err);
-                heap_sample();
+                st = stream_ppm(&rd, t, &scene, &err); /* samples the heap itself */
                 tw = cli_now();
                 if (stats) {
                     t_frame[n_done] = tw - tf;

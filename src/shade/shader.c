@@ -106,19 +106,6 @@ static int closest(const gr_shader *fl, const gr_ray *r, gr_hit *h)
     return (fl->bvh != NULL) ? gr_bvh_intersect(fl->bvh, r, h) : gr_mesh_intersect(fl->mesh, r, h);
 }
 
-static int occluded(const gr_shader *fl, gr_vec3 org, gr_vec3 dir)
-{
-    gr_ray r;
-    if (fl->mesh->n_tris == 0) {
-        return 0;
-    }
-    r.org = org;
-    r.dir = dir;
-    r.tmin = GR_R(0.0);
-    r.tmax = GR_SHADER_FAR;
-    return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
-}
-
 /* Any rock on the ray from org along dir over [0, tmax]. */
 static int occluded_to(const gr_shader *fl, gr_vec3 org, gr_vec3 dir, gr_real tmax)
 {
@@ -131,6 +118,11 @@ static int occluded_to(const gr_shader *fl, gr_vec3 org, gr_vec3 dir, gr_real tm
     r.tmin = GR_R(0.0);
     r.tmax = tmax;
     return (fl->bvh != NULL) ? gr_bvh_occluded(fl->bvh, &r) : gr_mesh_occluded(fl->mesh, &r);
+}
+
+static int occluded(const gr_shader *fl, gr_vec3 org, gr_vec3 dir)
+{
+    return occluded_to(fl, org, dir, GR_SHADER_FAR);
 }
 
 /* The i-th of grid * grid cosine-distributed directions about n (frame
@@ -234,6 +226,9 @@ static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint
         grid++;
     }
     nrays = grid * grid;
+    if (org.y < GR_R(0.0)) {
+        return sum; /* at the waterline, pushed under it: no water to see */
+    }
     basis(n, &t, &b);
     for (i = 0; i < nrays; i++) {
         gr_vec3 d = cosine_dir(n, t, b, key, i, grid);
@@ -241,7 +236,7 @@ static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint
         gr_vec3 x;
         gr_ray refl;
         gr_shader_pixel o;
-        if (!(d.y < GR_R(-1e-4)) || org.y < GR_R(0.0)) {
+        if (!(d.y < GR_R(-1e-4))) {
             continue;
         }
         tw = -org.y / d.y;
@@ -274,7 +269,7 @@ static gr_vec3 water_irradiance(const gr_shader *one, gr_vec3 p, gr_vec3 n, uint
     }
     sum = gr_v3_scale(sum, GR_PIF / (gr_real)nrays);
     glint = gr_v3(0.0f, 0.0f, 0.0f);
-    if (s.y > GR_R(0.0) && gr_v3_dot(n, g) > GR_R(0.0) && org.y >= GR_R(0.0)) {
+    if (s.y > GR_R(0.0) && gr_v3_dot(n, g) > GR_R(0.0)) {
         gr_real tw = org.y / s.y; /* along g down to the water */
         gr_vec3 x = gr_v3(org.x + (g.x * tw), GR_R(0.0), org.z + (g.z * tw));
         if (!occluded_to(one, org, g, tw) && !occluded(one, gr_v3_madd(x, up, GR_SHADER_EPS), s)) {

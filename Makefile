@@ -17,8 +17,8 @@
 #   OPENMP=1|0            default 1 when the compiler accepts -fopenmp
 #   HW_SQRT=1|0           0 for soft-float targets (see include/grotto/config.h)
 #   DEBUG=1|0             -O0 -g and GR_ASSERT
-#   FIXED=0|1             1: the fixed-point build (not implemented yet: a
-#                         build error that says so, include/grotto/config.h)
+#   FIXED=0|1             1: the fixed-point build: frames by the integer
+#                         per-frame path (grotto/fixed.h, docs/fixed.md)
 #   PNG=1|0               default 1 when <stb/stb_image_write.h> is present
 #   EMBREE=1|0            default 1 when <embree3/rtcore.h> and -lembree3 are
 #                         present (the benchmark's anchor only, bench/)
@@ -267,6 +267,7 @@ test: tests
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/convergence.sh; fi
 	@BUILD=$(BUILD) sh tests/check_symbols.sh
 	@CC="$(CC)" sh tests/check_float_eval.sh
+	@sh tests/check_fixed_nofloat.sh
 	@$(MAKE) --no-print-directory board-test
 	@$(MAKE) --no-print-directory check-install
 	@echo "all tests passed"

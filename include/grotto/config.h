@@ -8,9 +8,11 @@
 #ifndef GROTTO_CONFIG_H
 #define GROTTO_CONFIG_H
 
-/* GR_FIXED: 1 makes gr_real a Q16.16 fixed-point type (for targets without an
- * FPU). The fixed-point kernels land in a later issue; until then only the
- * float build exists, and asking for the other is a build error. */
+/* GR_FIXED: 1 is the fixed-point build (for targets without an FPU): frames
+ * are rendered by the integer per-frame path of grotto/fixed.h (the CLI's
+ * --arithmetic defaults to fixed; demos/board.c renders through it). The
+ * set-up and the precompute stay in float, which a board may do once or
+ * take precomputed from a host (docs/fixed.md). */
 #ifndef GR_FIXED
 #define GR_FIXED 0
 #endif
@@ -39,10 +41,6 @@
 #if (GR_FIXED != 0 && GR_FIXED != 1) || (GR_OPENMP != 0 && GR_OPENMP != 1) \
     || (GR_HW_SQRT != 0 && GR_HW_SQRT != 1) || (GR_DEBUG != 0 && GR_DEBUG != 1)
 #error "grotto: every GR_ switch must be 0 or 1"
-#endif
-
-#if GR_FIXED
-#error "grotto: FIXED=1 (Q16.16 gr_real) is not implemented yet; build with FIXED=0"
 #endif
 
 /* Bit-identical output across compilers and architectures needs every

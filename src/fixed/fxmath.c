@@ -75,32 +75,39 @@ int32_t gr__fx_div(int64_t num, int64_t den)
     return neg ? -(int32_t)q : (int32_t)q;
 }
 
-/* 2^-y for y >= 0 in Q16.16, Q2.30. */
-uint32_t gr__fx_exp2_neg(uint32_t y)
+/* 2^-y for y >= 0 in Q32.32, Q2.30: the table at the top 8 bits of the
+ * fraction, linear in the next 16. */
+static uint32_t exp2_neg32(uint64_t y)
 {
-    uint32_t n = y >> 16, f = y & 0xffffu, i = f >> 8, w = f & 0xffu;
+    uint64_t n = y >> 32;
+    uint32_t f = (uint32_t)y, i = f >> 24, w = (f >> 8) & 0xffffu;
     uint32_t a = 0, b = 0, v = 0;
     if (n >= 31) {
         return 0;
     }
     a = fx_exp2_neg[i];
     b = fx_exp2_neg[i + 1];
-    v = a - (uint32_t)((((uint64_t)(a - b) * w) + 128u) >> 8);
+    v = a - (uint32_t)((((uint64_t)(a - b) * w) + 32768u) >> 16);
     return (v + ((1u << n) >> 1)) >> n;
+}
+
+uint32_t gr__fx_exp2_neg(uint32_t y)
+{
+    return exp2_neg32((uint64_t)y << 16);
 }
 
 uint32_t gr__fx_exp_neg(int32_t x)
 {
-    /* log2(e) in Q2.30 */
+    /* y = x log2(e) in Q32.32, log2(e) in Q2.30 */
     uint64_t y = 0;
     if (x <= 0) {
         return FX_ONE30;
     }
-    y = (((uint64_t)(uint32_t)x * 1549082005u) + (1u << 29)) >> 30;
-    if (y >= ((uint64_t)31 << 16)) {
+    y = ((uint64_t)(uint32_t)x * 1549082005u) >> 14;
+    if (y >= ((uint64_t)31 << 32)) {
         return 0;
     }
-    return gr__fx_exp2_neg((uint32_t)y);
+    return exp2_neg32(y);
 }
 
 uint32_t gr__fx_exp2(int32_t x)
@@ -128,13 +135,14 @@ int32_t gr__fx_log2(uint64_t v, int sh)
     int z = gr__fx_clz64(v), e = 63 - z;
     uint64_t f = 0;
     uint32_t i = 0, w = 0, a = 0, b = 0;
-    /* v = 2^e (1 + f), f in [0, 1) as 16 bits */
-    f = (e >= 16) ? ((v >> (e - 16)) & 0xffffu) : ((v << (16 - e)) & 0xffffu);
-    i = (uint32_t)(f >> 8);
-    w = (uint32_t)(f & 0xffu);
+    /* v = 2^e (1 + f), f in [0, 1) as 24 bits: the table at the top 8,
+     * linear in the other 16 */
+    f = (e >= 24) ? ((v >> (e - 24)) & 0xffffffu) : ((v << (24 - e)) & 0xffffffu);
+    i = (uint32_t)(f >> 16);
+    w = (uint32_t)(f & 0xffffu);
     a = fx_log2_1p[i];
     b = fx_log2_1p[i + 1];
-    return ((e - sh) * FX_ONE) + (int32_t)(a + (((b - a) * w) + 128u) / 256u);
+    return ((e - sh) * FX_ONE) + (int32_t)(a + (uint32_t)((((uint64_t)(b - a) * w) + 32768u) >> 16));
 }
 
 int gr__fx_normalize(int32_t *v)

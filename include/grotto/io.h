@@ -131,6 +131,10 @@ GR_API gr_status gr_png_encode(const gr_image *img, float exposure_stops, const 
  * exposure and the tone. */
 GR_API gr_status gr_image_write_tone(const char *path, const gr_image *img, float exposure_stops,
                                      gr_tone tone, gr_error *err);
+/* 8-bit sRGB pixels (3 a pixel, row after row; e.g. gr_fx_tonemap's) as
+ * a .ppm or .png file, written atomically. */
+GR_API gr_status gr_image_write_rgb8(const char *path, const uint8_t *rgb, int width, int height,
+                                     gr_error *err);
 GR_API gr_status gr_ppm_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
                                     const gr_allocator *a, unsigned char **out, size_t *size,
                                     gr_error *err);

@@ -10,6 +10,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bench_int.h"
 #include "cli.h"
+#include "grotto/fixed.h"
 #include "grotto/shade.h"
 
 #include <errno.h>
@@ -31,6 +32,7 @@ void cli_help_render(void)
            "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
            "                     [--method fast|reference|first_light] [--spp N]\n"
            "                     [--aov NAME] [--cache FILE] [--samples S] [--stats]\n"
+           "                     [--arithmetic float|fixed]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -70,7 +72,11 @@ void cli_help_render(void)
            "                  they depend on is unchanged, else recomputed and rewritten\n"
            "  --samples S     S x S samples per pixel at the centres of its sub-cells,\n"
            "                  averaged: a box filter over the pixel (render.samples, 1..16,\n"
-           "                  default 1); the time grows as S x S\n");
+           "                  default 1); the time grows as S x S\n"
+           "  --arithmetic A  float, or fixed: each frame by the integer path of the\n"
+           "                  fixed-point build (docs/fixed.md: flat water, the fast\n"
+           "                  path's single scattering); default %s in this build\n",
+           GR_FIXED ? "fixed" : "float");
 }
 
 void cli_help_scene(void)
@@ -427,6 +433,61 @@ static gr_status stream_band(void *user, const gr_image *rows, int y0, gr_error 
     return GR_OK;
 }
 
+/* A frame by the integer path into img's memory (12 bytes a pixel, as
+ * 3 x 32-bit radiance), then to name (NULL: stdout): PFM as float
+ * radiance, else 8 bits by gr_fx_tonemap, exposed automatically first if
+ * auto (the stops go to *stops). */
+static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int auto_exp,
+                             float *stops, gr_error *err)
+{
+    size_t n = (size_t)fx->width * (size_t)fx->height * 3u, i = 0;
+    int nb = (fx->height + 15) / 16, b = 0;
+    uint32_t *rad = (uint32_t *)(void *)img->rgb; /* only through rad until converted */
+    uint8_t *rgb8 = NULL;
+    gr_status st = GR_OK;
+#if GR_OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+    for (b = 0; b < nb; b++) {
+        int y0 = 16 * b, y1 = (y0 + 16 < fx->height) ? y0 + 16 : fx->height;
+        gr_fx_rows(fx, y0, y1, rad + ((size_t)y0 * (size_t)fx->width * 3u));
+    }
+    if (name != NULL && has_ext(name, ".pfm")) {
+        /* 2^-rs exactly, then each value in place (memcpy: no aliasing) */
+        float sc = 1.0f;
+        for (i = 0; i < (size_t)fx->rs; i++) {
+            sc *= 0.5f;
+        }
+        for (i = 0; i < n; i++) {
+            uint32_t u = 0;
+            float v = 0.0f;
+            memcpy(&u, &rad[i], sizeof u);
+            v = (float)u * sc;
+            memcpy(&img->rgb[i], &v, sizeof v);
+        }
+        return gr_image_write_tone(name, img, 0.0f, GR_TONE_CLAMP, err);
+    }
+    if (auto_exp) {
+        int32_t s = gr_fx_auto_stops(fx, rad, n / 3u);
+        gr_fx_set_stops(fx, s);
+        *stops = (float)s / 65536.0f;
+    }
+    rgb8 = (uint8_t *)cli_malloc(n);
+    if (rgb8 == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the 8-bit image");
+    }
+    gr_fx_tonemap(fx, rad, n, rgb8);
+    if (name == NULL) {
+        int ok = (printf("P6\n%d %d\n255\n", fx->width, fx->height) > 0) &&
+                 fwrite(rgb8, 1, n, stdout) == n && fflush(stdout) == 0;
+        st = ok ? GR_OK : gr_error_set(err, GR_EIO, "cannot write the image to stdout");
+    } else {
+        st = gr_image_write_rgb8(name, rgb8, fx->width, fx->height, err);
+    }
+    free(rgb8);
+    return st;
+}
+
 /* The frame at time t as PPM on stdout, band by band (exposure in stops). */
 static gr_status stream_ppm(gr_renderer *r, double t, const gr_scene *s, gr_error *err)
 {
@@ -459,6 +520,10 @@ int cli_render(int argc, char **argv)
     const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
+    const char *arith = NULL;
+    int fixed = GR_FIXED;
+    gr_fx fx;
+    void *fxmem = NULL;
     gr_renderer rd;
     gr_renderer_desc desc;
     cli_progress_hooked hook;
@@ -500,7 +565,7 @@ int cli_render(int argc, char **argv)
             strcmp(a, "--seed") == 0 || strcmp(a, "--primary") == 0 || strcmp(a, "--time") == 0 ||
             strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0 || strcmp(a, "--method") == 0 ||
             strcmp(a, "--spp") == 0 || strcmp(a, "--aov") == 0 || strcmp(a, "--cache") == 0 ||
-            strcmp(a, "--samples") == 0) {
+            strcmp(a, "--samples") == 0 || strcmp(a, "--arithmetic") == 0) {
             const char *v = NULL;
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
@@ -530,6 +595,8 @@ int cli_render(int argc, char **argv)
                 cache = v;
             } else if (strcmp(a, "--samples") == 0) {
                 samples = v;
+            } else if (strcmp(a, "--arithmetic") == 0) {
+                arith = v;
             } else {
                 fps_s = v;
             }
@@ -545,6 +612,13 @@ int cli_render(int argc, char **argv)
     }
 
     /* Check the options and the output format before any work. */
+    if (arith != NULL) {
+        if (strcmp(arith, "fixed") == 0 || strcmp(arith, "float") == 0) {
+            fixed = (strcmp(arith, "fixed") == 0);
+        } else {
+            return cli_usage("--arithmetic '%s': expected float or fixed", arith);
+        }
+    }
     if (strcmp(primary, "raster") == 0) {
         raster = 1;
     } else if (strcmp(primary, "raycast") != 0) {
@@ -666,7 +740,7 @@ int cli_render(int argc, char **argv)
     img.rgb = NULL;
     /* -o - with an exposure in stops: the image goes out band by band as
      * it is rendered and is never whole in memory (auto needs it whole). */
-    stream = to_stdout && !scene.image.exposure_auto;
+    stream = to_stdout && !scene.image.exposure_auto && !fixed;
     if (!stream) {
         /* Checked products: 16384 x 16384 x 12 bytes overflows a 32-bit
          * size_t. */
@@ -733,6 +807,21 @@ int cli_render(int argc, char **argv)
             }
         }
         gr_renderer_prepare(&rd);
+        if (fixed) {
+            /* the integers of the per-frame path, converted once */
+            size_t fb = 0;
+            st = gr_fx_size(&rd, &fb, &err);
+            if (st == GR_OK) {
+                fxmem = cli_malloc(fb);
+                st = (fxmem == NULL) ? gr_error_set(&err, GR_ENOMEM, "out of memory for the fixed-point state (%zu bytes)", fb)
+                                     : gr_fx_init(&fx, &rd, (float)scene.image.exposure,
+                                                  (gr_tone)scene.image.tone, fxmem, fb, &err);
+            }
+            if (st != GR_OK) {
+                code = cli_fail(st, err.msg);
+                f_last = f_first - 1; /* no frame */
+            }
+        }
         heap_sample();
         t_sky = rd.stats.sky_light_s;
         if (frames_s == NULL) {
@@ -769,6 +858,22 @@ int cli_render(int argc, char **argv)
                     code = cli_fail(st, err.msg);
                 }
                 break;
+            }
+            if (fixed) {
+                tw = cli_now();
+                st = fixed_frame(&fx, &img, to_stdout ? NULL : name,
+                                 (!have_stops && desc.aov != GR_AOV_WATER_MASK), &stops, &err);
+                have_stops = 1;
+                heap_sample();
+                if (stats) {
+                    t_frame[n_done] = cli_now() - tf;
+                    t_write[n_done++] = 0.0; /* inside the frame */
+                }
+                if (st != GR_OK) {
+                    fprintf(stderr, "grotto: %s\n", err.msg);
+                    code = EXIT_RUNTIME;
+                }
+                continue;
             }
             st = gr_renderer_frame(&rd, t, &img, &err);
             heap_sample();
@@ -818,6 +923,7 @@ int cli_render(int argc, char **argv)
     free(t_shade);
     free(t_write);
     free(rmem);
+    free(fxmem);
     free(img.rgb);
     cli_free_world(&w);
     return code;

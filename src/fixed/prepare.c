@@ -108,7 +108,7 @@ static gr_status check(const gr_renderer *r, gr_error *err)
         return gr_error_set(err, GR_EINVAL,
                             "fixed point: render.scatter_sky = triple is not rendered in integers (table)");
     }
-    if (r->fl.waves != NULL) {
+    if (s->waves.model != GR_WAVES_FLAT) {
         return gr_error_set(err, GR_EINVAL,
                             "fixed point: waves.model must be flat (the integer path has no wave surface yet)");
     }

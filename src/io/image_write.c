@@ -468,40 +468,23 @@ int gr_png_available(void)
     return 1;
 }
 
-gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
-                             const gr_allocator *a, unsigned char **out, size_t *size,
-                             gr_error *err)
+/* 8-bit RGB pixels (w x h) as PNG through the caller's allocator. */
+static gr_status png_encode_rgb8(const uint8_t *px, int w, int h, const gr_allocator *a,
+                                 unsigned char **out, size_t *size, gr_error *err)
 {
-    size_t n = 0;
-    uint8_t *px = NULL;
     png_sink sink;
-    gr_status st = GR_OK;
     int ok = 0;
-
-    *out = NULL;
-    *size = 0;
-    st = check_image(img, &n, err);
-    if (st != GR_OK) {
-        return st;
-    }
     /* stb works in int: the filtered rows, (3 w + 1) h bytes, and their
      * compressed form must fit with room to spare. */
-    if ((size_t)img->height > (size_t)(INT_MAX / 4) / ((size_t)img->width * 3u + 1u)) {
-        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output",
-                            img->width, img->height);
+    if ((size_t)h > (size_t)(INT_MAX / 4) / ((size_t)w * 3u + 1u)) {
+        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output", w, h);
     }
-    px = (uint8_t *)malloc(n);
-    if (px == NULL) {
-        return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
-    }
-    gr_image_to_srgb8_tone(img, exposure_stops, tone, px);
     sink.a = a;
     sink.buf = NULL;
     sink.size = 0;
     sink.cap = 0;
     sink.failed = 0;
-    ok = stbi_write_png_to_func(png_write, &sink, img->width, img->height, 3, px, img->width * 3);
-    free(px);
+    ok = stbi_write_png_to_func(png_write, &sink, w, h, 3, px, w * 3);
     if (!ok || sink.failed || sink.size == 0) {
         gr__free(a, sink.buf, sink.cap);
         return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
@@ -520,11 +503,51 @@ gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone 
     return GR_OK;
 }
 
+gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                             const gr_allocator *a, unsigned char **out, size_t *size,
+                             gr_error *err)
+{
+    size_t n = 0;
+    uint8_t *px = NULL;
+    gr_status st = GR_OK;
+
+    *out = NULL;
+    *size = 0;
+    st = check_image(img, &n, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if ((size_t)img->height > (size_t)(INT_MAX / 4) / ((size_t)img->width * 3u + 1u)) {
+        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output",
+                            img->width, img->height);
+    }
+    px = (uint8_t *)malloc(n);
+    if (px == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
+    }
+    gr_image_to_srgb8_tone(img, exposure_stops, tone, px);
+    st = png_encode_rgb8(px, img->width, img->height, a, out, size, err);
+    free(px);
+    return st;
+}
+
 #else /* !GR_PNG */
 
 int gr_png_available(void)
 {
     return 0;
+}
+
+static gr_status png_encode_rgb8(const uint8_t *px, int w, int h, const gr_allocator *a,
+                                 unsigned char **out, size_t *size, gr_error *err)
+{
+    (void)px;
+    (void)w;
+    (void)h;
+    (void)a;
+    *out = NULL;
+    *size = 0;
+    return gr_error_set(err, GR_EINVAL, NO_PNG_MSG);
 }
 
 gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
@@ -629,4 +652,52 @@ gr_status gr_image_write(const char *path, const gr_image *img, float exposure_s
                          gr_error *err)
 {
     return gr_image_write_tone(path, img, exposure_stops, GR_TONE_CLAMP, err);
+}
+
+gr_status gr_image_write_rgb8(const char *path, const uint8_t *rgb, int width, int height,
+                              gr_error *err)
+{
+    const char *ext = NULL, *p = NULL;
+    unsigned char *buf = NULL;
+    size_t size = 0, n = 0;
+    gr_status st = GR_OK;
+    if (path == NULL || path[0] == '\0' || rgb == NULL) {
+        return gr_error_set(err, GR_EINVAL, "image: no output path or pixels");
+    }
+    if (width < 1 || height < 1 || (size_t)width > SIZE_MAX / 3u / (size_t)height) {
+        return gr_error_set(err, GR_EINVAL, "%s: image size %dx%d", path, width, height);
+    }
+    n = (size_t)width * (size_t)height * 3u;
+    for (p = path; *p != '\0'; p++) {
+        if (*p == '/') {
+            ext = NULL;
+        } else if (*p == '.') {
+            ext = p;
+        }
+    }
+    if (ext != NULL && ext_is(ext, ".ppm")) {
+        char head[64];
+        size_t hl = header(head, "P6", width, height, "255");
+        size = hl + n;
+        buf = (unsigned char *)gr__alloc(NULL, size);
+        if (buf == NULL) {
+            return gr_error_set(err, GR_ENOMEM, "%s: out of memory encoding PPM", path);
+        }
+        memcpy(buf, head, hl);
+        memcpy(buf + hl, rgb, n);
+    } else if (ext != NULL && ext_is(ext, ".png")) {
+        st = png_encode_rgb8(rgb, width, height, NULL, &buf, &size, err);
+        if (st != GR_OK) {
+            char tmp[sizeof err->msg];
+            memcpy(tmp, err->msg, sizeof tmp);
+            tmp[sizeof tmp - 1] = '\0';
+            return gr_error_set(err, st, "%s: %s", path,
+                                (strncmp(tmp, "image: ", 7) == 0) ? tmp + 7 : tmp);
+        }
+    } else {
+        return gr_error_set(err, GR_EINVAL, "%s: 8-bit output is .png or .ppm", path);
+    }
+    st = gr_write_file_atomic(path, buf, size, err);
+    gr__free(NULL, buf, size);
+    return st;
 }

@@ -287,22 +287,35 @@ $(BOARD)/fields.cache $(BOARD)/cli.ppm: $(CLI) demos/board.ini
 	@mkdir -p $(BOARD)
 	$(Q)$(RUN) ./$(CLI) render demos/board.ini --threads 1 --quiet --cache $(BOARD)/fields.cache \
 	    -o $(BOARD)/cli.ppm
+# the host's fixed-point render of the board's scene (the bare-metal
+# fixed-point board must give its bytes)
+$(BOARD)/cli-fixed.ppm: $(CLI) demos/board.ini $(BOARD)/fields.cache
+	$(Q)$(RUN) ./$(CLI) render demos/board.ini --threads 1 --quiet --cache $(BOARD)/fields.cache \
+	    --arithmetic fixed -o $@
 $(BOARD)/fields.c: $(BOARD)/fields.cache tools/bin2c.sh
 	$(Q)sh tools/bin2c.sh $< board_fields >$@
 $(BOARD)/board.o: demos/board.c $(FLAGS_STAMP)
 	@mkdir -p $(BOARD)
-	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -c $< -o $@
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DGR_FIXED=$(FIXED) -c $< -o $@
+$(BOARD)/board-fixed.o: demos/board.c $(FLAGS_STAMP)
+	@mkdir -p $(BOARD)
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DGR_FIXED=1 -c $< -o $@
 $(BOARD)/fields.o: $(BOARD)/fields.c
 	$(Q)$(CC) -std=c99 $(CFLAGS) $(ARCH_CFLAGS) -c $< -o $@
 $(BOARD)/board: $(BOARD)/board.o $(BOARD)/fields.o $(BUILD)/libgrotto-core.a
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $^ -o $@
-board-test: $(BOARD)/board $(BOARD)/cli.ppm
-	@if $(NM) -u $(BOARD)/board.o | grep -E ' (malloc|calloc|realloc|free|fopen|open)$$'; then \
-	  echo "board-test: FAIL: board.o calls the allocator or opens files"; exit 1; fi
+$(BOARD)/board-fixed: $(BOARD)/board-fixed.o $(BOARD)/fields.o $(BUILD)/libgrotto-core.a
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $^ -o $@
+board-test: $(BOARD)/board $(BOARD)/board-fixed $(BOARD)/cli.ppm $(BOARD)/cli-fixed.ppm
+	@for o in board.o board-fixed.o; do if $(NM) -u $(BOARD)/$$o | grep -E ' (malloc|calloc|realloc|free|fopen|open)$$'; then \
+	  echo "board-test: FAIL: $$o calls the allocator or opens files"; exit 1; fi; done
 	@$(RUN) ./$(BOARD)/board >$(BOARD)/board.ppm
 	@cmp $(BOARD)/board.ppm $(BOARD)/cli.ppm || { echo "board-test: FAIL: demos/board.c's image is not the CLI's ($(BOARD)/board.ppm, $(BOARD)/cli.ppm)"; exit 1; }
-	@echo "board-test: demos/board.c rendered from its compiled-in fields, no heap: the CLI's bytes"
+	@$(RUN) ./$(BOARD)/board-fixed >$(BOARD)/board-fixed.ppm
+	@cmp $(BOARD)/board-fixed.ppm $(BOARD)/cli-fixed.ppm || { echo "board-test: FAIL: demos/board.c in fixed point is not the CLI's --arithmetic fixed ($(BOARD)/board-fixed.ppm, $(BOARD)/cli-fixed.ppm)"; exit 1; }
+	@echo "board-test: demos/board.c rendered from its compiled-in fields, no heap: the CLI's bytes, in float and in fixed point"
 
 # demos/board.c on bare metal under QEMU (make board-m4, board-m0plus): the
 # core library and the board built with TOOLCHAIN=arm-none-eabi (Cortex-M4F,
@@ -318,7 +331,7 @@ $(BOARD)/board.elf: demos/board.c demos/mps2/startup.c demos/mps2/mps2.ld $(BOAR
                     $(BUILD)/libgrotto-core.a
 	@mkdir -p $(BOARD)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DBOARD_SEMIHOST=1 \
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DBOARD_SEMIHOST=1 -DGR_FIXED=$(FIXED) \
 	    -nostartfiles -T demos/mps2/mps2.ld -Wl,--gc-sections demos/board.c demos/mps2/startup.c \
 	    $(BOARD_FIELDS) $(BUILD)/libgrotto-core.a -lc -lgcc -o $@
 BARE_MISSING = $(shell command -v arm-none-eabi-gcc >/dev/null 2>&1 || echo gcc-arm-none-eabi; \
@@ -329,20 +342,20 @@ define board_run
 	  echo "$(1): skipped: missing $(strip $(BARE_MISSING)) (apt-get install $(strip $(BARE_MISSING)))"; \
 	else \
 	  $(MAKE) --no-print-directory $(BUILD)/$(1)/board/board.elf TOOLCHAIN=$(2) BUILD=$(BUILD)/$(1) \
-	      BOARD_FIELDS=$(CURDIR)/$(BOARD)/fields.c || { echo "$(1): FAIL: the build"; exit 1; }; \
+	      BOARD_FIELDS=$(CURDIR)/$(BOARD)/fields.c FIXED=$(4) || { echo "$(1): FAIL: the build"; exit 1; }; \
 	  timeout 600 qemu-system-arm -M $(3) -nographic -monitor none -serial none \
 	      -semihosting-config enable=on,target=native -kernel $(BUILD)/$(1)/board/board.elf \
 	      >$(BUILD)/$(1)/board.ppm 2>$(BUILD)/$(1)/board.err; rc=$$?; \
 	  if [ $$rc -ne 0 ]; then echo "$(1): FAIL: the board exited $$rc: $$(cat $(BUILD)/$(1)/board.err)"; exit 1; fi; \
-	  cmp -s $(BUILD)/$(1)/board.ppm $(BOARD)/cli.ppm || \
-	    { echo "$(1): FAIL: $(BUILD)/$(1)/board.ppm is not the host CLI's $(BOARD)/cli.ppm"; exit 1; }; \
-	  echo "$(1): demos/board.c on $(3) under qemu-system-arm: the host CLI's bytes"; \
+	  cmp -s $(BUILD)/$(1)/board.ppm $(5) || \
+	    { echo "$(1): FAIL: $(BUILD)/$(1)/board.ppm is not the host CLI's $(5)"; exit 1; }; \
+	  echo "$(1): demos/board.c on $(3) under qemu-system-arm, $(6): the host CLI's bytes"; \
 	fi
 endef
 board-m4: $(BOARD)/fields.c $(BOARD)/cli.ppm
-	$(call board_run,board-m4,arm-none-eabi,mps2-an386)
-board-m0plus: $(BOARD)/fields.c $(BOARD)/cli.ppm
-	$(call board_run,board-m0plus,arm-none-eabi-m0plus,mps2-an385)
+	$(call board_run,board-m4,arm-none-eabi,mps2-an386,0,$(BOARD)/cli.ppm,float)
+board-m0plus: $(BOARD)/fields.c $(BOARD)/cli-fixed.ppm
+	$(call board_run,board-m0plus,arm-none-eabi-m0plus,mps2-an385,1,$(BOARD)/cli-fixed.ppm,fixed point)
 size: board-m4 board-m0plus
 	@for b in board-m4 board-m0plus; do \
 	  [ -f $(BUILD)/$$b/board/board.elf ] && { echo "$$b: demos/board.c (text: code and read-only data, the fields' $$(wc -c <$(BOARD)/fields.cache) bytes among them; bss: the renderer's static block)"; \

@@ -13,9 +13,16 @@
  * fields' key does not match and the board says so (and exits 1) rather
  * than render with fields of another scene.
  *
+ * Built with GR_FIXED=1 (the fixed-point build: make board-m0plus, and
+ * make board-test's second board) the frame is rendered by the integer
+ * path of grotto/fixed.h: the renderer is prepared in float once (the sky
+ * fit and the rock's sky light), converted into integers (gr_fx_init), and
+ * every band is integers only, tone mapping included.
+ *
  * Build on the host (make test does, and compares the bytes with the CLI's):
  *   make board && ./build/board/board > board.ppm
  */
+#include <grotto/fixed.h>
 #include <grotto/render.h>
 
 #include <string.h>
@@ -48,7 +55,44 @@ extern const unsigned long board_fields_len;
 #endif
 static unsigned char mem[BOARD_MEM];
 static gr_renderer r;
+static int put(const void *p, size_t n);
 static uint8_t rgb8[3 * W * 16]; /* one band of 8-bit pixels */
+#if GR_FIXED
+/* the integer state: about 0.3 MB (main() checks; BOARD_FX_MEM overrides) */
+#ifndef BOARD_FX_MEM
+#define BOARD_FX_MEM (640u * 1024u)
+#endif
+static unsigned char fxmem[BOARD_FX_MEM];
+static gr_fx fx;
+static uint32_t rad[3 * W * 16]; /* one band of radiance */
+
+/* The frame in integers, band by band. */
+static gr_status fixed_frame(const gr_scene *s, size_t *need, gr_error *err)
+{
+    int y = 0;
+    gr_renderer_prepare(&r);
+    if (gr_fx_size(&r, need, err) != GR_OK) {
+        return err->code;
+    }
+    if (*need > sizeof fxmem) {
+        return gr_error_set(err, GR_ERANGE, "board: the integer state needs %zu bytes, over BOARD_FX_MEM",
+                            *need);
+    }
+    if (gr_fx_init(&fx, &r, (float)s->image.exposure, (gr_tone)s->image.tone, fxmem, sizeof fxmem,
+                   err) != GR_OK) {
+        return err->code;
+    }
+    for (y = 0; y < H; y += 16) {
+        int n = (y + 16 <= H) ? 16 : H - y;
+        gr_fx_rows(&fx, y, y + n, rad);
+        gr_fx_tonemap(&fx, rad, 3u * W * (size_t)n, rgb8);
+        if (!put(rgb8, 3u * W * (size_t)n)) {
+            return gr_error_set(err, GR_EIO, "board: cannot write the image");
+        }
+    }
+    return GR_OK;
+}
+#endif
 
 static void board_scene(gr_scene *s)
 {
@@ -92,6 +136,7 @@ static char *dec(unsigned long v, char buf[24])
     return p;
 }
 
+#if !GR_FIXED
 /* A band of rows: tone mapped as the PPM writer does, then out. */
 static gr_status band(void *user, const gr_image *rows, int y0, gr_error *err)
 {
@@ -107,6 +152,7 @@ static gr_status band(void *user, const gr_image *rows, int y0, gr_error *err)
     }
     return GR_OK;
 }
+#endif
 
 int main(void)
 {
@@ -135,9 +181,21 @@ int main(void)
         say("board: cannot write the image", "", "");
         return 1;
     }
+#if GR_FIXED
+    {
+        size_t fneed = 0;
+        char b3[24];
+        if (fixed_frame(&scene, &fneed, &err) != GR_OK) {
+            goto fail;
+        }
+        say("board: the frame in integers (fixed point); bytes of integer state: ",
+            dec((unsigned long)fneed, b3), "");
+    }
+#else
     if (gr_renderer_frame_bands(&r, 0.0, band, &scene, &err) != GR_OK) {
         goto fail;
     }
+#endif
     say("board: 96x72, no heap; bytes of fields: ", dec(board_fields_len, b1),
         "");
     say("board: bytes of renderer: ", dec((unsigned long)need, b2), "");

@@ -1,7 +1,10 @@
 #!/bin/sh
 # Golden images rendered by the grotto program itself (its default path:
 # the rasterizer, wave models, frames), compared byte for byte with
-# tests/golden/float/<name>.ppm. GR_GOLDEN_UPDATE=1 (make golden) rewrites
+# tests/golden/float/<name>.ppm; the cases named fixed/<name> are the
+# fixed-point build's integer frames (--arithmetic fixed), compared with
+# tests/golden/fixed/<name>.ppm. Every case says its arithmetic, so the
+# same files hold for FIXED=0 and FIXED=1 builds. GR_GOLDEN_UPDATE=1 (make golden) rewrites
 # them. On a mismatch the actual image goes to build/golden/<name>_actual.ppm.
 # make cross-check runs it with an aarch64 build under qemu (RUN): the same
 # bytes on another architecture. Every case but the last gives a numeric
@@ -22,13 +25,18 @@ mkdir -p build/golden
 # name | scene and options
 while IFS='|' read -r name args; do
     [ -z "$name" ] && continue
-    gold=tests/golden/float/$name.ppm
-    act=build/golden/${name}_actual.ppm
+    case $name in
+    */*) base=tests/golden/$name ;;
+    *) base=tests/golden/float/$name; args="$args --arithmetic float" ;;
+    esac
+    gold=$base.ppm
+    flat=$(echo "$name" | tr / -)
+    act=build/golden/${flat}_actual.ppm
     # shellcheck disable=SC2086
     if ! $G render $args --size 96x72 --quiet -o "$act"; then
         echo "golden-cli: FAIL: $name: render failed"; fail=1; continue
     fi
-    pfm=build/golden/${name}_actual.pfm
+    pfm=build/golden/${flat}_actual.pfm
     # shellcheck disable=SC2086
     if ! $G render $args --size 96x72 --quiet -o "$pfm"; then
         echo "golden-cli: FAIL: $name: PFM render failed"; fail=1; continue
@@ -36,15 +44,15 @@ while IFS='|' read -r name args; do
     sum=$(cksum <"$pfm" | awk '{print $1, $2}')
     if [ -n "${GR_GOLDEN_UPDATE:-}" ]; then
         cp "$act" "$gold"; echo "golden-cli: wrote $gold"
-        echo "$sum" >"tests/golden/float/$name.pfm.cksum"
+        echo "$sum" >"$base.pfm.cksum"
         rm -f "$pfm"
     elif ! cmp -s "$act" "$gold"; then
         echo "golden-cli: FAIL: $name differs from $gold (actual: $act);"
         echo "  if the change is intended, run 'make golden' and say why in the commit"
         fail=1
-    elif [ "$sum" != "$(cat "tests/golden/float/$name.pfm.cksum" 2>/dev/null)" ]; then
+    elif [ "$sum" != "$(cat "$base.pfm.cksum" 2>/dev/null)" ]; then
         echo "golden-cli: FAIL: $name: the 8-bit image is identical but the linear PFM's CRC"
-        echo "  ($sum) is not tests/golden/float/$name.pfm.cksum's (actual: $pfm)"
+        echo "  ($sum) is not $base.pfm.cksum's (actual: $pfm)"
         fail=1
     else
         echo "golden-cli: $name: identical (8-bit and linear)"
@@ -64,5 +72,12 @@ reference-grotto|tests/golden/quick.ini --method reference --spp 8
 fast-open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8
 fast-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --set render.rays=48 --set render.steps=8
 builtin-auto-filmic|--method first_light --set image.tone=filmic
+fixed/grotto|tests/golden/quick.ini --arithmetic fixed
+fixed/grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid --arithmetic fixed
+fixed/grotto-sun-traced|tests/golden/quick.ini --set render.sun_visibility=traced --arithmetic fixed
+fixed/grotto-samples|tests/golden/quick.ini --samples 2 --arithmetic fixed
+fixed/builtin|--set image.exposure=2 --method first_light --arithmetic fixed
+fixed/open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8 --arithmetic fixed
+fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --arithmetic fixed
 CASES
 exit $fail

@@ -65,6 +65,7 @@ static uint8_t rgb8[3 * W * 16]; /* one band of 8-bit pixels */
 static unsigned char fxmem[BOARD_FX_MEM];
 static gr_fx fx;
 static uint32_t rad[3 * W * 16]; /* one band of radiance */
+static uint64_t scratch[(W * 8 + W * 24) / 8]; /* gr_fx_scratch_bytes at S = 1 */
 
 /* The frame in integers, band by band. */
 static gr_status fixed_frame(const gr_scene *s, size_t *need, gr_error *err)
@@ -82,9 +83,13 @@ static gr_status fixed_frame(const gr_scene *s, size_t *need, gr_error *err)
                    err) != GR_OK) {
         return err->code;
     }
+    if (gr_fx_scratch_bytes(&fx) > sizeof scratch) {
+        return gr_error_set(err, GR_ERANGE, "board: gr_fx_rows needs %zu bytes of scratch",
+                            gr_fx_scratch_bytes(&fx));
+    }
     for (y = 0; y < H; y += 16) {
         int n = (y + 16 <= H) ? 16 : H - y;
-        gr_fx_rows(&fx, y, y + n, rad);
+        gr_fx_rows(&fx, y, y + n, rad, scratch);
         gr_fx_tonemap(&fx, rad, 3u * W * (size_t)n, rgb8);
         if (!put(rgb8, 3u * W * (size_t)n)) {
             return gr_error_set(err, GR_EIO, "board: cannot write the image");

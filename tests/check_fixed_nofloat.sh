@@ -16,11 +16,14 @@ fi
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 FLAGS="-std=c99 -O2 -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -ffreestanding -ffp-contract=off -Wall -Wextra -Wpedantic -Werror -Iinclude"
-for f in bvh frame fxmath prepare; do
-    if ! $CC $FLAGS -c src/fixed/$f.c -o "$T/$f.o" 2>"$T/$f.err"; then
-        echo "check-fixed-nofloat: FAIL: src/fixed/$f.c does not build for Cortex-M0+: $(head -c 300 "$T/$f.err")"
+PATH_OBJS=
+for src in src/fixed/*.c; do
+    f=$(basename "$src" .c)
+    if ! $CC $FLAGS -c "$src" -o "$T/$f.o" 2>"$T/$f.err"; then
+        echo "check-fixed-nofloat: FAIL: $src does not build for Cortex-M0+: $(head -c 300 "$T/$f.err")"
         exit 1
     fi
+    [ "$f" = prepare ] || PATH_OBJS="$PATH_OBJS $T/$f.o"
 done
 ALLOWED='^(gr__fx_[a-z0-9_]+|memset|memcpy|__aeabi_(lmul|llsl|llsr|lasr|ldivmod|uldivmod|idiv|uidiv|idivmod|uidivmod|memset[48]?|memcpy[48]?|memclr[48]?)|__(clz|ctz)[sd]i2)$'
 # names the objects call that are not allowed
@@ -31,12 +34,12 @@ bad() {
 fpu() {
     arm-none-eabi-objdump -d "$@" | grep -E '\s(vadd|vsub|vmul|vdiv|vmla|vmls|vneg|vabs|vsqrt|vcvt|vcmp|vmov|vldr|vstr|vpush|vpop|vldm|vstm)' | head -3
 }
-b=$(bad "$T/bvh.o" "$T/frame.o" "$T/fxmath.o")
+b=$(bad $PATH_OBJS)
 if [ -n "$b" ]; then
     echo "check-fixed-nofloat: FAIL: the per-frame path calls outside integer arithmetic:" $b
     exit 1
 fi
-v=$(fpu "$T/bvh.o" "$T/frame.o" "$T/fxmath.o")
+v=$(fpu $PATH_OBJS)
 if [ -n "$v" ]; then
     echo "check-fixed-nofloat: FAIL: FPU instructions in the per-frame path: $v"
     exit 1
@@ -46,5 +49,5 @@ if ! bad "$T/prepare.o" | grep -q '__aeabi_f'; then
     echo "check-fixed-nofloat: FAIL: the check did not see prepare.c's soft float (is it checking anything?)"
     exit 1
 fi
-calls=$(arm-none-eabi-nm -u "$T/bvh.o" "$T/frame.o" "$T/fxmath.o" | awk '{print $2}' | grep '^__aeabi' | sort -u | tr '\n' ' ')
-echo "check-fixed-nofloat: src/fixed/ (the per-frame path) built for Cortex-M0+ holds no float: no soft-float helper, no FPU instruction (libgcc's integer helpers only: $calls; prepare.c's float is seen by the same check)"
+calls=$(arm-none-eabi-nm -u $PATH_OBJS | awk '{print $2}' | grep '^__aeabi' | sort -u | tr '\n' ' ')
+echo "check-fixed-nofloat: src/fixed/ (the per-frame path:$(echo " $PATH_OBJS" | sed "s| $T/| |g")) built for Cortex-M0+ holds no float: no soft-float helper, no FPU instruction (libgcc's integer helpers only: $calls; prepare.c's float is seen by the same check)"

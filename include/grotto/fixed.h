@@ -48,6 +48,15 @@ typedef struct gr_fx_bvh {
     uint32_t n_tris, n_nodes;
 } gr_fx_bvh;
 
+/* A cave triangle on the sample grid (fixed/raster.c): its polygon after
+ * the near plane (n = 0, 3 or 4 vertices) in 1/256 pixel with 2^40 / z
+ * (z in Q16.16), and the sample rows it may cover. */
+typedef struct gr_fx_rtri {
+    int32_t x[4], y[4];
+    uint32_t iz[4];
+    int32_t y0, y1, n;
+} gr_fx_rtri;
+
 /* A block-exponent array: value i is m[i] * 2^-sh, |m[i]| < 2^24. */
 typedef struct gr_fx_block {
     const int32_t *m;
@@ -56,12 +65,18 @@ typedef struct gr_fx_block {
 
 typedef struct gr_fx {
     int width, height, samples;
+    int sub_w, sub_h;     /* the sample grid: S width x S height */
     int rs;               /* radiance = value * 2^-rs */
     gr_aov aov;
     /* the camera of the sample grid: per column and row the slopes of
      * its rays (Q16.16) */
     int32_t cam_pos[3], cam_fwd[3], cam_right[3], cam_up[3];
     const int32_t *sx, *sy;
+    int64_t kx8, ky8;          /* 1/256 pixels per unit of slope, across and up */
+    /* primary visibility: 1 the rasterizer (rtri, one a triangle), 0
+     * camera rays (--primary raycast, or a polygon past the guard band) */
+    int raster;
+    const gr_fx_rtri *rtri;
     /* the cave */
     gr_fx_bvh bvh;
     const uint32_t *idx;       /* the mesh's, 3 a triangle */
@@ -121,9 +136,14 @@ GR_API gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stop
 
 /* ---- per frame: integers only ---- */
 
+/* Bytes of the scratch gr_fx_rows needs (a sample row's visibility and a
+ * pixel row's sums), 8-aligned. */
+GR_API size_t gr_fx_scratch_bytes(const gr_fx *fx);
+
 /* Pixels of rows [y0, y1): 3 radiance values each (units 2^-fx->rs), row
- * after row, into rad. Thread-safe on disjoint rows. */
-GR_API void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad);
+ * after row, into rad; scratch: gr_fx_scratch_bytes, 8-aligned, one a
+ * thread. Thread-safe on disjoint rows. */
+GR_API void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad, void *scratch);
 
 /* n radiance values to 8-bit sRGB (fx's exposure and tone curve). */
 GR_API void gr_fx_tonemap(const gr_fx *fx, const uint32_t *rad, size_t n, uint8_t *out);

@@ -441,7 +441,7 @@ static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int aut
                              float *stops, gr_error *err)
 {
     size_t n = (size_t)fx->width * (size_t)fx->height * 3u, i = 0;
-    int nb = (fx->height + 15) / 16, b = 0;
+    int nb = (fx->height + 15) / 16, b = 0, failed = 0;
     uint32_t *rad = (uint32_t *)(void *)img->rgb; /* only through rad until converted */
     uint8_t *rgb8 = NULL;
     gr_status st = GR_OK;
@@ -450,7 +450,16 @@ static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int aut
 #endif
     for (b = 0; b < nb; b++) {
         int y0 = 16 * b, y1 = (y0 + 16 < fx->height) ? y0 + 16 : fx->height;
-        gr_fx_rows(fx, y0, y1, rad + ((size_t)y0 * (size_t)fx->width * 3u));
+        void *scratch = malloc(gr_fx_scratch_bytes(fx));
+        if (scratch == NULL) {
+            failed = 1; /* out of memory: reported below */
+        } else {
+            gr_fx_rows(fx, y0, y1, rad + ((size_t)y0 * (size_t)fx->width * 3u), scratch);
+        }
+        free(scratch);
+    }
+    if (failed) {
+        return gr_error_set(err, GR_ENOMEM, "out of memory for the fixed-point rows");
     }
     if (name != NULL && has_ext(name, ".pfm")) {
         /* 2^-rs exactly, then each value in place (memcpy: no aliasing) */

@@ -192,7 +192,7 @@ static int box(const gr_fx_node *nd, const fx_ray *r, int64_t tmax, int64_t *tn)
 }
 
 /* Ray against triangle: 1 with t in (0, tmax) and the barycentrics. */
-static int tri(const gr_fx_tri *tr, const fx_ray *r, int32_t tmax, fx_hit *h)
+int gr__fx_tri_hit(const gr_fx_tri *tr, const fx_ray *r, int32_t tmax, fx_hit *h)
 {
     const int32_t *d = r->d, *e1 = tr->e1, *e2 = tr->e2;
     int64_t p[3], q[3], tv[3], det = 0, u = 0, v = 0, t = 0;
@@ -254,7 +254,7 @@ static int walk(const gr_fx_bvh *b, const fx_ray *r, fx_hit *h, int any)
             uint32_t i = 0;
             for (i = nd->first; i < nd->first + nd->count; i++) {
                 fx_hit c;
-                if (tri(&b->tris[i], r, tmax, &c)) {
+                if (gr__fx_tri_hit(&b->tris[i], r, tmax, &c)) {
                     /* equal t: the lower triangle index, as the order of
                      * the walk must not matter */
                     if (!found || c.t < h->t || (c.t == h->t && c.prim < h->prim)) {

@@ -698,7 +698,36 @@ static void cam_dir(const gr_fx *fx, int x, int y, int32_t *d)
     gr__fx_normalize(d);
 }
 
-static void radiance_parts(const gr_fx *fx, int x, int y, fx_parts *o)
+/* The first rock along the camera ray: the rasterizer's triangle id
+ * (0xffffffff: none) intersected exactly, or, where it has no answer (a
+ * sample on an edge, the sky, the rasterizer off), the BVH. */
+static int primary_hit(const gr_fx *fx, uint32_t id, const int32_t *org, const int32_t *d, fx_hit *h)
+{
+    fx_ray r;
+    if (fx->bvh.n_nodes == 0) {
+        return 0;
+    }
+    gr__fx_ray(&r, org, d, FX_FAR);
+    if (fx->raster && id != 0xffffffffu) {
+        const uint32_t *ix = &fx->idx[3 * (size_t)id];
+        gr_fx_tri t;
+        int k = 0;
+        for (k = 0; k < 3; k++) {
+            t.v0[k] = fx->vpos[(3 * ix[0]) + k];
+            t.e1[k] = fx->vpos[(3 * ix[1]) + k] - t.v0[k];
+            t.e2[k] = fx->vpos[(3 * ix[2]) + k] - t.v0[k];
+        }
+        t.prim = id;
+        if (gr__fx_tri_hit(&t, &r, FX_FAR, h)) {
+            return 1;
+        }
+    } else if (fx->raster && d[1] < 0) {
+        return 0; /* the rasterizer saw no rock: the sea */
+    }
+    return gr__fx_closest(&fx->bvh, &r, h);
+}
+
+static void radiance_parts(const gr_fx *fx, int x, int y, uint32_t id, fx_parts *o)
 {
     const int32_t *org = fx->cam_pos;
     int32_t d[3], tw = FX_FAR;
@@ -713,11 +742,7 @@ static void radiance_parts(const gr_fx *fx, int x, int y, fx_parts *o)
             tw = 15000 * FX_ONE;
         }
     }
-    if (fx->bvh.n_nodes > 0) {
-        fx_ray r;
-        gr__fx_ray(&r, org, d, FX_FAR);
-        rock = gr__fx_closest(&fx->bvh, &r, &h);
-    }
+    rock = primary_hit(fx, id, org, d, &h);
     if (rock && h.t <= tw) {
         int32_t p[3];
         v_madd(org, d, h.t, p);
@@ -731,10 +756,7 @@ static void radiance_parts(const gr_fx *fx, int x, int y, fx_parts *o)
         water_radiance(fx, p, d, o);
         return;
     }
-    if (trace_above(fx, org, d, o->other)) {
-        memcpy(o->rock, o->other, sizeof o->rock);
-        zero3(o->other);
-    }
+    sky_at(fx, d, o->other);
 }
 
 static void pick(const gr_fx *fx, const fx_parts *o, uint32_t *out)
@@ -762,26 +784,41 @@ static void pick(const gr_fx *fx, const fx_parts *o, uint32_t *out)
     }
 }
 
-void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad)
+size_t gr_fx_scratch_bytes(const gr_fx *fx)
 {
-    int x = 0, y = 0, s = fx->samples, i = 0, c = 0;
+    return ((size_t)fx->sub_w * 8u) + ((size_t)fx->width * 24u);
+}
+
+void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad, void *scratch)
+{
+    int x = 0, y = 0, s = fx->samples, a = 0, c = 0;
+    uint64_t *sum = (uint64_t *)scratch;
+    uint32_t *bid = (uint32_t *)(void *)(sum + (3 * (size_t)fx->width));
+    uint32_t *biz = bid + fx->sub_w;
     for (y = y0; y < y1 && y < fx->height; y++) {
-        for (x = 0; x < fx->width; x++) {
-            uint64_t sum[3] = {0, 0, 0};
-            uint32_t *px = &rad[3 * (((size_t)(y - y0) * (size_t)fx->width) + (size_t)x)];
-            for (i = 0; i < s * s; i++) {
+        uint32_t *row = &rad[3 * (size_t)(y - y0) * (size_t)fx->width];
+        for (x = 0; x < 3 * fx->width; x++) {
+            sum[x] = 0;
+        }
+        /* the S sample rows of the pixel row, each rasterized once */
+        for (a = 0; a < s; a++) {
+            int sr = (s * y) + a;
+            if (fx->raster) {
+                gr__fx_raster_row(fx, sr, bid, biz);
+            }
+            for (x = 0; x < fx->sub_w; x++) {
                 fx_parts o;
                 uint32_t v[3];
-                radiance_parts(fx, (s * x) + (i % s), (s * y) + (i / s), &o);
+                radiance_parts(fx, x, sr, fx->raster ? bid[x] : 0xffffffffu, &o);
                 pick(fx, &o, v);
                 for (c = 0; c < 3; c++) {
-                    sum[c] += v[c];
+                    sum[(3 * (x / s)) + c] += v[c];
                 }
             }
-            for (c = 0; c < 3; c++) {
-                px[c] = (s == 1) ? (uint32_t)sum[c]
-                                 : (uint32_t)((sum[c] + ((uint64_t)(s * s) / 2)) / (uint64_t)(s * s));
-            }
+        }
+        for (x = 0; x < 3 * fx->width; x++) {
+            row[x] = (s == 1) ? (uint32_t)sum[x]
+                              : (uint32_t)((sum[x] + ((uint64_t)(s * s) / 2)) / (uint64_t)(s * s));
         }
     }
 }

@@ -116,8 +116,19 @@ typedef struct fx_hit {
 void gr__fx_ray(fx_ray *r, const int32_t *o, const int32_t *d, int32_t tmax);
 int gr__fx_closest(const gr_fx_bvh *b, const fx_ray *r, fx_hit *h);
 int gr__fx_occluded(const gr_fx_bvh *b, const fx_ray *r);
+/* Ray against one triangle: 1 with its t in (0, tmax), u, v. */
+int gr__fx_tri_hit(const gr_fx_tri *t, const fx_ray *r, int32_t tmax, fx_hit *h);
 /* Builds the tree over n triangles already in tris (reordered) into nodes
  * (2 n - 1 at most); perm: n scratch words. Returns the node count. */
 uint32_t gr__fx_bvh_build(gr_fx_tri *tris, uint32_t n, gr_fx_node *nodes, uint32_t *perm);
+
+/* ---- the rasterizer (fixed/raster.c) ---- */
+
+/* Camera space of every vertex into cam (3 a vertex), each triangle's
+ * polygon into rt; 0 if one lies past the guard band. */
+int gr__fx_raster_setup(gr_fx *fx, int32_t *cam, gr_fx_rtri *rt);
+/* Sample row row: per sample the nearest triangle (bid; 0xffffffff none)
+ * and its depth key (biz). */
+void gr__fx_raster_row(const gr_fx *fx, int row, uint32_t *bid, uint32_t *biz);
 
 #endif

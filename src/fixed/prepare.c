@@ -77,6 +77,7 @@ static gr_vec3 octa_dir(float x, float z)
 }
 
 typedef struct fx_plan {
+    size_t o_rtri, o_cam;
     size_t o_sx, o_sy, o_vpos, o_vn, o_idx, o_skyvis, o_water, o_tris, o_nodes, o_sky, o_fres,
         o_phase, o_floor, o_vol, o_table, o_skyw, o_smap, o_sgrid, total;
     size_t n_floor, n_vol, n_table;
@@ -146,6 +147,8 @@ static void plan_of(const gr_renderer *r, fx_plan *p)
     p->o_skyvis = take(&at, nv * 24u);
     p->o_water = take(&at, (r->fl.waterlight != NULL) ? nv * 24u : 0u);
     p->o_tris = take(&at, nt * sizeof(gr_fx_tri));
+    p->o_rtri = take(&at, nt * sizeof(gr_fx_rtri));
+    p->o_cam = take(&at, nv * 12u);
     p->o_nodes = take(&at, ((nt > 0) ? (2u * nt) : 0u) * sizeof(gr_fx_node));
     p->o_sky = take(&at, (size_t)SKY_N * SKY_N * 12u);
     p->o_fres = take(&at, 1025u * 4u);
@@ -328,6 +331,15 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
     fx->width = fl->cam.width;
     fx->height = fl->cam.height;
     fx->samples = fl->samples;
+    fx->sub_w = fl->sub.width;
+    fx->sub_h = fl->sub.height;
+    {
+        /* a slope of 1 across is (w / 2) / (aspect tan(vfov / 2)) pixels */
+        double kx = (double)fl->sub.width * 0.5 / ((double)fl->sub.aspect * (double)fl->sub.tan_half_h);
+        double ky = (double)fl->sub.height * 0.5 / (double)fl->sub.tan_half_h;
+        fx->kx8 = (int64_t)((kx * 256.0) + 0.5);
+        fx->ky8 = (int64_t)((ky * 256.0) + 0.5);
+    }
     fx->aov = r->d.aov;
     sx = (int32_t *)(void *)(base + p.o_sx);
     sy = (int32_t *)(void *)(base + p.o_sy);
@@ -389,6 +401,12 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
     fx->bvh.nodes = nodes;
     fx->bvh.n_tris = (uint32_t)nt;
     fx->bvh.n_nodes = gr__fx_bvh_build(tris, (uint32_t)nt, nodes, NULL);
+    {
+        gr_fx_rtri *rt = (gr_fx_rtri *)(void *)(base + p.o_rtri);
+        int ok = gr__fx_raster_setup(fx, (int32_t *)(void *)(base + p.o_cam), rt);
+        fx->rtri = rt;
+        fx->raster = ok && r->d.primary == GR_PRIMARY_RASTER && nt > 0;
+    }
     for (c = 0; c < 3; c++) {
         float a = (c == 0) ? s->cave.albedo.x : ((c == 1) ? s->cave.albedo.y : s->cave.albedo.z);
         float am = (c == 0) ? s->cave.ambient.x : ((c == 1) ? s->cave.ambient.y : s->cave.ambient.z);

@@ -69,6 +69,9 @@ typedef struct rend {
     void *fmem;
 } rend;
 
+/* board: 0 the built-in grotto (sun map), 1 the board's scene (sun
+ * traced), 2 the cliff seen from outside (demos/outside.ini) through the
+ * rasterizer. */
 static void setup(rend *rd, int w, int h, int board, gr_aov aov)
 {
     gr_renderer_desc d;
@@ -83,11 +86,16 @@ static void setup(rend *rd, int w, int h, int board, gr_aov aov)
     rd->s.render.volume_grid[2] = 2;
     rd->s.render.rays = 48;
     rd->s.render.steps = 8;
-    if (board) {
+    if (board == 1) {
         rd->s.render.sun_map = 0; /* demos/board.ini: the sun traced */
     }
+    if (board == 2) {
+        rd->s.camera.position = gr_v3(10.0f, 1.5f, 40.0f);
+        rd->s.camera.look_at = gr_v3(0.0f, 5.0f, 0.0f);
+        rd->s.camera.vfov = 60.0f;
+    }
     d.scene = &rd->s;
-    d.primary = GR_PRIMARY_RAYCAST;
+    d.primary = (board == 2) ? GR_PRIMARY_RASTER : GR_PRIMARY_RAYCAST;
     d.aov = aov;
     assert_int_equal(gr_renderer_size(&d, &bytes, &err), GR_OK);
     rd->mem = malloc(bytes);
@@ -172,7 +180,12 @@ static void compare(rend *rd, double *psnr, double *rel)
     assert_non_null(rad);
     assert_non_null(a);
     assert_non_null(b);
-    gr_fx_rows(&rd->fx, 0, rd->img.height, rad);
+    {
+        void *scratch = malloc(gr_fx_scratch_bytes(&rd->fx));
+        assert_non_null(scratch);
+        gr_fx_rows(&rd->fx, 0, rd->img.height, rad, scratch);
+        free(scratch);
+    }
     gr_fx_tonemap(&rd->fx, rad, n, b);
     gr_image_to_srgb8_tone(&rd->img, 5.5f, GR_TONE_CLAMP, a);
     for (i = 0; i < n; i++) {
@@ -224,6 +237,41 @@ static void test_parts(void **state)
     }
 }
 
+/* The rasterizer against camera rays, both in integers: the same pixels
+ * but for samples within rounding of an edge (none here); and the float
+ * rasterizer's frame within 40 dB. */
+static void test_raster(void **state)
+{
+    rend rd;
+    size_t n = 3u * 64u * 48u, i = 0, diff = 0;
+    uint32_t *a = (uint32_t *)malloc(4u * n), *b = (uint32_t *)malloc(4u * n);
+    void *scratch = NULL;
+    double psnr = 0.0, rel = 0.0;
+    (void)state;
+    assert_non_null(a);
+    assert_non_null(b);
+    setup(&rd, 64, 48, 2, GR_AOV_BEAUTY);
+    assert_int_equal(rd.fx.raster, 1);
+    scratch = malloc(gr_fx_scratch_bytes(&rd.fx));
+    assert_non_null(scratch);
+    gr_fx_rows(&rd.fx, 0, 48, a, scratch);
+    rd.fx.raster = 0;
+    gr_fx_rows(&rd.fx, 0, 48, b, scratch);
+    for (i = 0; i < n; i++) {
+        diff += a[i] != b[i];
+    }
+    print_message("fixed rasterizer vs fixed camera rays: %zu of %zu values differ\n", diff, n);
+    assert_true(diff <= n / 1000);
+    rd.fx.raster = 1;
+    compare(&rd, &psnr, &rel);
+    print_message("fixed rasterizer vs float rasterizer, the cliff: PSNR %.1f dB\n", psnr);
+    assert_true(psnr >= 40.0);
+    free(scratch);
+    free(a);
+    free(b);
+    teardown(&rd);
+}
+
 /* The automatic exposure in integers against the float one. */
 static void test_auto_exposure(void **state)
 {
@@ -234,7 +282,12 @@ static void test_auto_exposure(void **state)
     setup(&rd, 48, 36, 0, GR_AOV_BEAUTY);
     rad = (uint32_t *)malloc(4u * 3u * 48u * 36u);
     assert_non_null(rad);
-    gr_fx_rows(&rd.fx, 0, 36, rad);
+    {
+        void *scratch = malloc(gr_fx_scratch_bytes(&rd.fx));
+        assert_non_null(scratch);
+        gr_fx_rows(&rd.fx, 0, 36, rad, scratch);
+        free(scratch);
+    }
     (void)gr_image_auto_exposure(&rd.img, &stops);
     assert_true(fabs((double)gr_fx_auto_stops(&rd.fx, rad, 48u * 36u) / 65536.0 - (double)stops) < 0.02);
     free(rad);
@@ -272,7 +325,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_math),       cmocka_unit_test(test_bvh),
         cmocka_unit_test(test_frame_psnr), cmocka_unit_test(test_parts),
-        cmocka_unit_test(test_auto_exposure), cmocka_unit_test(test_refused),
+        cmocka_unit_test(test_raster),     cmocka_unit_test(test_auto_exposure),
+        cmocka_unit_test(test_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

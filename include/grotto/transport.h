@@ -89,12 +89,15 @@ typedef struct gr_transport {
     float *sun_v;
     /* render.sun_visibility = map: per texel of a GR_TR_SUN_MAP^2 map of
      * the water plane (origin sm_x0, sm_z0, texel sm_dx x sm_dz), the
-     * refracted sun's path from that surface point: -1 if the air above
-     * is blocked, else the distance along the refracted ray down to the
-     * first rock (FLT_MAX: none). Filled by gr_transport_sun_map, per sun;
+     * refracted sun's path from that surface point in a 16-bit code: 0 if
+     * the air above is blocked, else the band of sm_unit metres that
+     * holds the distance along the refracted ray down to the first rock
+     * (0xffff: that far or farther, or none); a step within its texel's
+     * band is traced (transport.c, sun_map_at), so the answers are those
+     * of the exact distance. Filled by gr_transport_sun_map, per sun;
      * used once sun_map_ready is set (else the sun is traced). */
-    float *sun_map;
-    gr_real sm_x0, sm_z0, sm_dx, sm_dz;
+    uint16_t *sun_map;
+    gr_real sm_x0, sm_z0, sm_dx, sm_dz, sm_unit;
     int sun_map_ready;
     /* render.scattering = multiple, the fast path (gr_transport_ms, per
      * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent

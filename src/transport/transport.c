@@ -20,6 +20,17 @@
 
 #include "grotto/optics.h"
 
+/* The sun map's depth codes (gr_transport.sun_map): 0 the air above the
+ * texel's surface point is blocked; k in [1, SM_FAR) the distance t down
+ * to the first rock lies in [sm_low(k), sm_low(k + 1)); SM_FAR t is at
+ * least sm_low(SM_FAR), or there is no rock. A step at distance l
+ * down the refracted ray is lit iff l < t, which the code answers unless
+ * l falls in the texel's band; then the texel is traced again, so the
+ * answer is always the one of the exact float t (2 bytes a texel instead
+ * of 4, the same bits). */
+#define SM_BLOCKED 0u
+#define SM_FAR 0xffffu
+
 #define TR_FIELD_LIMIT ((uint64_t)1 << 28) /* floats of the two fields */
 #define TR_KEY_VERSION 2u /* 2: the volume field normalised by vol_rate */
 #define VOL_S GR_R(1.2)    /* the mean path factor 1 / cos(theta_w) taken out */
@@ -88,7 +99,7 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     }
     lo->smap_f = s->render.sun_map ? (uint64_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP : 0;
     lo->off_smap = off;
-    off = align16(off + (size_t)lo->smap_f * sizeof(float));
+    off = align16(off + (size_t)lo->smap_f * sizeof(uint16_t));
     lo->off_ms = off;
     off = align16(off + (size_t)((lo->ms_v * (3u * GR_TR_MS_DIRS + 1u) + lo->ms_f * 4u) +
                                  (lo->ms_v * 3u * GR_TR_MS_DIRS + lo->ms_f * 3u) *
@@ -341,7 +352,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     /* The sun map covers the grids' extent grown by the refracted sun's
      * horizontal travel from the floor to the surface, so every point
      * under the extent finds its surface point in it. */
-    tr->sun_map = (lo.smap_f > 0 && tr->sun_up) ? (float *)(void *)(base + lo.off_smap) : NULL;
+    tr->sun_map = (lo.smap_f > 0 && tr->sun_up) ? (uint16_t *)(void *)(base + lo.off_smap) : NULL;
     tr->sun_map_ready = 0;
     {
         gr_real mx = gr_absr(tr->depth * tr->sun_w.x / tr->sun_w.y) + GR_R(0.5);
@@ -350,6 +361,16 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         tr->sm_z0 = tr->z0 - mz;
         tr->sm_dx = (tr->x1 - tr->x0 + GR_R(2.0) * mx) / (gr_real)GR_TR_SUN_MAP;
         tr->sm_dz = (tr->z1 - tr->z0 + GR_R(2.0) * mz) / (gr_real)GR_TR_SUN_MAP;
+        /* The depth code's unit: the codes span twice the path down to
+         * the grids' floor (and a metre more), where every point the
+         * steps ask about lies, so a point falls in its texel's band (and
+         * is traced) only within about 2 (depth + 1) / sun_w.y / 65534 of
+         * the rock. The answers do not depend on it, only how often a
+         * step is traced. */
+        tr->sm_unit = (tr->sun_up && tr->sun_w.y > GR_R(0.0))
+                          ? (GR_R(2.0) * (tr->depth + GR_R(1.0)) / tr->sun_w.y) /
+                                (gr_real)(SM_FAR - 1u)
+                          : GR_R(1.0);
     }
     gr_error_clear(err);
     return GR_OK;
@@ -453,25 +474,64 @@ void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
     }
 }
 
+
+/* The lower end of code k's band: (k - 1) units, increasing in k (k and
+ * k - 1 are exact in float, and a product by a positive unit rounds
+ * monotonically). */
+static gr_real sm_low(const gr_transport *tr, uint32_t k)
+{
+    return (gr_real)(k - 1u) * tr->sm_unit;
+}
+
+/* The exact distance from texel (r, c)'s surface point down the refracted
+ * sun to the first rock (FLT_MAX: none), the air above it taken as clear:
+ * the water segment of path_clear. */
+static float sm_depth(const gr_transport *tr, uint32_t r, uint32_t c)
+{
+    gr_real z = tr->sm_z0 + (tr->sm_dz * (GR_R(r) + GR_R(0.5)));
+    gr_real x = tr->sm_x0 + (tr->sm_dx * (GR_R(c) + GR_R(0.5)));
+    gr_hit h;
+    if (tr->underwater &&
+        gr__tr_closest(tr, gr_v3(x, GR_R(0.0), z), gr_v3_scale(tr->sun_w, GR_R(-1.0)), GR_TR_FAR,
+                       &h)) {
+        return (float)h.t;
+    }
+    return FLT_MAX;
+}
+
+/* The code of an unblocked texel whose exact distance is t >= 0: the k
+ * with sm_low(k) <= t < sm_low(k + 1), found from t / unit and then
+ * corrected by the very sm_low the lookup compares with. */
+static uint16_t sm_code(const gr_transport *tr, float t)
+{
+    gr_real q = t / tr->sm_unit;
+    uint32_t k = (q < (gr_real)(SM_FAR - 1u)) ? 1u + (uint32_t)q : SM_FAR;
+    while (k > 1u && sm_low(tr, k) > t) {
+        k--;
+    }
+    while (k < SM_FAR && sm_low(tr, k + 1u) <= t) {
+        k++;
+    }
+    return (uint16_t)k;
+}
+
 void gr_transport_sun_map(gr_transport *tr, uint32_t r0, uint32_t r1)
 {
     uint32_t r = 0, c = 0;
-    gr_vec3 down = gr_v3_scale(tr->sun_w, GR_R(-1.0));
     for (r = r0; tr->sun_map != NULL && r < r1 && r < (uint32_t)GR_TR_SUN_MAP; r++) {
         gr_real z = tr->sm_z0 + (tr->sm_dz * (GR_R(r) + GR_R(0.5)));
         for (c = 0; c < (uint32_t)GR_TR_SUN_MAP; c++) {
             gr_real x = tr->sm_x0 + (tr->sm_dx * (GR_R(c) + GR_R(0.5)));
-            float *o = &tr->sun_map[((size_t)r * GR_TR_SUN_MAP) + c];
-            gr_hit h;
+            uint16_t *o = &tr->sun_map[((size_t)r * GR_TR_SUN_MAP) + c];
             /* the same two segments as path_clear: the air above the
              * surface point, then the water below it */
             if (gr__tr_occluded(tr, gr_v3(x, GR_TR_EPS, z), tr->sun.dir, GR_TR_FAR)) {
-                *o = -1.0f;
-            } else if (tr->underwater &&
-                       gr__tr_closest(tr, gr_v3(x, GR_R(0.0), z), down, GR_TR_FAR, &h)) {
-                *o = (float)h.t;
+                *o = (uint16_t)SM_BLOCKED;
             } else {
-                *o = FLT_MAX;
+                float t = sm_depth(tr, r, c);
+                /* a hit's t is never negative; if it were, l < t never
+                 * holds for the l >= 0 asked about, as for blocked */
+                *o = (t >= 0.0f) ? sm_code(tr, t) : (uint16_t)SM_BLOCKED;
             }
         }
     }
@@ -484,13 +544,25 @@ static int sun_map_at(const gr_transport *tr, gr_vec3 p)
     gr_real l = -p.y / tr->sun_w.y;
     gr_real x = p.x + (tr->sun_w.x * l), z = p.z + (tr->sun_w.z * l);
     gr_real u = (x - tr->sm_x0) / tr->sm_dx, v = (z - tr->sm_z0) / tr->sm_dz;
-    float t = 0;
+    uint32_t k = 0, iu = 0, iv = 0;
     if (!(u >= GR_R(0.0) && v >= GR_R(0.0) && u < (gr_real)GR_TR_SUN_MAP &&
           v < (gr_real)GR_TR_SUN_MAP)) {
         return -1;
     }
-    t = tr->sun_map[((size_t)(int)v * GR_TR_SUN_MAP) + (size_t)(int)u];
-    return (t >= 0.0f && l < t) ? 1 : 0;
+    iu = (uint32_t)(int)u;
+    iv = (uint32_t)(int)v;
+    k = tr->sun_map[((size_t)iv * GR_TR_SUN_MAP) + (size_t)iu];
+    if (k == SM_BLOCKED) {
+        return 0;
+    }
+    if (l < sm_low(tr, k)) {
+        return 1;
+    }
+    if (k < SM_FAR && l >= sm_low(tr, k + 1u)) {
+        return 0;
+    }
+    /* within the band: the texel's exact distance decides */
+    return (l < sm_depth(tr, iv, iu)) ? 1 : 0;
 }
 
 /* The view direction under the water of scattering-table node (i, j):

@@ -269,6 +269,49 @@ GR_API gr_status gr_raster_band_binned(const gr_raster_frame *fr, const gr_raste
                                        int n_meshes, const gr_raster_bins *bins, int band_index,
                                        gr_gbuffer *gb, gr_error *err);
 
+/* ---- a band in steps ----------------------------------------------------
+ * gr_raster_band as separate calls, for a caller that holds the meshes a
+ * part at a time (the renderer's water grid, drawn in strips of rows):
+ * open the band (cleared), draw meshes or bins into it, any number of
+ * times, then resolve. Drawing a triangle twice, or a triangle that
+ * misses the band, changes nothing; so drawing every triangle
+ * gr_raster_band would draw, and resolving every pixel, gives its bytes
+ * (with the same ids and mesh indices). A pixel's resolve reads its
+ * triangle's mesh (meshes[its mesh index], which must then hold it, with
+ * the same id), so a part may be resolved while it is held, through a
+ * subset: */
+typedef struct gr_raster_subset {
+    int mesh;          /* -1: every pixel; else the pixels of this mesh index */
+    uint32_t id0, id1; /* whose triangle ids lie in [id0, id1) */
+    int others;        /* 1: and every pixel of another mesh or of none */
+} gr_raster_subset;
+
+/* Clears rows [y0, y1) of *gb (as gr_raster_band's checks) and makes them
+ * the band the next calls draw and resolve. */
+GR_API gr_status gr_raster_band_open(const gr_raster_frame *fr, int y0, int y1, gr_gbuffer *gb,
+                                     gr_error *err);
+/* Every triangle of meshes[mesh_index] into the open band, as that mesh
+ * index (its key, for depth ties). */
+GR_API gr_status gr_raster_band_draw(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                     int n_meshes, int mesh_index, gr_gbuffer *gb, gr_error *err);
+/* The triangles *bins lists for band band_index (the open band: the bins'
+ * band of the same rows) of meshes[0 .. bins->n_meshes). */
+GR_API gr_status gr_raster_band_draw_binned(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                            const gr_raster_bins *bins, int band_index,
+                                            gr_gbuffer *gb, gr_error *err);
+/* The G-buffer's attributes of the open band's pixels in *sel (NULL:
+ * all); the others are left as they are. */
+GR_API gr_status gr_raster_band_resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                        int n_meshes, const gr_raster_subset *sel, gr_gbuffer *gb,
+                                        gr_error *err);
+/* The bands of band_rows rows that triangle (v0, v1, v2), transformed for
+ * fr, can draw into: 1 with [*first, *last] (exactly gr_raster_bin's
+ * test: no band outside it gets a pixel of the triangle), or 0 when it
+ * draws nowhere. */
+GR_API int gr_raster_tri_bands(const gr_raster_frame *fr, int band_rows, const gr_raster_vertex *v0,
+                               const gr_raster_vertex *v1, const gr_raster_vertex *v2, int *first,
+                               int *last);
+
 /* Depth complexity, for tests and statistics: adds to counts[(j - y0) *
  * width + i] the number of triangles (after clipping) whose coverage, under
  * the same fill rule, includes pixel (i, j), for rows [y0, y1); no depth

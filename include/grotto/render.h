@@ -109,12 +109,15 @@ typedef struct gr_renderer {
     gr_waves *waves;
     int n_threads;
     /* the frame */
-    int grid_n;
-    gr_mesh grid;            /* a view of gpos and gidx */
-    gr_vec3 *gpos, *gnrm;
-    uint32_t *gidx;
-    gr_raster_vertex *xf_cave, *xf_grid;
-    void *bin_mem;
+    int grid_n;              /* the water grid's vertices a side */
+    int strip_rows;          /* rows of its cells a strip holds */
+    size_t strip_nv;         /* a strip's vertices */
+    uint32_t *strip_idx;     /* a strip's triangles (every strip's) */
+    int32_t *row_band;       /* per row of cells: the first and last band it reaches */
+    gr_vec3 *spos, *snrm;    /* per thread: a strip's vertices and normals */
+    gr_raster_vertex *sxf;   /* per thread: their transforms */
+    gr_raster_vertex *xf_cave;
+    void *bin_mem;           /* the cave's bins */
     size_t bin_size;
     int sub_w, sub_h, band_rows;
     gr_gbuffer *gbs;         /* one a thread */

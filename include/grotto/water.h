@@ -172,6 +172,17 @@ GR_API gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr
  * GR_OK; GR_EINVAL for a NULL idx or n outside [2, 4096]. */
 GR_API gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err);
 
+/* A strip of the grid, for a caller that holds a few rows at a time (the
+ * renderer): gr_water_grid_vertices of rows [j0, j1) with row j at
+ * pos[(j - j0) n] (the same bits), and the first 6 (n - 1) rows indices
+ * of gr_water_grid_indices, which are every strip's of rows + 1 vertex
+ * rows (strip triangle t is the grid's j0 2 (n - 1) + t). GR_OK; GR_EINVAL
+ * as those, or for rows outside [0, n - 1]. */
+GR_API gr_status gr_water_grid_strip(const gr_waves *w, int n, gr_real x0, gr_real z0,
+                                     gr_real x1, gr_real z1, int j0, int j1, gr_vec3 *pos,
+                                     gr_vec3 *nrm, gr_error *err);
+GR_API gr_status gr_water_grid_strip_indices(int n, int rows, uint32_t *idx, gr_error *err);
+
 /* The rest rectangle of water a camera can see within max_dist metres
  * (horizontal distance from the camera): the bounding box of where the
  * frustum's corner and edge rays meet y = 0, each clipped to max_dist, and

@@ -1215,10 +1215,25 @@ static int run_end(const uint64_t *keys, uint64_t key, int e, int w)
     return e;
 }
 
+/* Whether the pixel of key is in the subset a partial resolve writes. */
+static int in_subset(const gr_raster_subset *sel, uint64_t key)
+{
+    uint32_t id = 0;
+    if (sel->mesh < 0) {
+        return 1;
+    }
+    if (key == EMPTY_KEY || (int)(key & 0xffffu) != sel->mesh) {
+        return sel->others != 0;
+    }
+    id = (uint32_t)(key >> 16);
+    return id >= sel->id0 && id < sel->id1;
+}
+
 /* Turns the z-buffer's keys into the G-buffer's attributes, a run of
- * pixels showing the same triangle at a time. */
+ * pixels showing the same triangle at a time (those of sel only, unless
+ * sel is NULL). */
 static void resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int y0, int y1,
-                    gr_gbuffer *gb)
+                    gr_gbuffer *gb, const gr_raster_subset *sel)
 {
     const int w = gb->width;
     const gr_real inf = gr_inff();
@@ -1254,6 +1269,13 @@ static void resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int
         for (i = 0; i < w;) {
             const uint64_t key = keys[row + (size_t)i];
             int e = run_end(keys + row, key, i + 1, w), k;
+            if (sel != NULL && !in_subset(sel, key)) {
+                /* another call's pixels: a run is one key, so skipping
+                 * whole runs leaves every written pixel as the full
+                 * resolve writes it */
+                i = e;
+                continue;
+            }
             if (key == EMPTY_KEY) {
                 for (k = i; k < e; k++) {
                     const size_t p = row + (size_t)k;
@@ -1433,7 +1455,7 @@ gr_status gr_raster_band(const gr_raster_frame *fr, const gr_raster_mesh *meshes
             raster_mesh(fr, &b, &meshes[i], (uint32_t)i);
         }
     }
-    resolve(fr, meshes, y0, y1, gb);
+    resolve(fr, meshes, y0, y1, gb, NULL);
     gb->y0 = y0;
     gb->y1 = y1;
     return GR_OK;
@@ -1842,10 +1864,137 @@ gr_status gr_raster_band_binned(const gr_raster_frame *fr, const gr_raster_mesh 
         raster_list(fr, &b, &meshes[i], (uint32_t)i, bins->tri__private + off[ct],
                     off[ct + 1u] - off[ct]);
     }
-    resolve(fr, meshes, y0, y1, gb);
+    resolve(fr, meshes, y0, y1, gb, NULL);
     gb->y0 = y0;
     gb->y1 = y1;
     return GR_OK;
+}
+
+/* ---- a band in steps ------------------------------------------------------- */
+
+/* The band target of a G-buffer opened by gr_raster_band_open. */
+static void band_of_gb(gr_gbuffer *gb, band *bd)
+{
+    bd->width = gb->width;
+    bd->y0 = gb->y0;
+    bd->y1 = gb->y1;
+    bd->sx = gb->sx__private;
+    bd->sy = gb->sy__private;
+    bd->zb = gb->depth;
+    bd->kb = gb->key__private;
+    bd->cnt = NULL;
+}
+
+gr_status gr_raster_band_open(const gr_raster_frame *fr, int y0, int y1, gr_gbuffer *gb,
+                              gr_error *err)
+{
+    band b;
+    gr_status st = band_begin(fr, NULL, 0, y0, y1, gb, &b, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    gb->y0 = y0;
+    gb->y1 = y1;
+    return GR_OK;
+}
+
+gr_status gr_raster_band_draw(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                              int n_meshes, int mesh_index, gr_gbuffer *gb, gr_error *err)
+{
+    band b;
+    gr_status st;
+    if (gb == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no G-buffer given");
+    }
+    st = check_args(fr, meshes, n_meshes, gb->y0, gb->y1, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (mesh_index < 0 || mesh_index >= n_meshes || gb->width != fr->cam.width) {
+        return gr_error_set(err, GR_EINVAL, "raster: mesh %d of %d, or a G-buffer of another width",
+                            mesh_index, n_meshes);
+    }
+    band_of_gb(gb, &b);
+    if (b.y1 > b.y0) {
+        raster_mesh(fr, &b, &meshes[mesh_index], (uint32_t)mesh_index);
+    }
+    return GR_OK;
+}
+
+gr_status gr_raster_band_draw_binned(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                     const gr_raster_bins *bins, int band_index, gr_gbuffer *gb,
+                                     gr_error *err)
+{
+    band b;
+    gr_status st;
+    int i;
+    if (bins == NULL || fr == NULL || gb == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no bins, frame or G-buffer given");
+    }
+    st = check_args(fr, meshes, bins->n_meshes, gb->y0, gb->y1, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (bins->height != fr->cam.height || band_index < 0 || band_index >= bins->n_bands ||
+        gb->y0 != band_index * bins->band_rows || gb->width != fr->cam.width) {
+        return gr_error_set(err, GR_EINVAL, "raster: band %d of the bins is not the G-buffer's",
+                            band_index);
+    }
+    band_of_gb(gb, &b);
+    for (i = 0; i < bins->n_meshes; i++) {
+        const uint32_t *off = bins->off__private;
+        const size_t c = ((size_t)band_index * (size_t)bins->n_meshes) + (size_t)i;
+        const size_t ct = ((size_t)bins->n_bands * (size_t)bins->n_meshes) + (size_t)i;
+        raster_list(fr, &b, &meshes[i], (uint32_t)i, bins->tri__private + off[c], off[c + 1u] - off[c]);
+        raster_list(fr, &b, &meshes[i], (uint32_t)i, bins->tri__private + off[ct],
+                    off[ct + 1u] - off[ct]);
+    }
+    return GR_OK;
+}
+
+gr_status gr_raster_band_resolve(const gr_raster_frame *fr, const gr_raster_mesh *meshes,
+                                 int n_meshes, const gr_raster_subset *sel, gr_gbuffer *gb,
+                                 gr_error *err)
+{
+    gr_status st;
+    if (gb == NULL) {
+        return gr_error_set(err, GR_EINVAL, "raster: no G-buffer given");
+    }
+    st = check_args(fr, meshes, n_meshes, gb->y0, gb->y1, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if (gb->width != fr->cam.width) {
+        return gr_error_set(err, GR_EINVAL, "raster: a G-buffer of another width");
+    }
+    resolve(fr, meshes, gb->y0, gb->y1, gb, sel);
+    return GR_OK;
+}
+
+int gr_raster_tri_bands(const gr_raster_frame *fr, int band_rows, const gr_raster_vertex *v0,
+                        const gr_raster_vertex *v1, const gr_raster_vertex *v2, int *first,
+                        int *last)
+{
+    uint32_t ix[3] = {0u, 1u, 2u};
+    gr_raster_vertex xf[3];
+    bin_ctx bc;
+    if (fr == NULL || v0 == NULL || v1 == NULL || v2 == NULL || first == NULL || last == NULL ||
+        band_rows < 1 || band_rows > GR_RASTER_MAX_SIZE) {
+        return 0;
+    }
+    /* bin_of itself, on a mesh of this one triangle: a band gets the
+     * triangle exactly when the binned walk would draw it there */
+    xf[0] = *v0;
+    xf[1] = *v1;
+    xf[2] = *v2;
+    bc.fr = fr;
+    bc.idx = ix;
+    bc.xf = xf;
+    bc.nv = 3u;
+    bc.wmax = fr->cam.width - 1;
+    bc.hmax = fr->cam.height - 1;
+    bc.recip = (uint64_t)(UINT32_MAX / (uint32_t)band_rows) + 1u;
+    return bin_of(&bc, 0u, first, last) != 0;
 }
 
 gr_status gr_raster_overdraw(const gr_raster_frame *fr, const gr_raster_mesh *meshes, int n_meshes,

@@ -27,7 +27,12 @@
 #define BAND_ROWS 16
 #define GRID_REACH GR_R(400.0) /* m: how far the surface grid reaches */
 #define GRID_PAD GR_R(4.0)     /* m: margin for wave displacement */
-#define GRID_CHUNKS 16         /* work items of the grid's vertices */
+/* Rows of cells of the water grid a thread holds at once (its vertices,
+ * normals and transforms; 405 KB at the paper's 256 vertices a side): a
+ * band draws the strips of rows that reach it, so the whole grid never
+ * exists. More rows a strip: fewer strips a band and fewer rows built
+ * twice; fewer: less memory. */
+#define STRIP_ROWS 32
 #define ALIGN 16u
 
 #define TAG_FLOOR GR_CACHE_TAG('F', 'L', 'O', 'R')
@@ -79,13 +84,16 @@ typedef struct plan {
     size_t o_tr, tr_bytes;
     size_t o_waves, waves_bytes;
     size_t grid_nv, grid_nt;
-    size_t o_gpos, o_gnrm, o_gidx, o_xf_grid, o_xf_cave;
+    int strip_rows;           /* rows of cells a strip holds */
+    size_t strip_nv;          /* its vertices */
+    size_t o_xf_cave;
     size_t o_bins, bin_bytes;
     size_t o_timers, o_fail;
     size_t o_gbs, o_bands;    /* the arrays of structs */
     size_t o_frame;           /* from here: per thread buffers, or the BVH scratch */
     size_t gb_bytes, band_bytes;
     size_t o_gb_mem, o_band_mem;
+    size_t o_sidx, o_rowband, o_spos, o_snrm, o_sxf; /* the grid's strips (frame) */
     int n_threads, sub_w, sub_h, band_rows, raster, transport;
     size_t total;
 } plan;
@@ -186,19 +194,20 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
                                 s->render.samples, p->sub_w, p->sub_h, GR_RASTER_MAX_SIZE);
         }
         gr_water_grid_counts(s->waves.grid, &p->grid_nv, &p->grid_nt);
-        p->o_gpos = take(&l, mul(p->grid_nv, sizeof(gr_vec3), &ok));
-        p->o_gnrm = take(&l, mul(p->grid_nv, sizeof(gr_vec3), &ok));
-        p->o_gidx = take(&l, mul(p->grid_nt, 3u * sizeof(uint32_t), &ok));
-        p->o_xf_grid = take(&l, mul(p->grid_nv, sizeof(gr_raster_vertex), &ok));
+        p->strip_rows = (s->waves.grid - 1 < STRIP_ROWS) ? (s->waves.grid - 1) : STRIP_ROWS;
+        p->strip_nv = mul((size_t)p->strip_rows + 1u, (size_t)s->waves.grid, &ok);
         p->o_xf_cave = take(&l, mul((size_t)p->nv + 1u, sizeof(gr_raster_vertex), &ok));
-        /* The bound depends on the triangle counts only (two entries a
-         * triangle at most), which do not change between frames. */
-        p->bin_bytes = gr_raster_bin_size(p->sub_h, p->band_rows, 2,
-                                          (uint64_t)p->nt + (uint64_t)p->grid_nt);
-        if (p->bin_bytes == 0) {
-            return gr_error_set(err, GR_ERANGE, "renderer: the raster bins do not fit in memory");
+        /* The cave's triangles only (the grid is drawn by strips): the
+         * bound depends on their count (two entries a triangle at most),
+         * which does not change between frames. */
+        if (p->nt > 0) {
+            p->bin_bytes = gr_raster_bin_size(p->sub_h, p->band_rows, 1, (uint64_t)p->nt);
+            if (p->bin_bytes == 0) {
+                return gr_error_set(err, GR_ERANGE,
+                                    "renderer: the raster bins do not fit in memory");
+            }
+            p->o_bins = take(&l, p->bin_bytes);
         }
-        p->o_bins = take(&l, p->bin_bytes);
         p->gb_bytes = gr_gbuffer_size(p->sub_w, p->band_rows);
         if (p->gb_bytes == 0) {
             return gr_error_set(err, GR_ERANGE, "renderer: the G-buffer does not fit in memory");
@@ -218,6 +227,17 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
     p->o_band_mem = l.n;
     for (i = 0; i < p->n_threads; i++) {
         (void)take(&l, p->band_bytes);
+    }
+    if (p->raster) {
+        /* a strip's triangles (the same for every strip), each row of
+         * cells' first and last band, and per thread a strip's vertices */
+        p->o_sidx = take(&l, mul(mul((size_t)p->strip_rows, (size_t)s->waves.grid - 1u, &ok),
+                                 6u * sizeof(uint32_t), &ok));
+        p->o_rowband = take(&l, mul((size_t)s->waves.grid, 2u * sizeof(int32_t), &ok));
+        p->o_spos = take(&l, mul(mul(p->strip_nv, (size_t)p->n_threads, &ok), sizeof(gr_vec3), &ok));
+        p->o_snrm = take(&l, mul(mul(p->strip_nv, (size_t)p->n_threads, &ok), sizeof(gr_vec3), &ok));
+        p->o_sxf = take(&l, mul(mul(p->strip_nv, (size_t)p->n_threads, &ok),
+                                sizeof(gr_raster_vertex), &ok));
     }
     frame = l.n - p->o_frame;
     if (p->scratch_bytes > frame) {
@@ -408,20 +428,20 @@ gr_status gr_renderer_init(gr_renderer *r, const gr_renderer_desc *desc, void *m
     }
     if (p.raster) {
         r->grid_n = s->waves.grid;
-        r->gpos = (gr_vec3 *)(void *)(m + p.o_gpos);
-        r->gidx = (uint32_t *)(void *)(m + p.o_gidx);
-        r->grid.verts = r->gpos;
-        r->grid.idx = r->gidx;
-        r->grid.n_verts = (uint32_t)p.grid_nv;
-        r->grid.n_tris = (uint32_t)p.grid_nt;
-        r->gnrm = (gr_vec3 *)(void *)(m + p.o_gnrm);
-        r->xf_grid = (gr_raster_vertex *)(void *)(m + p.o_xf_grid);
+        r->strip_rows = p.strip_rows;
+        r->strip_nv = p.strip_nv;
+        r->strip_idx = (uint32_t *)(void *)(m + p.o_sidx);
+        r->row_band = (int32_t *)(void *)(m + p.o_rowband);
+        r->spos = (gr_vec3 *)(void *)(m + p.o_spos);
+        r->snrm = (gr_vec3 *)(void *)(m + p.o_snrm);
+        r->sxf = (gr_raster_vertex *)(void *)(m + p.o_sxf);
         r->xf_cave = (gr_raster_vertex *)(void *)(m + p.o_xf_cave);
-        r->bin_mem = m + p.o_bins;
+        r->bin_mem = (p.bin_bytes > 0) ? (m + p.o_bins) : NULL;
         r->bin_size = p.bin_bytes;
-        /* The grid's triangles depend on its size only: once; each frame
-         * moves the vertices. */
-        st = gr_water_grid_indices(r->grid_n, r->gidx, err);
+        /* A strip's triangles depend on the grid's size only: once (after
+         * the BVH, whose scratch these bytes were); each strip is new
+         * vertices under them. */
+        st = gr_water_grid_strip_indices(r->grid_n, r->strip_rows, r->strip_idx, err);
         for (i = 0; i < p.n_threads && st == GR_OK; i++) {
             /* after the BVH: the G-buffers reuse its scratch */
             st = gr_gbuffer_init(&r->gbs[i], p.sub_w, p.band_rows,
@@ -565,27 +585,145 @@ void gr_renderer_prepare(gr_renderer *r)
 typedef struct frame_ctx {
     gr_renderer *r;
     gr_raster_frame fr;
-    gr_raster_mesh meshes[2];
-    gr_raster_bins bins;
-    int n_meshes;
+    gr_raster_mesh meshes[2]; /* the cave's (if any), then a strip's in each band */
+    gr_raster_bins bins;      /* the cave's */
+    int n_meshes;             /* the cave's: 0 or 1; the grid is mesh n_meshes */
     gr_real x0, z0, x1, z1; /* the grid's extent */
     gr_image *img;          /* the whole image, or NULL: each thread's band image */
     int band0;              /* the first band of this run */
     int n_bands;
 } frame_ctx;
 
-static void grid_item(void *ctx, uint32_t c, int thread)
+/* Strip j0 .. j0 + rows - 1 (rows of cells) of the grid in thread me's
+ * buffers: its vertices (a pure function of their rest positions and the
+ * waves, the bits of the whole grid's), their transforms, and its mesh
+ * (*m, *rm; the grid's triangle ids, so depth ties break as for the whole
+ * grid). Its only failures (a bad grid size, rows out of range) are ruled
+ * out by init and the callers. */
+static void strip_build(frame_ctx *f, int me, int j0, int rows, gr_mesh *m, gr_raster_mesh *rm)
+{
+    gr_renderer *r = f->r;
+    size_t at = (size_t)me * r->strip_nv;
+    uint32_t nv = (uint32_t)(rows + 1) * (uint32_t)r->grid_n;
+    (void)gr_water_grid_strip(r->waves, r->grid_n, f->x0, f->z0, f->x1, f->z1, j0, j0 + rows + 1,
+                              r->spos + at, r->snrm + at, NULL);
+    gr_raster_transform(&f->fr, r->spos + at, nv, r->sxf + at);
+    memset(m, 0, sizeof *m);
+    m->verts = r->spos + at;
+    m->idx = r->strip_idx;
+    m->n_verts = nv;
+    m->n_tris = (uint32_t)rows * 2u * (uint32_t)(r->grid_n - 1);
+    rm->mesh = m;
+    rm->normals = r->snrm + at;
+    rm->xf = r->sxf + at;
+    rm->id_offset = r->mesh.n_tris + ((uint32_t)j0 * 2u * (uint32_t)(r->grid_n - 1));
+    rm->what = GR_GB_WATER;
+}
+
+/* Work item c: rows of cells [c STRIP_ROWS, +STRIP_ROWS) built, and the
+ * first and last band each row's triangles reach (first > last: none),
+ * by the binning's own test, so a band that skips a row would have drawn
+ * none of its pixels. */
+static void classify_item(void *ctx, uint32_t c, int thread)
 {
     frame_ctx *f = (frame_ctx *)ctx;
     gr_renderer *r = f->r;
-    int j0 = (int)(((long)r->grid_n * (long)c) / GRID_CHUNKS);
-    int j1 = (int)(((long)r->grid_n * ((long)c + 1)) / GRID_CHUNKS);
-    (void)thread;
-    /* Every vertex is a pure function of its rest position and the waves,
-     * so the bits do not depend on the split. Its only failure (a bad
-     * grid size) was ruled out by init. */
-    (void)gr_water_grid_vertices(r->waves, r->grid_n, f->x0, f->z0, f->x1, f->z1, j0, j1,
-                                 r->gpos, r->gnrm, NULL);
+    int j0 = (int)c * r->strip_rows, cells = r->grid_n - 1;
+    int rows = (cells - j0 < r->strip_rows) ? (cells - j0) : r->strip_rows, j = 0;
+    uint32_t per_row = 2u * (uint32_t)cells, t = 0;
+    gr_mesh m;
+    gr_raster_mesh rm;
+    strip_build(f, thread, j0, rows, &m, &rm);
+    for (j = 0; j < rows; j++) {
+        int32_t lo = INT32_MAX, hi = -1;
+        for (t = (uint32_t)j * per_row; t < ((uint32_t)j + 1u) * per_row; t++) {
+            const uint32_t *ix = m.idx + ((size_t)t * 3u);
+            int a = 0, b = 0;
+            if (gr_raster_tri_bands(&f->fr, r->band_rows, &rm.xf[ix[0]], &rm.xf[ix[1]],
+                                    &rm.xf[ix[2]], &a, &b)) {
+                lo = (a < lo) ? a : lo;
+                hi = (b > hi) ? b : hi;
+            }
+        }
+        r->row_band[2 * (j0 + j)] = lo;
+        r->row_band[(2 * (j0 + j)) + 1] = hi;
+    }
+}
+
+/* The next strip of band b from row *j on: the longest run of rows that
+ * reach b, at most strip_rows; 0 when none is left. */
+static int next_strip(const gr_renderer *r, int b, int *j, int *j0, int *rows)
+{
+    int cells = r->grid_n - 1;
+    while (*j < cells && !(r->row_band[2 * *j] <= b && b <= r->row_band[(2 * *j) + 1])) {
+        (*j)++;
+    }
+    if (*j >= cells) {
+        return 0;
+    }
+    *j0 = *j;
+    while (*j < cells && *j - *j0 < r->strip_rows && r->row_band[2 * *j] <= b &&
+           b <= r->row_band[(2 * *j) + 1]) {
+        (*j)++;
+    }
+    *rows = *j - *j0;
+    return 1;
+}
+
+/* Band b into thread me's G-buffer: the cave from its bins, then every
+ * strip of rows reaching b, then the resolve. With more than one strip,
+ * a pixel's triangle may be in a strip no longer held, so each strip is
+ * built again and resolves its own pixels (the last one, still held,
+ * with the cave's and the empty ones). The bytes are gr_raster_band's of
+ * the whole grid. */
+static gr_status raster_band(frame_ctx *f, int b, int me, gr_error *e)
+{
+    gr_renderer *r = f->r;
+    gr_gbuffer *gb = &r->gbs[me];
+    gr_raster_mesh ms[2];
+    gr_mesh strip;
+    int y0 = b * r->band_rows, y1 = y0 + r->band_rows, g = f->n_meshes;
+    int j = 0, j0 = 0, rows = 0, n_strips = 0, last_rows = 0, k = 0;
+    gr_status st = GR_OK;
+    y1 = (y1 < r->sub_h) ? y1 : r->sub_h;
+    if (g > 0) {
+        ms[0] = f->meshes[0];
+    }
+    st = gr_raster_band_open(&f->fr, y0, y1, gb, e);
+    if (st == GR_OK && g > 0) {
+        st = gr_raster_band_draw_binned(&f->fr, ms, &f->bins, b, gb, e);
+    }
+    while (st == GR_OK && next_strip(r, b, &j, &j0, &rows)) {
+        strip_build(f, me, j0, rows, &strip, &ms[g]);
+        st = gr_raster_band_draw(&f->fr, ms, g + 1, g, gb, e);
+        last_rows = rows;
+        n_strips++;
+    }
+    if (st != GR_OK) {
+        return st;
+    }
+    if (n_strips <= 1) {
+        /* everything it shows is held */
+        return gr_raster_band_resolve(&f->fr, ms, g + n_strips, NULL, gb, e);
+    }
+    {
+        gr_raster_subset sel;
+        uint32_t per_row = 2u * (uint32_t)(r->grid_n - 1);
+        sel.mesh = g;
+        sel.id0 = ms[g].id_offset;
+        sel.id1 = sel.id0 + ((uint32_t)last_rows * per_row);
+        sel.others = 1;
+        st = gr_raster_band_resolve(&f->fr, ms, g + 1, &sel, gb, e);
+        sel.others = 0;
+        for (j = 0, k = 0; st == GR_OK && k + 1 < n_strips; k++) {
+            (void)next_strip(r, b, &j, &j0, &rows);
+            strip_build(f, me, j0, rows, &strip, &ms[g]);
+            sel.id0 = ms[g].id_offset;
+            sel.id1 = sel.id0 + ((uint32_t)rows * per_row);
+            st = gr_raster_band_resolve(&f->fr, ms, g + 1, &sel, gb, e);
+        }
+    }
+    return st;
 }
 
 static void band_item(void *ctx, uint32_t i, int me)
@@ -603,8 +741,7 @@ static void band_item(void *ctx, uint32_t i, int me)
     if (r->d.primary == GR_PRIMARY_RASTER) {
         gr_error e;
         double ta = now(r), tb = 0;
-        gr_status st = gr_raster_band_binned(&f->fr, f->meshes, f->n_meshes, &f->bins, b,
-                                             &r->gbs[me], &e);
+        gr_status st = raster_band(f, b, me, &e);
         tb = now(r);
         r->raster_s[me] += tb - ta;
         if (st == GR_OK) {
@@ -651,31 +788,31 @@ static gr_status frame_begin(gr_renderer *r, double t, frame_ctx *f, gr_error *e
     f->z0 -= GRID_PAD;
     f->x1 += GRID_PAD;
     f->z1 += GRID_PAD;
-    run(r, GRID_CHUNKS, grid_item, f);
     st = gr_raster_frame_init(&f->fr, &r->fl.sub, NULL, err);
     if (st != GR_OK) {
         return st;
     }
     if (r->mesh.n_tris > 0) {
         gr_raster_transform(&f->fr, r->mesh.verts, r->mesh.n_verts, r->xf_cave);
-        f->meshes[f->n_meshes].mesh = &r->mesh;
-        f->meshes[f->n_meshes].normals = r->fl.normals;
-        f->meshes[f->n_meshes].xf = r->xf_cave;
-        f->meshes[f->n_meshes].id_offset = 0;
-        f->meshes[f->n_meshes].what = GR_GB_ROCK;
-        f->n_meshes++;
+        f->meshes[0].mesh = &r->mesh;
+        f->meshes[0].normals = r->fl.normals;
+        f->meshes[0].xf = r->xf_cave;
+        f->meshes[0].id_offset = 0;
+        f->meshes[0].what = GR_GB_ROCK;
+        f->n_meshes = 1;
+        /* Once per frame, so each band walks only the cave's triangles
+         * that reach it instead of all of them (the same bytes as
+         * gr_raster_band). */
+        st = gr_raster_bin(&f->fr, f->meshes, 1, r->band_rows, r->bin_mem, r->bin_size, &f->bins,
+                           err);
+        if (st != GR_OK) {
+            return st;
+        }
     }
-    gr_raster_transform(&f->fr, r->grid.verts, r->grid.n_verts, r->xf_grid);
-    f->meshes[f->n_meshes].mesh = &r->grid;
-    f->meshes[f->n_meshes].normals = r->gnrm;
-    f->meshes[f->n_meshes].xf = r->xf_grid;
-    f->meshes[f->n_meshes].id_offset = r->mesh.n_tris;
-    f->meshes[f->n_meshes].what = GR_GB_WATER;
-    f->n_meshes++;
-    /* Once per frame, so each band walks only the triangles that reach it
-     * instead of all of them (the same bytes as gr_raster_band). */
-    return gr_raster_bin(&f->fr, f->meshes, f->n_meshes, r->band_rows, r->bin_mem, r->bin_size,
-                         &f->bins, err);
+    /* The grid's rows of cells and the bands they reach, a strip a work
+     * item; the bands then build the strips they need. */
+    run(r, (uint32_t)((r->grid_n - 1 + r->strip_rows - 1) / r->strip_rows), classify_item, f);
+    return GR_OK;
 }
 
 /* Runs bands [b0, b0 + n) and reports the failure of the lowest band (the

@@ -59,9 +59,11 @@ static gr_status check_grid(const gr_waves *w, int n, gr_real x0, gr_real z0, gr
     return GR_OK;
 }
 
-gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
-                                 gr_real z1, int j0, int j1, gr_vec3 *pos, gr_vec3 *nrm,
-                                 gr_error *err)
+/* Rows [j0, j1) of the lattice, row j at pos[(j - base) n]: base 0 for
+ * the whole grid's arrays, j0 for a strip's. */
+static gr_status grid_rows(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
+                           gr_real z1, int j0, int j1, int base, gr_vec3 *pos, gr_vec3 *nrm,
+                           gr_error *err)
 {
     int i = 0, j = 0;
     gr_status st = check_grid(w, n, x0, z0, x1, z1, err);
@@ -77,7 +79,7 @@ gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z
     for (j = j0; j < j1; j++) {
         gr_real z = lattice(z0, z1, j, n);
         for (i = 0; i < n; i++) {
-            size_t v = ((size_t)j * (size_t)n) + (size_t)i;
+            size_t v = ((size_t)(j - base) * (size_t)n) + (size_t)i;
             gr_waves_sample(w, lattice(x0, x1, i, n), z, &pos[v], &nrm[v]);
         }
     }
@@ -85,7 +87,21 @@ gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z
     return GR_OK;
 }
 
-gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err)
+gr_status gr_water_grid_vertices(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
+                                 gr_real z1, int j0, int j1, gr_vec3 *pos, gr_vec3 *nrm,
+                                 gr_error *err)
+{
+    return grid_rows(w, n, x0, z0, x1, z1, j0, j1, 0, pos, nrm, err);
+}
+
+gr_status gr_water_grid_strip(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,
+                              gr_real z1, int j0, int j1, gr_vec3 *pos, gr_vec3 *nrm,
+                              gr_error *err)
+{
+    return grid_rows(w, n, x0, z0, x1, z1, j0, j1, j0, pos, nrm, err);
+}
+
+gr_status gr_water_grid_strip_indices(int n, int rows, uint32_t *idx, gr_error *err)
 {
     int i = 0, j = 0;
     size_t t = 0;
@@ -96,7 +112,11 @@ gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err)
         return gr_error_set(err, GR_EINVAL, "water grid of %d x %d vertices: out of [2, 4096]", n,
                             n);
     }
-    for (j = 0; j + 1 < n; j++) {
+    if (rows < 0 || rows > n - 1) {
+        return gr_error_set(err, GR_EINVAL, "water grid: a strip of %d rows of cells (0..%d)", rows,
+                            n - 1);
+    }
+    for (j = 0; j < rows; j++) {
         for (i = 0; i + 1 < n; i++) {
             uint32_t v00 = (uint32_t)((j * n) + i), v10 = v00 + 1u;
             uint32_t v01 = v00 + (uint32_t)n, v11 = v01 + 1u;
@@ -113,6 +133,15 @@ gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err)
     }
     gr_error_clear(err);
     return GR_OK;
+}
+
+gr_status gr_water_grid_indices(int n, uint32_t *idx, gr_error *err)
+{
+    if (n < 2 || n > 4096) {
+        return gr_error_set(err, GR_EINVAL, "water grid of %d x %d vertices: out of [2, 4096]", n,
+                            n);
+    }
+    return gr_water_grid_strip_indices(n, n - 1, idx, err);
 }
 
 gr_status gr_water_grid_build(const gr_waves *w, int n, gr_real x0, gr_real z0, gr_real x1,

@@ -76,6 +76,18 @@ GR_API void gr_image_to_srgb8_tone(const gr_image *img, float exposure_stops, gr
  * any thread count, compiler or architecture. stops may be NULL. */
 GR_API size_t gr_image_auto_exposure(const gr_image *img, float *stops);
 
+/* The same a band of rows at a time, for a caller that never holds the
+ * whole image: acc zeroed ({0}), gr_exposure_add for each band in order
+ * from the top (rows: width x height floats, as gr_image), then
+ * gr_exposure_stops: the very bits of gr_image_auto_exposure on the whole
+ * image (one running sum in the same pixel order). */
+typedef struct gr_exposure_sum {
+    double sum;   /* of ln Y over the pixels that count */
+    size_t count; /* those pixels */
+} gr_exposure_sum;
+GR_API void gr_exposure_add(gr_exposure_sum *acc, const gr_image *rows);
+GR_API size_t gr_exposure_stops(const gr_exposure_sum *acc, float *stops);
+
 #ifdef __cplusplus
 }
 #endif

@@ -138,6 +138,15 @@ GR_API gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, g
                                     const gr_allocator *a, unsigned char **out, size_t *size,
                                     gr_error *err);
 
+/* For 8-bit pixels made elsewhere (the CLI tone maps a band at a time):
+ * rgb (width x height x 3 bytes, rows from the top) as PNG, as the
+ * encoders above do after their tone mapping; and a P6 PPM's header into
+ * head, returning its length (the pixels follow it as they are). */
+GR_API gr_status gr_png_encode_rgb8(int width, int height, const uint8_t *rgb,
+                                    const gr_allocator *a, unsigned char **out, size_t *size,
+                                    gr_error *err);
+GR_API size_t gr_ppm_header(int width, int height, char head[64]);
+
 /* Writes bytes to path atomically (temporary file in the same directory,
  * fflush + fsync, rename). On failure the temporary file is removed and
  * any existing file at path is untouched. */

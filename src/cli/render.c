@@ -37,10 +37,10 @@ void cli_help_render(void)
            "  -o FILE         output image; the extension picks the format: .png (8-bit,\n"
            "                  tone mapped), .ppm (8-bit P6, tone mapped) or .pfm (linear\n"
            "                  float radiance); default grotto.png; - writes PPM to\n"
-           "                  stdout (band by band as rendered, unless the exposure is\n"
-           "                  auto, which needs the whole image). 8-bit output is\n"
+           "                  stdout, band by band as rendered. 8-bit output is\n"
            "                  exposed by image.exposure: auto (default; from the first\n"
-           "                  image's own radiance) or stops, e.g. --set image.exposure=2\n"
+           "                  image's own radiance, in a first pass over that frame) or\n"
+           "                  stops, e.g. --set image.exposure=2\n"
            "  --size WxH      image size in pixels (image.width, image.height)\n"
            "  --threads N     threads, 0 = all cores (render.threads)\n"
            "  --seed N        seed of the deterministic sampling (render.seed)\n"
@@ -313,7 +313,7 @@ static void heap_sample(void)
 static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs, int threads,
                         int raster,
                         double t_sky, long n, double *t_frame, double *t_raster, double *t_shade,
-                        double *t_write, double stops)
+                        double *t_write, double t_expo, double stops)
 {
     const char *method = (s->render.method == GR_METHOD_FAST)        ? "fast"
                          : (s->render.method == GR_METHOD_REFERENCE) ? "reference"
@@ -338,6 +338,7 @@ static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs,
     fprintf(o, "raster_cpu_ms=%.2f\n", 1000.0 * bench_median(t_raster, (int)n));
     fprintf(o, "shade_cpu_ms=%.2f\n", 1000.0 * bench_median(t_shade, (int)n));
     fprintf(o, "write_ms=%.2f\n", 1000.0 * bench_median(t_write, (int)n));
+    fprintf(o, "exposure_ms=%.2f\n", 1000.0 * t_expo);
     fprintf(o, "exposure_stops=%.3f\n", stops);
     fprintf(o, "renderer_bytes=%zu\n", rs->bytes);
     if (heap_peak > 0) {
@@ -389,66 +390,114 @@ static void cli_fields(gr_renderer *r, const char *cache)
     }
 }
 
-/* -o -: the 8-bit PPM on stdout (binary). */
-static gr_status write_ppm_stdout(const gr_image *img, float stops, gr_tone tone, gr_error *err)
-{
-    unsigned char *buf = NULL;
-    size_t n = 0;
-    gr_status st = gr_ppm_encode_tone(img, stops, tone, cli_allocator(), &buf, &n, err);
-    if (st != GR_OK) {
-        return st;
-    }
-    if (fwrite(buf, 1, n, stdout) != n || fflush(stdout) != 0) {
-        st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
-    }
-    free(buf);
-    return st;
-}
+/* The 8-bit image, a band at a time: tone mapped (exposure in stops) into
+ * the rows of a whole 8-bit image (rgb8, for a file), or into a band's
+ * buffer written to stdout (rgb8 NULL). The float image is never whole. */
+typedef struct eight_ctx {
+    float stops;
+    gr_tone tone;
+    unsigned char *rgb8; /* the image's 3 w h bytes, or NULL: to stdout */
+    unsigned char *band; /* stdout: one band's bytes */
+    size_t cap;          /* the band buffer's bytes */
+} eight_ctx;
 
-/* A band of the streamed PPM: tone mapped into a row buffer, written. */
-typedef struct stream_ctx {
-    const gr_scene *s;
-    unsigned char *rgb8;
-    size_t cap;
-} stream_ctx;
-
-static gr_status stream_band(void *user, const gr_image *rows, int y0, gr_error *err)
+static gr_status eight_band(void *user, const gr_image *rows, int y0, gr_error *err)
 {
-    stream_ctx *c = (stream_ctx *)user;
+    eight_ctx *c = (eight_ctx *)user;
     size_t n = (size_t)rows->width * (size_t)rows->height * 3u;
-    (void)y0;
+    if (c->rgb8 != NULL) {
+        gr_image_to_srgb8_tone(rows, c->stops, c->tone,
+                               c->rgb8 + ((size_t)y0 * (size_t)rows->width * 3u));
+        return GR_OK;
+    }
     if (n > c->cap) {
         return gr_error_set(err, GR_ERANGE, "-: a band larger than its buffer");
     }
-    gr_image_to_srgb8_tone(rows, (float)c->s->image.exposure, (gr_tone)c->s->image.tone, c->rgb8);
-    if (fwrite(c->rgb8, 1, n, stdout) != n) {
+    gr_image_to_srgb8_tone(rows, c->stops, c->tone, c->band);
+    if (fwrite(c->band, 1, n, stdout) != n) {
         return gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
     }
     return GR_OK;
 }
 
-/* The frame at time t as PPM on stdout, band by band (exposure in stops). */
-static gr_status stream_ppm(gr_renderer *r, double t, const gr_scene *s, gr_error *err)
+/* The frame at time t as PPM on stdout, band by band. */
+static gr_status stream_ppm(gr_renderer *r, double t, const gr_scene *s, float stops,
+                            gr_error *err)
 {
-    stream_ctx c;
+    eight_ctx c;
     gr_status st = GR_OK;
-    c.s = s;
+    c.stops = stops;
+    c.tone = (gr_tone)s->image.tone;
+    c.rgb8 = NULL;
     c.cap = (size_t)s->image.width * (size_t)gr_renderer_band_rows(r) * 3u;
-    c.rgb8 = (unsigned char *)cli_malloc(c.cap);
-    if (c.rgb8 == NULL) {
+    c.band = (unsigned char *)cli_malloc(c.cap);
+    if (c.band == NULL) {
         return gr_error_set(err, GR_ENOMEM, "out of memory for a band of the image");
     }
     if (printf("P6\n%d %d\n255\n", s->image.width, s->image.height) < 0) {
         st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
     }
     if (st == GR_OK) {
-        st = gr_renderer_frame_bands(r, t, stream_band, &c, err);
+        st = gr_renderer_frame_bands(r, t, eight_band, &c, err);
         heap_sample(); /* with the band buffer */
     }
     if (st == GR_OK && fflush(stdout) != 0) {
         st = gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
     }
-    free(c.rgb8);
+    free(c.band);
+    return st;
+}
+
+/* The automatic exposure's pass: the frame rendered once for its
+ * log-average alone, band by band (gr_exposure_add in order from the top:
+ * the bits of gr_image_auto_exposure on the whole image). The image is
+ * then rendered again, the same bits, and tone mapped as it comes: one
+ * frame's time more, once, instead of the whole float image in memory. */
+static gr_status expo_band(void *user, const gr_image *rows, int y0, gr_error *err)
+{
+    (void)y0;
+    (void)err;
+    gr_exposure_add((gr_exposure_sum *)user, rows);
+    return GR_OK;
+}
+
+static gr_status exposure_pass(gr_renderer *r, double t, float *stops, gr_error *err)
+{
+    gr_exposure_sum acc;
+    gr_status st = GR_OK;
+    acc.sum = 0.0;
+    acc.count = 0;
+    st = gr_renderer_frame_bands(r, t, expo_band, &acc, err);
+    if (st == GR_OK) {
+        (void)gr_exposure_stops(&acc, stops);
+    }
+    return st;
+}
+
+/* The 8-bit image in *buf (PPM: its header first) as a file. */
+static gr_status write_eight(const char *name, const gr_scene *s, unsigned char *buf, size_t hl,
+                             size_t n, gr_error *err)
+{
+    unsigned char *png = NULL;
+    size_t size = 0;
+    gr_status st = GR_OK;
+    if (has_ext(name, ".ppm")) {
+        st = gr_write_file_atomic(name, buf, hl + n, err);
+    } else {
+        st = gr_png_encode_rgb8(s->image.width, s->image.height, buf + hl, cli_allocator(), &png,
+                                &size, err);
+        if (st == GR_OK) {
+            st = gr_write_file_atomic(name, png, size, err);
+        }
+        free(png);
+    }
+    if (st != GR_OK && strncmp(err->msg, "image: ", 7) == 0) {
+        /* the encoder names "image:"; say which file it was for */
+        char tmp[sizeof err->msg];
+        memcpy(tmp, err->msg + 7, sizeof tmp - 7);
+        tmp[sizeof tmp - 8] = '\0';
+        gr_error_set(err, st, "%s: %s", name, tmp);
+    }
     return st;
 }
 
@@ -465,7 +514,10 @@ int cli_render(int argc, char **argv)
     void *rmem = NULL;
     int aov_i = 0;
     int quiet = 0, code = 0, i = 0, n_threads = 1, raster = 0, have_stops = 0, stats = 0;
-    int to_stdout = 0, stream = 0;
+    int to_stdout = 0, pfm = 0;
+    unsigned char *rgb8 = NULL; /* an 8-bit file's image (PPM: after its header) */
+    size_t rgb8_head = 0, rgb8_n = 0;
+    double t_expo = 0;
     double t_sky = 0, *t_frame = NULL, *t_raster = NULL, *t_shade = NULL, *t_write = NULL;
     long n_done = 0;
     float stops = 0.0f;
@@ -664,10 +716,12 @@ int cli_render(int argc, char **argv)
     img.width = scene.image.width;
     img.height = scene.image.height;
     img.rgb = NULL;
-    /* -o - with an exposure in stops: the image goes out band by band as
-     * it is rendered and is never whole in memory (auto needs it whole). */
-    stream = to_stdout && !scene.image.exposure_auto;
-    if (!stream) {
+    /* Only PFM needs the whole float image. 8-bit output is tone mapped
+     * band by band as the frame is rendered: to stdout as it comes, or
+     * into the 8-bit image of a file (with auto exposure after a first
+     * pass for the exposure alone, exposure_pass). */
+    pfm = !to_stdout && has_ext(out, ".pfm");
+    {
         /* Checked products: 16384 x 16384 x 12 bytes overflows a 32-bit
          * size_t. */
         size_t px = 0, ib = 0;
@@ -676,11 +730,23 @@ int cli_render(int argc, char **argv)
             cli_free_world(&w);
             return cli_fail(GR_ERANGE, "the image is too large for this machine's address space");
         }
-        img.rgb = (float *)cli_malloc(ib);
-    }
-    if (!stream && img.rgb == NULL) {
-        cli_free_world(&w);
-        return cli_fail(GR_ENOMEM, "out of memory for the image");
+        if (pfm) {
+            img.rgb = (float *)cli_malloc(ib);
+            if (img.rgb == NULL) {
+                cli_free_world(&w);
+                return cli_fail(GR_ENOMEM, "out of memory for the image");
+            }
+        } else if (!to_stdout) {
+            char head[64];
+            rgb8_n = 3u * px;
+            rgb8_head = has_ext(out, ".ppm") ? gr_ppm_header(img.width, img.height, head) : 0;
+            rgb8 = (unsigned char *)cli_malloc(rgb8_head + rgb8_n);
+            if (rgb8 == NULL) {
+                cli_free_world(&w);
+                return cli_fail(GR_ENOMEM, "out of memory for the image");
+            }
+            memcpy(rgb8, head, rgb8_head);
+        }
     }
     /* The whole pipeline is the library's (grotto/render.h): the CLI gives
      * it the files it loaded, its memory, OpenMP and a progress line, and
@@ -752,8 +818,26 @@ int cli_render(int argc, char **argv)
                 snprintf(name, sizeof name, "%s", out);
             }
             double tf = cli_now(), tw = 0;
-            if (stream) {
-                st = stream_ppm(&rd, t, &scene, &err); /* samples the heap itself */
+            if (!have_stops) {
+                /* The water mask is 0 or 1: shown as it is. */
+                if (desc.aov != GR_AOV_WATER_MASK) {
+                    st = exposure_pass(&rd, t, &stops, &err);
+                    heap_sample();
+                    t_expo = cli_now() - tf;
+                    tf = cli_now();
+                    if (st != GR_OK) {
+                        code = cli_fail(st, err.msg);
+                        break;
+                    }
+                }
+                have_stops = 1;
+                if (hook.p.enabled) {
+                    fprintf(stderr, "grotto: exposure auto: %.2f stops%s\n", (double)stops,
+                            (frames_s != NULL) ? ", from the first frame, for every frame" : "");
+                }
+            }
+            if (to_stdout) {
+                st = stream_ppm(&rd, t, &scene, stops, &err); /* samples the heap itself */
                 tw = cli_now();
                 if (stats) {
                     t_frame[n_done] = tw - tf;
@@ -770,7 +854,17 @@ int cli_render(int argc, char **argv)
                 }
                 break;
             }
-            st = gr_renderer_frame(&rd, t, &img, &err);
+            if (pfm) {
+                st = gr_renderer_frame(&rd, t, &img, &err);
+            } else {
+                eight_ctx c;
+                c.stops = stops;
+                c.tone = (gr_tone)scene.image.tone;
+                c.rgb8 = rgb8 + rgb8_head;
+                c.band = NULL;
+                c.cap = 0;
+                st = gr_renderer_frame_bands(&rd, t, eight_band, &c, &err);
+            }
             heap_sample();
             if (stats) {
                 t_frame[n_done] = cli_now() - tf;
@@ -781,20 +875,16 @@ int cli_render(int argc, char **argv)
                 code = cli_fail(st, err.msg);
                 break;
             }
-            if (!have_stops) {
-                /* The water mask is 0 or 1: shown as it is. */
-                if (desc.aov != GR_AOV_WATER_MASK) {
-                    (void)gr_image_auto_exposure(&img, &stops);
-                }
-                have_stops = 1;
-                if (hook.p.enabled) {
-                    fprintf(stderr, "grotto: exposure auto: %.2f stops%s\n", (double)stops,
-                            (frames_s != NULL) ? ", from the first frame, for every frame" : "");
-                }
+            if (f == f_last) {
+                /* The renderer is done (its stats are in rd, not in the
+                 * block): the encoding's buffers need not sit on top of
+                 * it. */
+                free(rmem);
+                rmem = NULL;
             }
             tw = cli_now();
-            st = to_stdout ? write_ppm_stdout(&img, stops, (gr_tone)scene.image.tone, &err)
-                           : gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err);
+            st = pfm ? gr_image_write_tone(name, &img, stops, (gr_tone)scene.image.tone, &err)
+                     : write_eight(name, &scene, rgb8, rgb8_head, rgb8_n, &err);
             if (stats) {
                 t_write[n_done++] = cli_now() - tw;
             }
@@ -811,7 +901,7 @@ int cli_render(int argc, char **argv)
     if (stats && code == 0 && n_done > 0) {
         /* with -o -, stdout carries the image: the stats go to stderr */
         print_stats(to_stdout ? stderr : stdout, &scene, &rd.stats, n_threads, raster, t_sky,
-                    n_done, t_frame, t_raster, t_shade, t_write, (double)stops);
+                    n_done, t_frame, t_raster, t_shade, t_write, t_expo, (double)stops);
     }
     free(t_frame);
     free(t_raster);
@@ -819,6 +909,7 @@ int cli_render(int argc, char **argv)
     free(t_write);
     free(rmem);
     free(img.rgb);
+    free(rgb8);
     cli_free_world(&w);
     return code;
 }

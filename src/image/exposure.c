@@ -20,7 +20,9 @@
  * The sum runs over the pixels in memory order on one thread, in double,
  * with grotto's own gr_log (src/core/math.c), so the result is a pure
  * function of the image's bits: the same for any thread count, compiler and
- * architecture. Compiled freestanding.
+ * architecture. The image's rows may come a band at a time, top to bottom
+ * (gr_exposure_add): the one running sum in the same order, so the same
+ * bits without the whole image. Compiled freestanding.
  */
 #include "grotto/image.h"
 
@@ -28,20 +30,19 @@
 #define LOG2_KEY (-2.473931188332412)  /* log2(0.18) */
 #define INV_LN2 1.4426950408889634     /* 1 / ln 2 */
 
-size_t gr_image_auto_exposure(const gr_image *img, float *stops)
+void gr_exposure_add(gr_exposure_sum *acc, const gr_image *rows)
 {
-    double sum = 0.0, s = 0.0;
+    double sum = 0.0;
     size_t n = 0, count = 0, i = 0;
-    if (stops != NULL) {
-        *stops = 0.0f;
+    if (acc == NULL || rows == NULL || rows->rgb == NULL || rows->width < 1 || rows->height < 1) {
+        return;
     }
-    if (img == NULL || img->rgb == NULL || img->width < 1 || img->height < 1) {
-        return 0;
-    }
+    sum = acc->sum;
+    count = acc->count;
     /* The caller allocated 3 w h floats, so the product fits in size_t. */
-    n = (size_t)img->width * (size_t)img->height;
+    n = (size_t)rows->width * (size_t)rows->height;
     for (i = 0; i < n; i++) {
-        const float *p = &img->rgb[3 * i];
+        const float *p = &rows->rgb[3 * i];
         double r = (double)p[0], g = (double)p[1], b = (double)p[2], y = 0.0;
         if (!gr_isfinite(r) || !gr_isfinite(g) || !gr_isfinite(b)) {
             continue;
@@ -56,10 +57,20 @@ size_t gr_image_auto_exposure(const gr_image *img, float *stops)
         sum += gr_log(y);
         count++;
     }
-    if (count == 0) {
+    acc->sum = sum;
+    acc->count = count;
+}
+
+size_t gr_exposure_stops(const gr_exposure_sum *acc, float *stops)
+{
+    double s = 0.0;
+    if (stops != NULL) {
+        *stops = 0.0f;
+    }
+    if (acc == NULL || acc->count == 0) {
         return 0;
     }
-    s = LOG2_KEY - ((sum / (double)count) * INV_LN2);
+    s = LOG2_KEY - ((acc->sum / (double)acc->count) * INV_LN2);
     if (s > STOPS_MAX) {
         s = STOPS_MAX;
     } else if (s < -STOPS_MAX) {
@@ -68,5 +79,14 @@ size_t gr_image_auto_exposure(const gr_image *img, float *stops)
     if (stops != NULL) {
         *stops = (float)s;
     }
-    return count;
+    return acc->count;
+}
+
+size_t gr_image_auto_exposure(const gr_image *img, float *stops)
+{
+    gr_exposure_sum acc;
+    acc.sum = 0.0;
+    acc.count = 0;
+    gr_exposure_add(&acc, img);
+    return gr_exposure_stops(&acc, stops);
 }

@@ -468,40 +468,24 @@ int gr_png_available(void)
     return 1;
 }
 
-gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
-                             const gr_allocator *a, unsigned char **out, size_t *size,
-                             gr_error *err)
+/* rgb (w x h x 3 bytes, rows top to bottom) as PNG through stb. */
+static gr_status png_of_rgb8(int width, int height, const uint8_t *rgb, const gr_allocator *a,
+                             unsigned char **out, size_t *size, gr_error *err)
 {
-    size_t n = 0;
-    uint8_t *px = NULL;
     png_sink sink;
-    gr_status st = GR_OK;
     int ok = 0;
-
-    *out = NULL;
-    *size = 0;
-    st = check_image(img, &n, err);
-    if (st != GR_OK) {
-        return st;
-    }
     /* stb works in int: the filtered rows, (3 w + 1) h bytes, and their
      * compressed form must fit with room to spare. */
-    if ((size_t)img->height > (size_t)(INT_MAX / 4) / ((size_t)img->width * 3u + 1u)) {
-        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output",
-                            img->width, img->height);
+    if ((size_t)height > (size_t)(INT_MAX / 4) / ((size_t)width * 3u + 1u)) {
+        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output", width,
+                            height);
     }
-    px = (uint8_t *)malloc(n);
-    if (px == NULL) {
-        return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
-    }
-    gr_image_to_srgb8_tone(img, exposure_stops, tone, px);
     sink.a = a;
     sink.buf = NULL;
     sink.size = 0;
     sink.cap = 0;
     sink.failed = 0;
-    ok = stbi_write_png_to_func(png_write, &sink, img->width, img->height, 3, px, img->width * 3);
-    free(px);
+    ok = stbi_write_png_to_func(png_write, &sink, width, height, 3, rgb, width * 3);
     if (!ok || sink.failed || sink.size == 0) {
         gr__free(a, sink.buf, sink.cap);
         return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
@@ -518,6 +502,45 @@ gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone 
     *out = sink.buf;
     *size = sink.size;
     return GR_OK;
+}
+
+gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone tone,
+                             const gr_allocator *a, unsigned char **out, size_t *size,
+                             gr_error *err)
+{
+    size_t n = 0;
+    uint8_t *px = NULL;
+    gr_status st = GR_OK;
+
+    *out = NULL;
+    *size = 0;
+    st = check_image(img, &n, err);
+    if (st != GR_OK) {
+        return st;
+    }
+    if ((size_t)img->height > (size_t)(INT_MAX / 4) / ((size_t)img->width * 3u + 1u)) {
+        return gr_error_set(err, GR_ERANGE, "image: %dx%d is too large for PNG output",
+                            img->width, img->height);
+    }
+    px = (uint8_t *)malloc(n);
+    if (px == NULL) {
+        return gr_error_set(err, GR_ENOMEM, "image: out of memory encoding PNG");
+    }
+    gr_image_to_srgb8_tone(img, exposure_stops, tone, px);
+    st = png_of_rgb8(img->width, img->height, px, a, out, size, err);
+    free(px);
+    return st;
+}
+
+gr_status gr_png_encode_rgb8(int width, int height, const uint8_t *rgb, const gr_allocator *a,
+                             unsigned char **out, size_t *size, gr_error *err)
+{
+    *out = NULL;
+    *size = 0;
+    if (rgb == NULL || width < 1 || height < 1) {
+        return gr_error_set(err, GR_EINVAL, "image: no pixels, or size %dx%d", width, height);
+    }
+    return png_of_rgb8(width, height, rgb, a, out, size, err);
 }
 
 #else /* !GR_PNG */
@@ -540,7 +563,24 @@ gr_status gr_png_encode_tone(const gr_image *img, float exposure_stops, gr_tone 
     return gr_error_set(err, GR_EINVAL, NO_PNG_MSG);
 }
 
+gr_status gr_png_encode_rgb8(int width, int height, const uint8_t *rgb, const gr_allocator *a,
+                             unsigned char **out, size_t *size, gr_error *err)
+{
+    (void)width;
+    (void)height;
+    (void)rgb;
+    (void)a;
+    *out = NULL;
+    *size = 0;
+    return gr_error_set(err, GR_EINVAL, NO_PNG_MSG);
+}
+
 #endif /* GR_PNG */
+
+size_t gr_ppm_header(int width, int height, char head[64])
+{
+    return header(head, "P6", width, height, "255");
+}
 
 gr_status gr_png_encode(const gr_image *img, float exposure_stops, const gr_allocator *a,
                         unsigned char **out, size_t *size, gr_error *err)

@@ -112,10 +112,14 @@ typedef struct gr_fx {
     uint32_t sun_e[3];         /* its irradiance under the surface, radiance units */
     int sun_disc;              /* 1: the 16-direction pattern, 0: the centre */
     int32_t pat_a[16][3], pat_w[16][3];
-    /* the sun map (NULL: traced) in Q16.16 depths (-1: the air blocked;
-     * INT32_MAX: no rock), and the sun grid (NULL: none), Q16.16 */
-    const int32_t *sun_map;
-    int32_t sm_x0, sm_z0, sm_inv_dx, sm_inv_dz;
+    /* the sun map (NULL: traced): the float build's 16-bit codes (0: the
+     * air blocked; k: the first rock's distance down the refracted ray in
+     * [(k - 1) unit, k unit), 65535: beyond), a distance within its
+     * texel's band traced again; unit in Q32.32 metres; and the sun grid
+     * (NULL: none), Q16.16 */
+    const uint16_t *sun_map;
+    int32_t sm_x0, sm_z0, sm_dx, sm_dz, sm_inv_dx, sm_inv_dz;
+    int64_t sm_unit;
     const int32_t *sun_grid;
     /* tone mapping: the 8-bit value of radiance v is the number of
      * thresholds <= v */

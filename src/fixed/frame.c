@@ -173,18 +173,57 @@ static void cell(int32_t v, int32_t a, int32_t s, int n, int *i, int32_t *f)
     *f = (int32_t)(t - ((int64_t)*i * FX_ONE));
 }
 
+/* The first rock's distance from (x, 0, z) down the refracted sun
+ * (FX_FAR: none): the water segment of path_clear. */
+static int32_t down_to_rock(const gr_fx *fx, int32_t x, int32_t z)
+{
+    int32_t o[3], d[3];
+    fx_ray r;
+    fx_hit h;
+    if (!fx->underwater || fx->bvh.n_nodes == 0) {
+        return FX_FAR;
+    }
+    o[0] = x;
+    o[1] = 0;
+    o[2] = z;
+    d[0] = -fx->sun_w[0];
+    d[1] = -fx->sun_w[1];
+    d[2] = -fx->sun_w[2];
+    gr__fx_ray(&r, o, d, FX_FAR);
+    return gr__fx_closest(&fx->bvh, &r, &h) ? h.t : FX_FAR;
+}
+
+/* The start of code k's band, Q16.16. */
+static int64_t sm_low(const gr_fx *fx, uint32_t k)
+{
+    return fx_sar((int64_t)(k - 1u) * fx->sm_unit, 16);
+}
+
 /* sun_map_at: 1 visible, 0 not, -1 outside the map. */
 static int sun_map_at(const gr_fx *fx, const int32_t *p)
 {
     int32_t l = gr__fx_div(-(int64_t)p[1], fx->sun_w[1]);
     int64_t x = (int64_t)p[0] + fx_mul(fx->sun_w[0], l), z = (int64_t)p[2] + fx_mul(fx->sun_w[2], l);
     int64_t u = fx_sar((x - fx->sm_x0) * fx->sm_inv_dx, 16), v = fx_sar((z - fx->sm_z0) * fx->sm_inv_dz, 16);
-    int32_t t = 0;
+    uint32_t k = 0, iu = 0, iv = 0;
     if (u < 0 || v < 0 || u >= ((int64_t)GR_TR_SUN_MAP << 16) || v >= ((int64_t)GR_TR_SUN_MAP << 16)) {
         return -1;
     }
-    t = fx->sun_map[((size_t)(v >> 16) * GR_TR_SUN_MAP) + (size_t)(u >> 16)];
-    return (t >= 0 && l < t) ? 1 : 0;
+    iu = (uint32_t)(u >> 16);
+    iv = (uint32_t)(v >> 16);
+    k = fx->sun_map[((size_t)iv * GR_TR_SUN_MAP) + iu];
+    if (k == 0u) {
+        return 0;
+    }
+    if (l < sm_low(fx, k)) {
+        return 1;
+    }
+    if (k < 0xffffu && l >= sm_low(fx, k + 1u)) {
+        return 0;
+    }
+    /* within the band: the texel's own distance, traced */
+    return l < down_to_rock(fx, fx->sm_x0 + (int32_t)(((int64_t)fx->sm_dx * (2 * iu + 1)) / 2),
+                            fx->sm_z0 + (int32_t)(((int64_t)fx->sm_dz * (2 * iv + 1)) / 2));
 }
 
 /* transport.c's sun_vis, Q16.16. */

@@ -163,7 +163,7 @@ static void plan_of(const gr_renderer *r, fx_plan *p)
         p->o_table = take(&at, p->n_table * 4u);
         p->o_skyw = take(&at, 3u * (size_t)nc * 4u);
         p->o_smap = take(&at, (tr->sun_map != NULL && tr->sun_map_ready)
-                                  ? (size_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP * 4u
+                                  ? (size_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP * 2u
                                   : 0u);
         p->o_sgrid = take(&at, (tr->sun_v != NULL) ? (size_t)tr->vnx * tr->vnz * tr->vny * 4u : 0u);
     }
@@ -496,14 +496,14 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
             v3q(tr->sun_pat_w[k], fx->pat_w[k]);
         }
         if (tr->sun_map != NULL && tr->sun_map_ready) {
-            int32_t *m = (int32_t *)(void *)(base + p.o_smap);
-            for (i = 0; i < (size_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP; i++) {
-                float t = tr->sun_map[i];
-                m[i] = (t < 0.0f) ? -1 : ((t >= 32000.0f) ? 0x7fffffff : q16(t));
-            }
+            uint16_t *m = (uint16_t *)(void *)(base + p.o_smap);
+            memcpy(m, tr->sun_map, (size_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP * 2u);
             fx->sun_map = m;
             fx->sm_x0 = q16(tr->sm_x0);
             fx->sm_z0 = q16(tr->sm_z0);
+            fx->sm_dx = q16(tr->sm_dx);
+            fx->sm_dz = q16(tr->sm_dz);
+            fx->sm_unit = (int64_t)(((double)tr->sm_unit * 4294967296.0) + 0.5);
             fx->sm_inv_dx = q16(1.0f / tr->sm_dx);
             fx->sm_inv_dz = q16(1.0f / tr->sm_dz);
         }

@@ -75,8 +75,10 @@ void cli_help_render(void)
            "                  default 1); the time grows as S x S\n"
            "  --arithmetic A  float, or fixed: each frame by the integer path of the\n"
            "                  fixed-point build (docs/fixed.md: flat water, the fast\n"
-           "                  path's single scattering); default %s in this build\n",
-           GR_FIXED ? "fixed" : "float");
+           "                  path's single scattering); default %s\n",
+           GR_FIXED ? "fixed where it renders the scene, else float (this is the\n"
+                      "                  fixed-point build)"
+                    : "float");
 }
 
 void cli_help_scene(void)
@@ -431,18 +433,20 @@ static gr_status eight_band(void *user, const gr_image *rows, int y0, gr_error *
  * radiance, else 8 bits by gr_fx_tonemap, exposed automatically first if
  * auto (the stops go to *stops). */
 static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int auto_exp,
-                             float *stops, gr_error *err)
+                             float *stops, cli_progress_hooked *hook, gr_error *err)
 {
+    int done = 0;
     size_t n = (size_t)fx->width * (size_t)fx->height * 3u, i = 0;
     int nb = (fx->height + 15) / 16, b = 0, failed = 0;
     uint32_t *rad = (uint32_t *)(void *)img->rgb; /* only through rad until converted */
     uint8_t *rgb8 = NULL;
     gr_status st = GR_OK;
+    cli_progress_hook(hook, "rendering", 0.0);
 #if GR_OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
     for (b = 0; b < nb; b++) {
-        int y0 = 16 * b, y1 = (y0 + 16 < fx->height) ? y0 + 16 : fx->height;
+        int y0 = 16 * b, y1 = (y0 + 16 < fx->height) ? y0 + 16 : fx->height, d = 0;
         void *scratch = malloc(gr_fx_scratch_bytes(fx));
         if (scratch == NULL) {
             failed = 1; /* out of memory: reported below */
@@ -450,7 +454,13 @@ static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int aut
             gr_fx_rows(fx, y0, y1, rad + ((size_t)y0 * (size_t)fx->width * 3u), scratch);
         }
         free(scratch);
+#if GR_OPENMP
+#pragma omp atomic capture
+#endif
+        d = ++done;
+        cli_progress_hook(hook, "rendering", (double)d / (double)(nb + 1));
     }
+    cli_progress_hook(hook, "rendering", 1.0);
     if (failed) {
         return gr_error_set(err, GR_ENOMEM, "out of memory for the fixed-point rows");
     }
@@ -482,7 +492,7 @@ static gr_status fixed_frame(gr_fx *fx, gr_image *img, const char *name, int aut
     if (name == NULL) {
         int ok = (printf("P6\n%d %d\n255\n", fx->width, fx->height) > 0) &&
                  fwrite(rgb8, 1, n, stdout) == n && fflush(stdout) == 0;
-        st = ok ? GR_OK : gr_error_set(err, GR_EIO, "cannot write the image to stdout");
+        st = ok ? GR_OK : gr_error_set(err, GR_EIO, "-: cannot write the image to stdout");
     } else {
         st = gr_image_write_rgb8(name, rgb8, fx->width, fx->height, err);
     }
@@ -579,7 +589,7 @@ int cli_render(int argc, char **argv)
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
     const char *arith = NULL;
-    int fixed = GR_FIXED;
+    int fixed = GR_FIXED ? -1 : 0; /* -1: fixed where the integer path renders the scene */
     gr_fx fx;
     void *fxmem = NULL;
     gr_renderer rd;
@@ -820,7 +830,8 @@ int cli_render(int argc, char **argv)
                 cli_free_world(&w);
                 return cli_fail(GR_ENOMEM, "out of memory for the image");
             }
-        } else if (!to_stdout) {
+        }
+        if (!pfm && !to_stdout && fixed != 1) {
             char head[64];
             rgb8_n = 3u * px;
             rgb8_head = has_ext(out, ".ppm") ? gr_ppm_header(img.width, img.height, head) : 0;
@@ -887,7 +898,16 @@ int cli_render(int argc, char **argv)
             /* the integers of the per-frame path, converted once */
             size_t fb = 0;
             st = gr_fx_size(&rd, &fb, &err);
-            if (st == GR_OK) {
+            if (st != GR_OK && fixed < 0) {
+                /* the fixed-point build's default: float where integers
+                 * do not render the scene (the reference, multiple
+                 * scattering, waves) */
+                if (!quiet) {
+                    fprintf(stderr, "grotto: notice: %s: rendering in float\n", err.msg);
+                }
+                fixed = 0;
+                st = GR_OK;
+            } else if (st == GR_OK) {
                 fxmem = cli_malloc(fb);
                 st = (fxmem == NULL) ? gr_error_set(&err, GR_ENOMEM, "out of memory for the fixed-point state (%zu bytes)", fb)
                                      : gr_fx_init(&fx, &rd, (float)scene.image.exposure,
@@ -920,7 +940,7 @@ int cli_render(int argc, char **argv)
             /* the integer path: its own exposure, its own 8 bits */
             if (fixed) {
                 st = fixed_frame(&fx, &img, to_stdout ? NULL : name,
-                                 (!have_stops && desc.aov != GR_AOV_WATER_MASK), &stops, &err);
+                                 (!have_stops && desc.aov != GR_AOV_WATER_MASK), &stops, &hook, &err);
                 have_stops = 1;
                 heap_sample();
                 if (stats) {
@@ -1017,6 +1037,7 @@ int cli_render(int argc, char **argv)
         /* with -o -, stdout carries the image: the stats go to stderr */
         print_stats(to_stdout ? stderr : stdout, &scene, &rd.stats, n_threads, raster, t_sky,
                     n_done, t_frame, t_raster, t_shade, t_write, t_expo, (double)stops);
+        fprintf(to_stdout ? stderr : stdout, "arithmetic=%s\n", fixed ? "fixed" : "float");
     }
     free(t_frame);
     free(t_raster);

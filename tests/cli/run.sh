@@ -410,13 +410,15 @@ fi
 # well enough that rounding it to float gives the float operation's
 # result: 53 >= 2 x 24 + 2 bits). So the tolerance is 0: every value must
 # have the same bits. SAMPLES_SHOW=1 also prints how far the values are
-# from the float64 means (the float rounding of the sum).
+# from the float64 means (the float rounding of the sum). In float
+# arithmetic: the integer path's means are rounded integers (test_fixed
+# and the fixed goldens cover them), and this holds in FIXED=1 builds too.
 : >"$T/cases"
 # samples_case NAME S "SMALL OPTIONS" "BIG OPTIONS" "COMMON OPTIONS"
 samples_case() {
     # shellcheck disable=SC2086
-    if $G render $5 $3 --samples $2 -o "$T/ss-$1.pfm" 2>"$T/err" &&
-        $G render $5 $4 -o "$T/sb-$1.pfm" 2>>"$T/err"; then
+    if $G render $5 $3 --arithmetic float --samples $2 -o "$T/ss-$1.pfm" 2>"$T/err" &&
+        $G render $5 $4 --arithmetic float -o "$T/sb-$1.pfm" 2>>"$T/err"; then
         echo "$1 $2 $T/sb-$1.pfm $T/ss-$1.pfm" >>"$T/cases"
     else
         bad "--samples $2 ($1): $(head -c 300 "$T/err")"

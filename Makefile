@@ -200,11 +200,15 @@ check:
 	  ./$(BUILD)/simd/tests/geom/test_bvh; fi
 	@echo "check: every test passed with gcc, clang, without OpenMP and SSE; the goldens on aarch64, armhf and riscv64; the board on Cortex-M4F and M0+"
 
-# The CLI built for TOOLCHAIN renders the golden scenes (under qemu) to the
-# same bytes as the host, and demos/board.c runs there: bit-exactness across
-# architectures (make check runs it for aarch64, armhf and riscv64). The
-# cmocka unit tests stay on the host: the target's libcmocka is not a
-# cross package.
+# The CLI built for TOOLCHAIN renders the golden scenes, float and fixed
+# point (under qemu), to the same bytes as the host, and demos/board.c runs
+# there in float and in fixed point: bit-exactness across architectures
+# (make check runs it for aarch64, armhf and riscv64). The cmocka unit
+# tests stay on the host: Debian 12 packages no libcmocka for riscv64, and
+# its multiarch libcmocka for arm64 and armhf brings a multiarch libc
+# (2.36-9) that the cross toolchain's loader (2.36-8cross1) then picks up
+# through ld.so.cache, which made every qemu run of these builds hang
+# (tried: docs/embedded.md).
 cross-check: $(CLI)
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 	@$(MAKE) --no-print-directory board-test

@@ -78,6 +78,7 @@ fixed/grotto-sun-traced|tests/golden/quick.ini --set render.sun_visibility=trace
 fixed/grotto-samples|tests/golden/quick.ini --samples 2 --arithmetic fixed
 fixed/builtin|--set image.exposure=2 --method first_light --arithmetic fixed
 fixed/open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8 --arithmetic fixed
+fixed/calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --set render.rays=48 --set render.steps=8 --arithmetic fixed
 fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --arithmetic fixed
 CASES
 exit $fail

@@ -17,7 +17,9 @@
  * 24-bit mantissas with one exponent.
  *
  * What it renders: the fast path (render.method = fast, single
- * scattering, the scattering table), calm water (waves.model = flat),
+ * scattering, the scattering table), a flat sea or Gerstner waves (the
+ * wavy normal at the mean surface, as the float build's --primary
+ * raycast),
  * any sky (tabulated), the sun traced, from the sun map or the sun grid,
  * any render.samples; gr_fx_init refuses the rest with the reason.
  */
@@ -63,6 +65,16 @@ typedef struct gr_fx_block {
     int sh;
 } gr_fx_block;
 
+/* A Gerstner component (waves.model = gerstner): angles in turns, Q0.32
+ * (wrapping as a turn does). */
+typedef struct gr_fx_wave {
+    int64_t kt;            /* turns per metre, Q32 */
+    int64_t om;            /* turns per second, Q32 */
+    uint32_t ph0, ph;      /* the phase at t = 0, and at the frame's time */
+    int32_t dx, dz, a, qa; /* direction, amplitude, Q A: Q16.16 */
+    int32_t ak, qak;       /* A k, Q A k: Q16.16 */
+} gr_fx_wave;
+
 typedef struct gr_fx {
     int width, height, samples;
     int sub_w, sub_h;     /* the sample grid: S width x S height */
@@ -97,6 +109,12 @@ typedef struct gr_fx {
     uint32_t sun_irr[3];       /* the sun's irradiance, radiance units */
     const uint32_t *fresnel;   /* F(c), c = i / 1024, i = 0 .. 1024, Q2.30 */
     int black_reflection;
+    /* the wavy normal for reflection (0 waves: a flat sea), the calm
+     * cave's factor (calm < 1: inside the box bx0..bx1, bz0..bz1 and a
+     * smoothstep across blend metres) */
+    int n_waves;
+    gr_fx_wave waves[GR_GERSTNER_MAX];
+    int32_t calm, bx0, bz0, bx1, bz1, blend;
     /* the transport (has_tr: render.method = fast) */
     int has_tr, physical, underwater, steps, nc;
     int32_t ior, inv_ior, depth;          /* Q16.16 */
@@ -139,6 +157,10 @@ GR_API gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stop
                             void *mem, size_t size, gr_error *err);
 
 /* ---- per frame: integers only ---- */
+
+/* The waves at time t seconds (Q16.16, from 0 to 9 hours) for the frames
+ * after it. */
+GR_API void gr_fx_set_time(gr_fx *fx, int32_t t_q16);
 
 /* Bytes of the scratch gr_fx_rows needs (a sample row's visibility and a
  * pixel row's sums), 8-aligned. */

@@ -74,8 +74,8 @@ void cli_help_render(void)
            "                  averaged: a box filter over the pixel (render.samples, 1..16,\n"
            "                  default 1); the time grows as S x S\n"
            "  --arithmetic A  float, or fixed: each frame by the integer path of the\n"
-           "                  fixed-point build (docs/fixed.md: flat water, the fast\n"
-           "                  path's single scattering); default %s\n",
+           "                  fixed-point build (docs/fixed.md: flat or Gerstner waves,\n"
+           "                  the fast path's single scattering); default %s\n",
            GR_FIXED ? "fixed where it renders the scene, else float (this is the\n"
                       "                  fixed-point build)"
                     : "float");
@@ -901,7 +901,7 @@ int cli_render(int argc, char **argv)
             if (st != GR_OK && fixed < 0) {
                 /* the fixed-point build's default: float where integers
                  * do not render the scene (the reference, multiple
-                 * scattering, waves) */
+                 * scattering, the spectral ocean) */
                 if (!quiet) {
                     fprintf(stderr, "grotto: notice: %s: rendering in float\n", err.msg);
                 }
@@ -939,6 +939,7 @@ int cli_render(int argc, char **argv)
             double tf = cli_now(), tw = 0;
             /* the integer path: its own exposure, its own 8 bits */
             if (fixed) {
+                gr_fx_set_time(&fx, (int32_t)((t < 0.0) ? 0.0 : ((t > 32767.0) ? 32767.0 : t) * 65536.0));
                 st = fixed_frame(&fx, &img, to_stdout ? NULL : name,
                                  (!have_stops && desc.aov != GR_AOV_WATER_MASK), &stops, &hook, &err);
                 have_stops = 1;

@@ -699,22 +699,115 @@ static void transport_pixel(const gr_fx *fx, const int32_t *x0, const int32_t *d
 
 /* ---- the water and the pixel (shader.c's water_radiance, radiance_parts) ---- */
 
+/* The calm cave's factor at (x, z) and its gradient (calm_eval). */
+static int32_t calm_at(const gr_fx *fx, int32_t x, int32_t z, int32_t *fgx, int32_t *fgz)
+{
+    int64_t ox = 0, oz = 0, d2 = 0;
+    int32_t d = 0, u = 0, sm = 0, ds = 0, one_c = FX_ONE - fx->calm;
+    *fgx = *fgz = 0;
+    if (fx->calm >= FX_ONE) {
+        return FX_ONE;
+    }
+    ox = (x < fx->bx0) ? (int64_t)x - fx->bx0 : ((x > fx->bx1) ? (int64_t)x - fx->bx1 : 0);
+    oz = (z < fx->bz0) ? (int64_t)z - fx->bz0 : ((z > fx->bz1) ? (int64_t)z - fx->bz1 : 0);
+    d2 = (ox * ox) + (oz * oz);
+    if (d2 == 0) {
+        return fx->calm;
+    }
+    if (fx->blend <= 0) {
+        return FX_ONE;
+    }
+    d = (int32_t)gr__fx_isqrt64((uint64_t)d2);
+    u = gr__fx_div(d, fx->blend);
+    if (u >= FX_ONE || d == 0) {
+        return FX_ONE;
+    }
+    sm = fx_mul(fx_mul(u, u), (3 * FX_ONE) - (2 * u));
+    ds = gr__fx_div(fx_mul(6 * u, FX_ONE - u), fx->blend);
+    *fgx = fx_mul(fx_mul(one_c, ds), gr__fx_div(ox, d));
+    *fgz = fx_mul(fx_mul(one_c, ds), gr__fx_div(oz, d));
+    return fx->calm + fx_mul(one_c, sm);
+}
+
+/* The wavy normal at rest position (x, z): gr_waves_sample's for the
+ * Gerstner sum, in Q16.16 (a table sine of the phase in turns). */
+static void wave_normal(const gr_fx *fx, int32_t x, int32_t z, int32_t *n)
+{
+    int64_t sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, zx = 0, zy = 0, zz = 0;
+    int32_t f = 0, fgx = 0, fgz = 0, tx[3], tz[3];
+    int i = 0;
+    for (i = 0; i < fx->n_waves; i++) {
+        const gr_fx_wave *g = &fx->waves[i];
+        /* theta = k (d . x) + phase_t, in turns: the product wraps */
+        int64_t dist = fx_sar(((int64_t)g->dx * x) + ((int64_t)g->dz * z), 16);
+        uint32_t th = (uint32_t)(((uint64_t)dist * (uint64_t)g->kt) >> 16) + g->ph;
+        int32_t sn = gr__fx_sin(th), cs = gr__fx_sin(th + 0x40000000u);
+        int32_t qs = (int32_t)fx_rsh((int64_t)g->qa * sn, 30);
+        int32_t qck = (int32_t)fx_rsh((int64_t)g->qak * cs, 30);
+        int32_t ask = (int32_t)fx_rsh((int64_t)g->ak * sn, 30);
+        sx -= fx_mul(g->dx, qs);
+        sy += (int32_t)fx_rsh((int64_t)g->a * cs, 30);
+        sz -= fx_mul(g->dz, qs);
+        xx -= fx_mul(fx_mul(g->dx, g->dx), qck);
+        xy -= fx_mul(g->dx, ask);
+        xz -= fx_mul(fx_mul(g->dz, g->dx), qck);
+        zx -= fx_mul(fx_mul(g->dx, g->dz), qck);
+        zy -= fx_mul(g->dz, ask);
+        zz -= fx_mul(fx_mul(g->dz, g->dz), qck);
+    }
+    f = calm_at(fx, x, z, &fgx, &fgz);
+    /* dP/dx = e_x + f dD/dx + (df/dx) D, likewise in z; n = tz x tx */
+    tx[0] = FX_ONE + fx_mul(f, (int32_t)xx) + fx_mul(fgx, (int32_t)sx);
+    tx[1] = fx_mul(f, (int32_t)xy) + fx_mul(fgx, (int32_t)sy);
+    tx[2] = fx_mul(f, (int32_t)xz) + fx_mul(fgx, (int32_t)sz);
+    tz[0] = fx_mul(f, (int32_t)zx) + fx_mul(fgz, (int32_t)sx);
+    tz[1] = fx_mul(f, (int32_t)zy) + fx_mul(fgz, (int32_t)sy);
+    tz[2] = FX_ONE + fx_mul(f, (int32_t)zz) + fx_mul(fgz, (int32_t)sz);
+    n[0] = fx_mul(tz[1], tx[2]) - fx_mul(tz[2], tx[1]);
+    n[1] = fx_mul(tz[2], tx[0]) - fx_mul(tz[0], tx[2]);
+    n[2] = fx_mul(tz[0], tx[1]) - fx_mul(tz[1], tx[0]);
+    if (!gr__fx_normalize(n)) {
+        n[0] = n[2] = 0;
+        n[1] = FX_ONE;
+    }
+}
+
+void gr_fx_set_time(gr_fx *fx, int32_t t)
+{
+    int i = 0;
+    for (i = 0; i < fx->n_waves; i++) {
+        gr_fx_wave *g = &fx->waves[i];
+        /* phase0 - omega t, in turns (wrapping) */
+        g->ph = g->ph0 - (uint32_t)(((uint64_t)(uint32_t)(t < 0 ? 0 : t) * (uint64_t)g->om) >> 16);
+    }
+}
+
+/* shader.c's water_radiance: R L_R of the mirror direction (about the
+ * wavy normal, with its two rules for normals seen from behind and
+ * mirror directions into the water), plus T L_T through the mean
+ * surface. */
 static void water_radiance(const gr_fx *fx, const int32_t *p, const int32_t *d, fx_parts *o)
 {
-    /* the flat sea: n = (0, 1, 0), so c = -d.y and r = (d.x, -d.y, d.z) */
-    int32_t c = -d[1], r[3], org[3];
+    int32_t n[3] = {0, FX_ONE, 0}, c = 0, r[3], org[3];
     uint32_t lr[3], f = 0;
     int rock = 0, k = 0;
     o->water = 1;
     if (fx->has_tr) {
         transport_pixel(fx, p, d, o);
     }
+    if (fx->n_waves > 0) {
+        wave_normal(fx, p[0], p[2], n);
+    }
+    c = -fx_dot(d, n);
+    for (k = 0; k < 3; k++) {
+        r[k] = d[k] + fx_mul(2 * c, n[k]);
+    }
     if (c <= 7) {
         c = 7; /* 1e-4 */
     }
-    r[0] = d[0];
-    r[1] = (d[1] < 0) ? -d[1] : d[1];
-    r[2] = d[2];
+    if (r[1] < 0) {
+        r[1] = -r[1];
+    }
     org[0] = p[0];
     org[1] = p[1] + FX_EPS;
     org[2] = p[2];

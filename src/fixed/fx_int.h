@@ -71,6 +71,8 @@ uint32_t gr__fx_isqrt64(uint64_t v);
 int32_t gr__fx_div(int64_t num, int64_t den);
 /* e^-x for x >= 0 in Q16.16, as Q2.30. */
 uint32_t gr__fx_exp_neg(int32_t x);
+/* sin of an angle in turns (Q0.32), Q2.30; cos is sin a quarter on. */
+int32_t gr__fx_sin(uint32_t turn);
 /* 2^-y for y >= 0 in Q16.16, as Q2.30. */
 uint32_t gr__fx_exp2_neg(uint32_t y);
 /* 2^x for x in Q16.16 (x < 15), as Q16.16, saturated. */

@@ -192,3 +192,11 @@ uint32_t gr__fx_xf_rad(fx_xf a, int rs)
     }
     return fx_sat32((uint64_t)fx_rsh(a.m, -s));
 }
+
+int32_t gr__fx_sin(uint32_t turn)
+{
+    /* 1024 steps a turn, linear in the next 16 bits: error 5e-6 */
+    uint32_t i = turn >> 22, w = (turn >> 6) & 0xffffu;
+    int32_t a = fx_sin[i], b = fx_sin[i + 1];
+    return a + (int32_t)fx_rsh((int64_t)(b - a) * (int64_t)w, 16);
+}

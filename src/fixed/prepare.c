@@ -10,6 +10,7 @@
 #include "fx_int.h"
 
 #include "grotto/optics.h"
+#include "../water/water_int.h" /* the Gerstner components and the calm box */
 
 #include <string.h>
 
@@ -109,9 +110,9 @@ static gr_status check(const gr_renderer *r, gr_error *err)
         return gr_error_set(err, GR_EINVAL,
                             "fixed point: render.scatter_sky = triple is not rendered in integers (table)");
     }
-    if (s->waves.model != GR_WAVES_FLAT) {
+    if (s->waves.model == GR_WAVES_SPECTRUM) {
         return gr_error_set(err, GR_EINVAL,
-                            "fixed point: waves.model must be flat (the integer path has no wave surface yet)");
+                            "fixed point: waves.model = spectrum is not rendered in integers (flat or gerstner)");
     }
     if (r->d.aov == GR_AOV_MULTIPLE) {
         return gr_error_set(err, GR_EINVAL, "fixed point: --aov multiple needs render.scattering = multiple");
@@ -440,6 +441,35 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
     }
     fx->fresnel = fres;
     fx->black_reflection = s->render.black_reflection;
+    fx->calm = FX_ONE;
+    if (r->waves != NULL && s->waves.model == GR_WAVES_GERSTNER) {
+        const gr_waves *w = r->waves;
+        const double turn = 4294967296.0 / 6.283185307179586;
+        fx->n_waves = w->n_waves;
+        for (k = 0; k < w->n_waves; k++) {
+            const gr__gwave *g = &w->waves[k];
+            gr_fx_wave *o = &fx->waves[k];
+            double ph = g->phase0 / 6.283185307179586;
+            ph -= (double)(int64_t)ph;
+            ph = (ph < 0.0) ? ph + 1.0 : ph;
+            o->kt = (int64_t)(((double)g->k * turn) + 0.5);
+            o->om = (int64_t)((g->omega * turn) + 0.5);
+            o->ph0 = (uint32_t)(uint64_t)((ph * 4294967296.0) + 0.5);
+            o->ph = o->ph0;
+            o->dx = q16(g->dx);
+            o->dz = q16(g->dz);
+            o->a = q16(g->a);
+            o->qa = q16(g->qa);
+            o->ak = q16(g->a * g->k);
+            o->qak = q16(g->qa * g->k);
+        }
+        fx->calm = (w->calm < 1.0f) ? q16(w->calm) : FX_ONE;
+        fx->bx0 = q16(w->bx0);
+        fx->bz0 = q16(w->bz0);
+        fx->bx1 = q16(w->bx1);
+        fx->bz1 = q16(w->bz1);
+        fx->blend = q16(w->blend);
+    }
 
     /* the transport */
     phs = (uint32_t *)(void *)(base + p.o_phase);

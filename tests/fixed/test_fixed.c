@@ -71,7 +71,7 @@ typedef struct rend {
 
 /* board: 0 the built-in grotto (sun map), 1 the board's scene (sun
  * traced), 2 the cliff seen from outside (demos/outside.ini) through the
- * rasterizer. */
+ * rasterizer, 3 the built-in grotto with Gerstner waves at t = 2 s. */
 static void setup(rend *rd, int w, int h, int board, gr_aov aov)
 {
     gr_renderer_desc d;
@@ -94,6 +94,9 @@ static void setup(rend *rd, int w, int h, int board, gr_aov aov)
         rd->s.camera.look_at = gr_v3(0.0f, 5.0f, 0.0f);
         rd->s.camera.vfov = 60.0f;
     }
+    if (board == 3) {
+        rd->s.waves.model = GR_WAVES_GERSTNER;
+    }
     d.scene = &rd->s;
     d.primary = (board == 2) ? GR_PRIMARY_RASTER : GR_PRIMARY_RAYCAST;
     d.aov = aov;
@@ -105,7 +108,7 @@ static void setup(rend *rd, int w, int h, int board, gr_aov aov)
     rd->img.rgb = (float *)malloc(sizeof(float) * 3u * (size_t)w * (size_t)h);
     assert_non_null(rd->img.rgb);
     if (gr_renderer_init(&rd->r, &d, rd->mem, bytes, &err) != GR_OK ||
-        gr_renderer_frame(&rd->r, 0.0, &rd->img, &err) != GR_OK) {
+        gr_renderer_frame(&rd->r, (board == 3) ? 2.0 : 0.0, &rd->img, &err) != GR_OK) {
         fail_msg("float render: %s", err.msg);
     }
     assert_int_equal(gr_fx_size(&rd->r, &bytes, &err), GR_OK);
@@ -114,6 +117,7 @@ static void setup(rend *rd, int w, int h, int board, gr_aov aov)
     if (gr_fx_init(&rd->fx, &rd->r, 5.5f, GR_TONE_CLAMP, rd->fmem, bytes, &err) != GR_OK) {
         fail_msg("fixed init: %s", err.msg);
     }
+    gr_fx_set_time(&rd->fx, (board == 3) ? 2 * FX_ONE : 0);
 }
 
 static void teardown(rend *rd)
@@ -205,14 +209,21 @@ static void test_frame_psnr(void **state)
 {
     int board = 0;
     (void)state;
-    for (board = 0; board < 2; board++) {
+    for (board = 0; board < 4; board++) {
         rend rd;
         double psnr = 0.0, rel = 0.0;
         setup(&rd, 96, 72, board, GR_AOV_BEAUTY);
         compare(&rd, &psnr, &rel);
-        print_message("fixed vs float, %s: PSNR %.1f dB, linear relative L1 %.2e\n",
-                      board ? "the board's scene (sun traced)" : "built-in grotto (sun map)", psnr,
-                      rel);
+        static const char *const what[4] = {"built-in grotto (sun map)",
+                                            "the board's scene (sun traced)",
+                                            "the cliff (rasterizer)", "Gerstner waves at t = 2 s"};
+        if (psnr >= 99.0) {
+            print_message("fixed vs float, %s: the same 8-bit image, linear relative L1 %.2e\n",
+                          what[board], rel);
+        } else {
+            print_message("fixed vs float, %s: PSNR %.1f dB, linear relative L1 %.2e\n",
+                          what[board], psnr, rel);
+        }
         assert_true(psnr >= 40.0);
         teardown(&rd);
     }
@@ -264,7 +275,8 @@ static void test_raster(void **state)
     assert_true(diff <= n / 1000);
     rd.fx.raster = 1;
     compare(&rd, &psnr, &rel);
-    print_message("fixed rasterizer vs float rasterizer, the cliff: PSNR %.1f dB\n", psnr);
+    print_message("fixed rasterizer vs float rasterizer, the cliff: %s\n",
+                  (psnr >= 99.0) ? "the same 8-bit image" : "PSNR below 99 dB");
     assert_true(psnr >= 40.0);
     free(scratch);
     free(a);
@@ -317,6 +329,17 @@ static void test_refused(void **state)
     gr_renderer_prepare(&r);
     assert_int_equal(gr_fx_size(&r, &bytes, &err), GR_EINVAL);
     assert_non_null(strstr(err.msg, "reference"));
+    free(mem);
+    /* the spectral ocean */
+    s.render.method = GR_METHOD_FIRST_LIGHT;
+    s.waves.model = GR_WAVES_SPECTRUM;
+    assert_int_equal(gr_renderer_size(&d, &bytes, &err), GR_OK);
+    mem = malloc(bytes);
+    assert_non_null(mem);
+    assert_int_equal(gr_renderer_init(&r, &d, mem, bytes, &err), GR_OK);
+    gr_renderer_prepare(&r);
+    assert_int_equal(gr_fx_size(&r, &bytes, &err), GR_EINVAL);
+    assert_non_null(strstr(err.msg, "spectrum"));
     free(mem);
 }
 

@@ -298,10 +298,10 @@ $(BOARD)/cli-fixed.ppm: $(CLI) demos/board.ini $(BOARD)/fields.cache
 	    --arithmetic fixed -o $@
 $(BOARD)/fields.c: $(BOARD)/fields.cache tools/bin2c.sh
 	$(Q)sh tools/bin2c.sh $< board_fields >$@
-$(BOARD)/board.o: demos/board.c $(FLAGS_STAMP)
+$(BOARD)/board.o: demos/board.c $(FLAGS_STAMP) $(wildcard include/grotto/*.h)
 	@mkdir -p $(BOARD)
 	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DGR_FIXED=$(FIXED) -c $< -o $@
-$(BOARD)/board-fixed.o: demos/board.c $(FLAGS_STAMP)
+$(BOARD)/board-fixed.o: demos/board.c $(FLAGS_STAMP) $(wildcard include/grotto/*.h)
 	@mkdir -p $(BOARD)
 	$(Q)$(CC) $(WARN) $(CFLAGS) $(ARCH_CFLAGS) -ffp-contract=off -Iinclude -DGR_FIXED=1 -c $< -o $@
 $(BOARD)/fields.o: $(BOARD)/fields.c
@@ -331,7 +331,7 @@ board-test: $(BOARD)/board $(BOARD)/board-fixed $(BOARD)/cli.ppm $(BOARD)/cli-fi
 # install, without the cross compiler, newlib or qemu-system-arm.
 BOARD_FIELDS ?= $(BOARD)/fields.c
 .PHONY: board-m4 board-m0plus size
-$(BOARD)/board.elf: demos/board.c demos/mps2/startup.c demos/mps2/mps2.ld $(BOARD_FIELDS) \
+$(BOARD)/board.elf: demos/board.c demos/mps2/startup.c demos/mps2/mps2.ld $(BOARD_FIELDS) $(wildcard include/grotto/*.h) \
                     $(BUILD)/libgrotto-core.a
 	@mkdir -p $(BOARD)
 	@$(if $(Q),echo "  LD      $@")

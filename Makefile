@@ -178,40 +178,60 @@ render: deps
 	./$(CLI) render -o grotto.png
 
 # The README's second command (and CI's): every test, three ways.
+# Every build below compiles JOBS files at a time (make check is run as
+# it is, without -j).
 check:
 	@CC=$(CC) sh tools/deps.sh test
-	@$(MAKE) --no-print-directory test
-	@$(MAKE) --no-print-directory test CC=clang BUILD=$(BUILD)/clang CLI_ONCE=1
-	@$(MAKE) --no-print-directory test OPENMP=0 RASTER_SSE=0 CFLAGS=-O3 BUILD=$(BUILD)/serial CLI_ONCE=1
-	@$(MAKE) --no-print-directory all DEBUG=1 BUILD=$(BUILD)/debug
+	@$(MAKE) --no-print-directory -j$(JOBS) test
+	@$(MAKE) --no-print-directory -j$(JOBS) test CC=clang BUILD=$(BUILD)/clang CLI_ONCE=1
+	@$(MAKE) --no-print-directory -j$(JOBS) test OPENMP=0 RASTER_SSE=0 CFLAGS=-O3 BUILD=$(BUILD)/serial CLI_ONCE=1
+	@$(MAKE) --no-print-directory -j$(JOBS) all DEBUG=1 BUILD=$(BUILD)/debug
 	@echo "check: the DEBUG=1 (-O0) build links"
 	@if command -v arm-none-eabi-gcc >/dev/null 2>&1; then \
-	  $(MAKE) --no-print-directory core $(BUILD)/m4/libgrotto.a TOOLCHAIN=arm-none-eabi \
+	  $(MAKE) --no-print-directory -j$(JOBS) core $(BUILD)/m4/libgrotto.a TOOLCHAIN=arm-none-eabi \
 	    BUILD=$(BUILD)/m4 && \
 	  echo "check: the freestanding core and the whole library build for Cortex-M4F (arm-none-eabi)"; \
 	else echo "check: skipped the Cortex-M4F core build: no arm-none-eabi-gcc (apt-get install gcc-arm-none-eabi)"; fi
 	@$(MAKE) --no-print-directory board-m4
 	@$(MAKE) --no-print-directory board-m0plus
-	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64
-	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=arm-linux-gnueabihf BUILD=$(BUILD)/armhf
-	@$(MAKE) --no-print-directory cross-check TOOLCHAIN=riscv64-linux-gnu BUILD=$(BUILD)/riscv64
+	@$(MAKE) --no-print-directory -j$(JOBS) cross-check TOOLCHAIN=aarch64-linux-gnu BUILD=$(BUILD)/aarch64 CROSS_UNITS=0
+	@$(MAKE) --no-print-directory -j$(JOBS) cross-check TOOLCHAIN=arm-linux-gnueabihf BUILD=$(BUILD)/armhf CROSS_UNITS=0
+	@$(MAKE) --no-print-directory -j$(JOBS) cross-check TOOLCHAIN=riscv64-linux-gnu BUILD=$(BUILD)/riscv64 CROSS_UNITS=0
 	@if $(CC) -dumpmachine | grep -q '^x86_64'; then \
 	  $(MAKE) --no-print-directory $(BUILD)/simd/tests/geom/test_bvh SIMD=1 BUILD=$(BUILD)/simd && \
 	  ./$(BUILD)/simd/tests/geom/test_bvh; fi
 	@echo "check: every test passed with gcc, clang, without OpenMP and SSE; the goldens on aarch64, armhf and riscv64; the board on Cortex-M4F and M0+"
 
 # The CLI built for TOOLCHAIN renders the golden scenes, float and fixed
-# point (under qemu), to the same bytes as the host, and demos/board.c runs
-# there in float and in fixed point: bit-exactness across architectures
-# (make check runs it for aarch64, armhf and riscv64). The cmocka unit
-# tests stay on the host: Debian 12 packages no libcmocka for riscv64, and
-# its multiarch libcmocka for arm64 and armhf brings a multiarch libc
-# (2.36-9) that the cross toolchain's loader (2.36-8cross1) then picks up
-# through ld.so.cache, which made every qemu run of these builds hang
-# (tried: docs/embedded.md).
+# point (under qemu), to the same bytes as the host, demos/board.c runs
+# there in float and in fixed point, and, with CROSS_UNITS=1 (the default),
+# the cmocka unit tests run there too when the target's libcmocka is at
+# CMOCKA_ROOT: Debian's multiarch packages unpacked, not installed, by
+# tools/deps.sh cross-units (installed, they bring a multiarch libc that the
+# cross toolchains' loaders pick up through ld.so.cache, and every qemu run
+# hangs: docs/embedded.md). Debian 12 has none for riscv64, which says so
+# and skips them. make check runs the cross-checks with CROSS_UNITS=0: the
+# unit tests under qemu take minutes an architecture, over CI's budget.
+CROSS_UNITS ?= 1
+CROSS_TRIPLE := $(patsubst %-,%,$(CROSS_COMPILE))
+CMOCKA_ROOT ?= /usr/local/lib/grotto-cmocka/$(CROSS_TRIPLE)
+ifneq ($(CROSS_COMPILE),)
+ifneq ($(wildcard $(CMOCKA_ROOT)/usr/include/cmocka.h),)
+CMOCKA_CFLAGS := -I$(CMOCKA_ROOT)/usr/include
+CMOCKA_LIBS := -L$(CMOCKA_ROOT)/usr/lib/$(CROSS_TRIPLE)
+CMOCKA_RUN := -E LD_LIBRARY_PATH=$(CMOCKA_ROOT)/usr/lib/$(CROSS_TRIPLE)
+endif
+endif
 cross-check: $(CLI)
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 	@$(MAKE) --no-print-directory board-test
+	@if [ "$(CROSS_UNITS)" != 1 ]; then echo "cross-check: the unit tests not run under qemu (CROSS_UNITS=0)"; \
+	elif [ -z "$(CMOCKA_RUN)" ]; then \
+	  echo "cross-check: skipped the unit tests: no libcmocka for $(CROSS_TRIPLE) at $(CMOCKA_ROOT) (sh tools/deps.sh cross-units; Debian 12 has none for riscv64)"; \
+	else $(MAKE) --no-print-directory $(TEST_BIN) && \
+	  for t in $(TEST_BIN); do $(RUN) $(CMOCKA_RUN) ./$$t >$(BUILD)/unit.log 2>&1 || \
+	    { cat $(BUILD)/unit.log; echo "cross-check: FAIL: $$t under $(firstword $(RUN))"; exit 1; }; done && \
+	  echo "cross-check: every unit test passed under $(firstword $(RUN))"; fi
 
 $(BUILD)/obj/src/io/%.o: src/io/%.c
 	@mkdir -p $(dir $@)
@@ -237,7 +257,7 @@ $(BUILD)/obj/src/%.o: src/%.c
 $(BUILD)/obj/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support -DGR_PNG=$(PNG) -c $< -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support $(CMOCKA_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -255,14 +275,19 @@ $(CLI): $(CLI_OBJ) $(BENCH_OBJ) $(LIB)
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUPPORT_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $< $(SUPPORT_OBJ) $(LIB) -lcmocka -lm -o $@
+	$(Q)$(CC) $(CFLAGS) $(ARCH_CFLAGS) $(LDFLAGS) $(OMP_FLAGS) $< $(SUPPORT_OBJ) $(LIB) $(CMOCKA_LIBS) -lcmocka -lm -o $@
 
 tests: $(TEST_BIN) $(CLI)
 
 # Every test: the cmocka programs (run from the repository root, so they
 # find tests/golden/), then the shell checks. Stops at the first failure.
+# The unit tests run JOBS at a time (each to its log, shown when it fails;
+# none shares a file with another), then the scripts, one after another.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 test: tests
-	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(RUN) ./$$t; done
+	@printf '%s\n' $(TEST_BIN) | xargs -P $(JOBS) -n 1 sh -c \
+	  'if $(RUN) ./$$0 >$$0.log 2>&1; then echo "== $$0: $$(grep -c "^\[       OK \]" $$0.log) passed"; \
+	   else cat $$0.log; echo "== $$0: FAIL"; exit 255; fi'
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/cli/run.sh
 	@BUILD=$(BUILD) RUN="$(RUN)" sh tests/golden_cli.sh
 	@if [ -z "$(CLI_ONCE)" ]; then BUILD=$(BUILD) RUN="$(RUN)" sh tests/kill.sh; fi
@@ -345,7 +370,7 @@ define board_run
 	@if [ -n "$(strip $(BARE_MISSING))" ]; then \
 	  echo "$(1): skipped: missing $(strip $(BARE_MISSING)) (apt-get install $(strip $(BARE_MISSING)))"; \
 	else \
-	  $(MAKE) --no-print-directory $(BUILD)/$(1)/board/board.elf TOOLCHAIN=$(2) BUILD=$(BUILD)/$(1) \
+	  $(MAKE) --no-print-directory -j$(JOBS) $(BUILD)/$(1)/board/board.elf TOOLCHAIN=$(2) BUILD=$(BUILD)/$(1) \
 	      BOARD_FIELDS=$(CURDIR)/$(BOARD)/fields.c FIXED=$(4) || { echo "$(1): FAIL: the build"; exit 1; }; \
 	  timeout 600 qemu-system-arm -M $(3) -nographic -monitor none -serial none \
 	      -semihosting-config enable=on,target=native -kernel $(BUILD)/$(1)/board/board.elf \
@@ -383,12 +408,13 @@ check-determinism: $(CLI)
 	  $(MAKE) --no-print-directory $(DET)/$$n/grotto CC=$$c CFLAGS=$$o BUILD=$(DET)/$$n >/dev/null || exit 1; \
 	done
 	@$(MAKE) --no-print-directory $(DET)/serial/grotto OPENMP=0 BUILD=$(DET)/serial >/dev/null
+	@$(MAKE) --no-print-directory $(DET)/fixed/grotto FIXED=1 BUILD=$(DET)/fixed >/dev/null
 	@for t in aarch64-linux-gnu arm-linux-gnueabihf riscv64-linux-gnu; do \
 	  $(MAKE) --no-print-directory $(DET)/$$t/grotto TOOLCHAIN=$$t BUILD=$(DET)/$$t >/dev/null || exit 1; \
 	done
 	@printf '%s\n' "gcc-O2 $(BUILD) -" "gcc-O0 $(DET)/gcc-O0 -" "gcc-O3 $(DET)/gcc-O3 -" \
 	  "clang-O0 $(DET)/clang-O0 -" "clang-O2 $(DET)/clang-O2 -" "clang-O3 $(DET)/clang-O3 -" \
-	  "gcc-O2-no-openmp $(DET)/serial -" \
+	  "gcc-O2-no-openmp $(DET)/serial -" "gcc-O2-FIXED=1 $(DET)/fixed -" \
 	  "aarch64-gcc-O2 $(DET)/aarch64-linux-gnu qemu-aarch64 -L /usr/aarch64-linux-gnu" \
 	  "armhf-gcc-O2 $(DET)/arm-linux-gnueabihf qemu-arm -L /usr/arm-linux-gnueabihf" \
 	  "riscv64-gcc-O2 $(DET)/riscv64-linux-gnu qemu-riscv64 -L /usr/riscv64-linux-gnu" | \

@@ -7,15 +7,18 @@
 # every output is printed in a table, one row a build and thread count, and
 # the script fails if any column holds two different values. The cases:
 # the built-in grotto on small grids (fast path, rasterizer), the same by
-# the reference integrator (ray cast), and the spectral ocean at t = 5 s
-# (waves, FFT). docs/embedded.md explains what holds the bits equal.
+# the reference integrator (ray cast), the spectral ocean at t = 5 s
+# (waves, FFT), and the built-in grotto with Gerstner waves by the
+# fixed-point frame (--arithmetic fixed: integers after a float set-up).
+# docs/embedded.md explains what holds the bits equal.
 set -u
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 ROOT=$(pwd)
-CASES='fast|tests/golden/quick.ini --size 80x60
-ref|tests/golden/quick.ini --size 48x36 --method reference --spp 4 --primary raycast
-sea|demos/rough-sea.ini --size 80x60 --time 5 --set render.rays=48 --set render.steps=8'
+CASES='fast|tests/golden/quick.ini --size 80x60 --arithmetic float
+ref|tests/golden/quick.ini --size 48x36 --method reference --spp 4 --primary raycast --arithmetic float
+sea|demos/rough-sea.ini --size 80x60 --time 5 --set render.rays=48 --set render.steps=8 --arithmetic float
+fix|demos/calm-grotto.ini --size 80x60 --time 2 --set render.rays=48 --set render.steps=8 --arithmetic fixed'
 printf '%-26s' "build/threads"
 echo "$CASES" | while IFS='|' read -r name args; do printf ' %-10s %-10s' "$name.ppm" "$name.pfm"; done
 echo

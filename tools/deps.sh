@@ -6,6 +6,14 @@
 #                         aarch64, armhf and riscv64 cross compilers (and
 #                         their C libraries) with qemu-user, and arm-none-eabi-gcc with newlib and
 #                         qemu-system-arm (the bare-metal board demo)
+#   tools/deps.sh cross-units   libcmocka for the aarch64 and armhf
+#                         cross-checks' unit tests: Debian's multiarch
+#                         packages downloaded (dpkg learns the two
+#                         architectures) and unpacked, not installed, into
+#                         /usr/local/lib/grotto-cmocka/TRIPLE (installing
+#                         them would bring a multiarch libc that the cross
+#                         toolchains' loaders pick up, and every qemu run
+#                         then hangs); Debian 12 has none for riscv64
 set -eu
 what=${1:-build}
 pkgs=""
@@ -15,6 +23,33 @@ need() { # need PACKAGE TEST...
 }
 have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -x c -fsyntax-only - ; }
 
+if [ "$what" = cross-units ]; then
+    if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null 2>&1; then
+        echo "grotto: cross-units needs root and apt-get (dpkg --add-architecture arm64 armhf," \
+            "apt-get download libcmocka0 and libcmocka-dev for each, dpkg-deb -x into" \
+            "/usr/local/lib/grotto-cmocka/TRIPLE)" >&2
+        exit 1
+    fi
+    dpkg --add-architecture arm64
+    dpkg --add-architecture armhf
+    apt-get update -qq >/dev/null
+    tmp=$(mktemp -d)
+    chmod 777 "$tmp" # apt-get download fetches as the _apt user
+    for pair in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
+        arch=${pair%%:*}
+        triple=${pair#*:}
+        dir=/usr/local/lib/grotto-cmocka/$triple
+        rm -rf "$dir"
+        mkdir -p "$dir"
+        (cd "$tmp" && rm -f ./*.deb && apt-get download -qq "libcmocka0:$arch" "libcmocka-dev:$arch" >/dev/null)
+        for deb in "$tmp"/*.deb; do
+            dpkg-deb -x "$deb" "$dir"
+        done
+        echo "grotto: libcmocka for $triple unpacked into $dir" >&2
+    done
+    rm -rf "$tmp"
+    exit 0
+fi
 need libstb-dev have_header stb/stb_image_write.h
 if [ "$what" = test ]; then
     need libcmocka-dev have_header cmocka.h

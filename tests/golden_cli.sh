@@ -15,16 +15,18 @@
 # Each case is also rendered as PFM (linear radiance, no exposure, no
 # tone curve) and its bytes' CRC (cksum) compared with
 # tests/golden/float/<name>.pfm.cksum: 8 bits can hide a change of a few
-# ulps, the PFM cannot.
+# ulps, the PFM cannot. The cases run JOBS (default: the cores) at a time.
 set -u
 BUILD=${BUILD:-build}
 RUN=${RUN:-}
 G="$RUN $BUILD/grotto"
-fail=0
 mkdir -p build/golden
-# name | scene and options
-while IFS='|' read -r name args; do
-    [ -z "$name" ] && continue
+# One case (the script runs itself with --case for each, JOBS at a time):
+# its PPM and PFM rendered and compared; exits 1 on a difference.
+if [ "${1:-}" = --case ]; then
+    fail=0
+    name=${2%%|*}
+    args=${2#*|}
     case $name in
     */*) base=tests/golden/$name ;;
     *) base=tests/golden/float/$name; args="$args --arithmetic float" ;;
@@ -34,12 +36,12 @@ while IFS='|' read -r name args; do
     act=build/golden/${flat}_actual.ppm
     # shellcheck disable=SC2086
     if ! $G render $args --size 96x72 --quiet -o "$act"; then
-        echo "golden-cli: FAIL: $name: render failed"; fail=1; continue
+        echo "golden-cli: FAIL: $name: render failed"; exit 1
     fi
     pfm=build/golden/${flat}_actual.pfm
     # shellcheck disable=SC2086
     if ! $G render $args --size 96x72 --quiet -o "$pfm"; then
-        echo "golden-cli: FAIL: $name: PFM render failed"; fail=1; continue
+        echo "golden-cli: FAIL: $name: PFM render failed"; exit 1
     fi
     sum=$(cksum <"$pfm" | awk '{print $1, $2}')
     if [ -n "${GR_GOLDEN_UPDATE:-}" ]; then
@@ -58,7 +60,13 @@ while IFS='|' read -r name args; do
         echo "golden-cli: $name: identical (8-bit and linear)"
         rm -f "$act" "$pfm"
     fi
-done <<'CASES'
+    exit $fail
+fi
+# name | scene and options
+JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+CASES_FILE=$(mktemp)
+trap 'rm -f "$CASES_FILE"' EXIT
+grep -v '^$' >"$CASES_FILE" <<'CASES'
 calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first_light
 rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light
 rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light
@@ -81,4 +89,5 @@ fixed/open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 -
 fixed/calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --set render.rays=48 --set render.steps=8 --arithmetic fixed
 fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --arithmetic fixed
 CASES
-exit $fail
+# each line to one process; xargs fails (123) if any case did
+tr '\n' '\0' <"$CASES_FILE" | xargs -0 -P "$JOBS" -n 1 sh "$0" --case

@@ -775,7 +775,7 @@ static void wave_normal(const gr_fx *fx, int32_t x, int32_t z, int32_t *n)
 void gr_fx_set_time(gr_fx *fx, int32_t t)
 {
     int i = 0;
-    for (i = 0; i < fx->n_waves; i++) {
+    for (i = 0; fx != NULL && i < fx->n_waves; i++) {
         gr_fx_wave *g = &fx->waves[i];
         /* phase0 - omega t, in turns (wrapping) */
         g->ph = g->ph0 - (uint32_t)(((uint64_t)(uint32_t)(t < 0 ? 0 : t) * (uint64_t)g->om) >> 16);
@@ -918,6 +918,9 @@ static void pick(const gr_fx *fx, const fx_parts *o, uint32_t *out)
 
 size_t gr_fx_scratch_bytes(const gr_fx *fx)
 {
+    if (fx == NULL) {
+        return 0;
+    }
     return ((size_t)fx->sub_w * 8u) + ((size_t)fx->width * 24u);
 }
 
@@ -925,8 +928,13 @@ void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad, void *scratch)
 {
     int x = 0, y = 0, s = fx->samples, a = 0, c = 0;
     uint64_t *sum = (uint64_t *)scratch;
-    uint32_t *bid = (uint32_t *)(void *)(sum + (3 * (size_t)fx->width));
-    uint32_t *biz = bid + fx->sub_w;
+    uint32_t *bid = NULL, *biz = NULL;
+    if (fx == NULL || rad == NULL || scratch == NULL) {
+        return;
+    }
+    bid = (uint32_t *)(void *)(sum + (3 * (size_t)fx->width));
+    biz = bid + fx->sub_w;
+    y0 = (y0 < 0) ? 0 : y0;
     for (y = y0; y < y1 && y < fx->height; y++) {
         uint32_t *row = &rad[3 * (size_t)(y - y0) * (size_t)fx->width];
         for (x = 0; x < 3 * fx->width; x++) {
@@ -960,7 +968,7 @@ void gr_fx_rows(const gr_fx *fx, int y0, int y1, uint32_t *rad, void *scratch)
 void gr_fx_tonemap(const gr_fx *fx, const uint32_t *rad, size_t n, uint8_t *out)
 {
     size_t i = 0;
-    for (i = 0; i < n; i++) {
+    for (i = 0; fx != NULL && rad != NULL && out != NULL && i < n; i++) {
         uint32_t v = rad[i];
         int lo = 0, hi = 255; /* the count of thresholds <= v is in [lo, hi] */
         while (lo < hi) {
@@ -979,7 +987,7 @@ int32_t gr_fx_auto_stops(const gr_fx *fx, const uint32_t *rad, size_t n_px)
 {
     int64_t sum = 0, s = 0;
     size_t i = 0, count = 0;
-    for (i = 0; i < n_px; i++) {
+    for (i = 0; fx != NULL && rad != NULL && i < n_px; i++) {
         const uint32_t *p = &rad[3 * i];
         /* Rec. 709 luminance, weights in Q16.16 summing to 1 */
         uint64_t y = ((uint64_t)p[0] * 13933u) + ((uint64_t)p[1] * 46871u) + ((uint64_t)p[2] * 4732u);
@@ -1008,7 +1016,7 @@ void gr_fx_set_stops(gr_fx *fx, int32_t stops)
     int32_t n = (int32_t)fx_sar(stops, 16);
     uint32_t f = (uint32_t)(stops - (n * FX_ONE)), m = gr__fx_exp2_neg(f);
     int k = 0;
-    for (k = 0; k < 255; k++) {
+    for (k = 0; fx != NULL && k < 255; k++) {
         uint64_t t = fx->tone0[k], v = 0;
         /* t < 2^62 / 2^30 keeps the product in range: reduce first */
         int sh = 30 + n;

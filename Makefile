@@ -257,7 +257,10 @@ $(BUILD)/obj/src/%.o: src/%.c
 $(BUILD)/obj/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support $(CMOCKA_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes -Itests/support $(CMOCKA_CFLAGS) $(TEST_EXTRA_CFLAGS) -DGR_PNG=$(PNG) -c $< -o $@
+# aarch64-linux-gnu-gcc 12.2 stops with an internal compiler error in its
+# vectoriser (vect_transform_reduction) on this test's reduction loops
+$(BUILD)/obj/tests/sh/test_basis.o: TEST_EXTRA_CFLAGS := -fno-tree-vectorize
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)

@@ -622,10 +622,10 @@ static int same_d(double a, double b) { return (isnan(a) && isnan(b)) || bits_d(
 
 static void test_sqrt(void **state)
 {
-    long i, bad = 0;
+    int64_t i, bad = 0; /* 2^32 floats: more than a 32-bit long holds */
     (void)state;
     /* every 61st float (sign included), random ones, and the specials */
-    for (i = 0; i < (1L << 32); i += 61) {
+    for (i = 0; i < ((int64_t)1 << 32); i += 61) {
         float x = f_of((uint32_t)i);
         if (!same_f(gr__sqrtf_soft(x), sqrtf(x)) || !same_f(gr_sqrtf(x), sqrtf(x))) {
             bad++;

@@ -527,32 +527,28 @@ static void table_at(const gr_fx *fx, const int32_t *wv, int32_t *out)
            (int32_t)(tz - ((int64_t)iz * FX_ONE)), 3 * fx->nc, out);
 }
 
-/* F(c) for c in [0, 1] (Q16.16) from the table, Q2.30. */
-static uint32_t fresnel(const gr_fx *fx, int32_t c)
+/* Table tab at t (Q16.16 in units of its step, 0 .. n), linear. */
+static uint32_t table_lerp(const uint32_t *tab, int n, int64_t t)
 {
-    int64_t t = (int64_t)(c < 0 ? 0 : (c > FX_ONE ? FX_ONE : c)) * 1024;
     int i = (int)(t >> 16);
-    uint32_t f = (uint32_t)(t & 0xffff), a = 0, b = 0;
-    if (i >= 1024) {
-        return fx->fresnel[1024];
+    uint32_t f = (uint32_t)(t & 0xffff);
+    if (i >= n) {
+        return tab[n];
     }
-    a = fx->fresnel[i];
-    b = fx->fresnel[i + 1];
-    return (uint32_t)(((int64_t)a * (FX_ONE - f) + (int64_t)b * f) >> 16);
+    return (uint32_t)(((uint64_t)tab[i] * (FX_ONE - f) + (uint64_t)tab[i + 1] * f) >> 16);
 }
 
-/* HG at cos c (Q16.16) from the table, Q16.16. */
+/* F(c) for c in [0, 1] (Q16.16) from the table of 1025, Q2.30. */
+static uint32_t fresnel(const gr_fx *fx, int32_t c)
+{
+    return table_lerp(fx->fresnel, 1024, (int64_t)(c < 0 ? 0 : (c > FX_ONE ? FX_ONE : c)) * 1024);
+}
+
+/* HG at cos c (Q16.16) from the table of 2049, Q16.16. */
 static uint32_t phase(const gr_fx *fx, int32_t c)
 {
-    int64_t t = ((int64_t)(c < -FX_ONE ? -FX_ONE : (c > FX_ONE ? FX_ONE : c)) + FX_ONE) * 1024;
-    int i = (int)(t >> 16);
-    uint32_t f = (uint32_t)(t & 0xffff), a = 0, b = 0;
-    if (i >= 2048) {
-        return fx->phase[2048];
-    }
-    a = fx->phase[i];
-    b = fx->phase[i + 1];
-    return (uint32_t)(((uint64_t)a * (FX_ONE - f) + (uint64_t)b * f) >> 16);
+    return table_lerp(fx->phase, 2048,
+                      ((int64_t)(c < -FX_ONE ? -FX_ONE : (c > FX_ONE ? FX_ONE : c)) + FX_ONE) * 1024);
 }
 
 /* Sum of a . b over n mantissas, rescaled: *e receives the exponent. */

@@ -157,7 +157,7 @@ typedef struct gr_render_desc {
     int ms_grid[3];       /* multiple scattering (fast path): nodes along x,
                              z and depth over the volume grid's extent,
                              2..256 */
-    int ms_photons;       /* photons traced for them, 1..2^26 */
+    int ms_orders;        /* orders of scattering gathered on it, 1..64 */
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
     int spp;              /* reference: samples per integral, 1..1048576 */

@@ -60,6 +60,17 @@ typedef struct gr_tr_parts {
 #define GR_TR_MS_AZ 8
 #define GR_TR_MS_RINGS 3
 #define GR_TR_MS_DIRS (1 + (GR_TR_MS_RINGS * GR_TR_MS_AZ))
+/* The multiple-scattering solver's direction cells: GR_TR_MS_NB bands of
+ * equal height in the direction's y (so equal solid angle) times
+ * GR_TR_MS_NA azimuths. */
+#ifndef GR_TR_MS_NB
+#define GR_TR_MS_NB 8
+#endif
+#ifndef GR_TR_MS_NA
+#define GR_TR_MS_NA 16
+#endif
+#define GR_TR_MS_D (GR_TR_MS_NB * GR_TR_MS_NA)
+#define GR_TR_MS_SUBCELLS 64 /* sub-cells of a grid cell that a wall cuts */
 
 typedef struct gr_transport {
     const gr_scene *scene;
@@ -99,23 +110,38 @@ typedef struct gr_transport {
     uint16_t *sun_map;
     gr_real sm_x0, sm_z0, sm_dx, sm_dz, sm_unit;
     int sun_map_ready;
-    /* render.scattering = multiple, the fast path (gr_transport_ms, per
-     * sky and sun): on an ms_nx x ms_nz x ms_ny grid over the same extent
-     * and depth levels, per node the in-scattered light of two or more
-     * interactions toward the refracted view w_v at the GR_TR_MS_DIRS
-     * views ms_wv (3 * GR_TR_MS_DIRS floats, per channel; between them
-     * interpolated on the disc of q = n (w_v.x, w_v.z)), and
-     * per node of the bottom level the floor's irradiance by that light
-     * (3 floats); a weight per node, 0 inside the rock, 1 in the water
-     * (interpolation skips the rock); GR_TR_MS_BATCHES buffers of the
-     * same (J and floor) that the photon batches fill, summed in order.
-     * NULL with single. sky_irr: the sky's irradiance on the surface. */
-    int ms_nx, ms_nz, ms_ny, ms_photons;
-    float *ms_acc;
+    /* render.scattering = multiple, the fast path (transport/ms_grid.c,
+     * per sky and sun): the light's orders gathered on an ms_nx x ms_nz x
+     * ms_ny grid over the same extent and depth levels, with the radiance
+     * kept in GR_TR_MS_D direction cells. What the pixels read: per node
+     * the in-scattered light of two or more interactions toward the
+     * refracted view w_v at the GR_TR_MS_DIRS views ms_wv (ms_j, 3 *
+     * GR_TR_MS_DIRS floats, per channel; between them interpolated on the
+     * disc of q = n (w_v.x, w_v.z)), per node of the bottom level the
+     * floor's irradiance by light that has met something (ms_floor, 3
+     * floats), and a weight per node (ms_w, ms_wf: 0 inside the rock, 1 in
+     * the water; interpolation skips the rock). The solver's state: J of
+     * the current and the next order per node and cell (ms_jc, ms_jn,
+     * 3 * GR_TR_MS_D floats), the irradiance on six axis normals of the
+     * current and next order (ms_ec, ms_en, 18 floats), what each node
+     * sees along each cell's direction (ms_t: two lengths, ms_prim: the
+     * rock triangle at the end or -1), which corners of each cell see each
+     * other (ms_conn), and the tables of the direction
+     * cells (ms_tab). NULL with single. sky_irr: the sky's irradiance on
+     * the surface. */
+    int ms_nx, ms_nz, ms_ny, ms_orders;
+    int ms_phase;    /* the solver's phase (ms_grid.c) */
     gr_vec3 sky_irr;
     float *ms_j, *ms_floor, *ms_w, *ms_wf;
+    float *ms_jc, *ms_jn, *ms_ec, *ms_en, *ms_t, *ms_tab;
+    float *ms_cube;  /* per node: the irradiance cube of the light that has met something */
+    int32_t *ms_prim;
+    uint32_t *ms_conn; /* per node: which corners of its cell see each other */
+    uint8_t *ms_sub;   /* per node: its cell's sub-cells' corners in sight */
+    gr_vec3 ms_rho;  /* the last order's ratio to the one before, per channel */
+    double ms_jsum[3]; /* the current order's J summed over the grid */
     gr_vec3 ms_wv[GR_TR_MS_DIRS];
-    /* set by gr_transport_ms_finish: the grid is filled */
+    /* set when the last phase is finished: the grid is filled */
     int ms_done;
     /* per sky (gr_transport_set_sky): the sky's SH seen from under the
      * water and its product matrix per channel */
@@ -181,19 +207,17 @@ GR_API void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1);
  * Depends on the sun, so it is not part of the cache. */
 GR_API void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1);
 
-#define GR_TR_MS_BATCHES 8
-
-/* With render.scattering = multiple: the number of work items of
- * gr_transport_ms (GR_TR_MS_BATCHES photon batches, then one item per
- * node for its weight); 0 once gr_transport_ms_finish has run, or with
- * single. */
+/* With render.scattering = multiple: the number of work items of the
+ * multiple-scattering solver's current phase (the direction tables,
+ * then one item per node for its sources, then one per node for each
+ * order gathered); 0 once the last phase is finished, or with single. */
 GR_API uint32_t gr_transport_ms_points(const gr_transport *tr);
 
-/* Items [i0, i1) of the multiple-scattering grid for this sky and the
- * scene's sun (after gr_transport_set_sky): photon batches traced into
- * their own buffers, and the nodes' weights (multiple.c). Independent per
- * item, so ranges may run concurrently; then gr_transport_ms_finish once.
- * The same bits for any split. */
+/* Items [i0, i1) of the current phase for this sky and the scene's sun
+ * (after gr_transport_set_sky; ms_grid.c). Independent per item, so
+ * ranges may run concurrently; then gr_transport_ms_finish once, which
+ * moves on to the next phase. Call the three in a loop until
+ * gr_transport_ms_points is 0. The same bits for any split. */
 GR_API void gr_transport_ms(gr_transport *tr, const gr_sky *sky, uint32_t i0, uint32_t i1);
 GR_API void gr_transport_ms_finish(gr_transport *tr);
 

@@ -86,6 +86,8 @@ void cli_help_bench(void)
     cli_help_bench_paper();
     printf("\n");
     cli_help_bench_pareto();
+    printf("\n");
+    cli_help_bench_glow();
 }
 
 /* ---- settings --------------------------------------------------------- */
@@ -1316,8 +1318,8 @@ int cli_bench(int argc, char **argv)
     o.cfg = gr_bvh_config_default();
     if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         if (argc < 2) {
-            return cli_usage("bench needs a benchmark name: bvh, raster, transport, paper or "
-                             "pareto%s",
+            return cli_usage("bench needs a benchmark name: bvh, raster, transport, paper, "
+                             "pareto or glow%s",
                              "");
         }
         cli_help_bench();
@@ -1335,9 +1337,12 @@ int cli_bench(int argc, char **argv)
     if (strcmp(argv[1], "pareto") == 0) {
         return cli_bench_pareto(argc, argv);
     }
+    if (strcmp(argv[1], "glow") == 0) {
+        return cli_bench_glow(argc, argv);
+    }
     if (strcmp(argv[1], "bvh") != 0) {
         return cli_usage("unknown benchmark '%s' (there are: bvh, raster, transport, paper, "
-                         "pareto)",
+                         "pareto, glow)",
                          argv[1]);
     }
     for (i = 2; i < argc; i++) {

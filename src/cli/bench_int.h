@@ -27,6 +27,10 @@ void cli_help_bench_transport(void);
 int cli_bench_paper(int argc, char **argv);
 void cli_help_bench_paper(void);
 
+/* `grotto bench glow` (bench_glow.c): argv[1] is "glow". */
+int cli_bench_glow(int argc, char **argv);
+void cli_help_bench_glow(void);
+
 /* The transport benchmarks' pieces (bench_transport.c), shared with
  * `grotto bench pareto` (bench_pareto.c). The parts of a pixel, by
  * index: reflection, transmission (the sum of the next six), floor-sun,

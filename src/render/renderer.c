@@ -559,10 +559,11 @@ void gr_renderer_prepare(gr_renderer *r)
             tr->sun_map_ready = 1;
         }
         gr_transport_set_sky(tr, &r->sky);
-        if (gr_transport_ms_points(tr) > 0) {
-            /* The multiply scattered light at the grid's nodes: per sky and
-             * sun, so never cached. */
-            r->stats.ms_s = run_step(r, "multiple scattering", gr_transport_ms_points(tr), ms_item);
+        /* The multiply scattered light at the grid's nodes: per sky and
+         * sun, so never cached; the solver's phases one after the other. */
+        r->stats.ms_s = 0;
+        while (gr_transport_ms_points(tr) > 0) {
+            r->stats.ms_s += run_step(r, "multiple scattering", gr_transport_ms_points(tr), ms_item);
             gr_transport_ms_finish(tr);
         }
     } else if (r->has_transport) {

@@ -164,10 +164,10 @@ void gr_scene_default(gr_scene *s)
     s->render.volume_grid[1] = 32;
     s->render.volume_grid[2] = 8;
     s->render.rays = 3072;
-    s->render.ms_grid[0] = 32;
-    s->render.ms_grid[1] = 32;
-    s->render.ms_grid[2] = 12;
-    s->render.ms_photons = 1048576;
+    s->render.ms_grid[0] = 16;
+    s->render.ms_grid[1] = 40;
+    s->render.ms_grid[2] = 10;
+    s->render.ms_orders = 6;
     s->render.sh_bands = 4;
     s->render.steps = 32;
     s->render.spp = 64;

@@ -44,6 +44,19 @@ typedef struct tr_layout {
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
+/* The multiple-scattering grid's floats (int32 counted as floats): the
+ * pixels' J and floor, the weights, and the solver's state and tables
+ * (include/grotto/transport.h, ms_grid.c). */
+static uint64_t ms_floats(const tr_layout *lo)
+{
+    if (lo->ms_v == 0) {
+        return 0;
+    }
+    return (lo->ms_v * (3u * GR_TR_MS_DIRS + 1u)) + (lo->ms_f * 4u) +
+           (lo->ms_v * ((2u * 3u * GR_TR_MS_D) + 36u + (3u * GR_TR_MS_D) + 1u + (GR_TR_MS_SUBCELLS / 4u) + 18u)) +
+           (uint64_t)gr__tr_ms_tab_floats();
+}
+
 static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
 {
     /* Zeroed first, so that no field is ever read unset: gcc -O3 cannot
@@ -101,10 +114,7 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     lo->off_smap = off;
     off = align16(off + (size_t)lo->smap_f * sizeof(uint16_t));
     lo->off_ms = off;
-    off = align16(off + (size_t)((lo->ms_v * (3u * GR_TR_MS_DIRS + 1u) + lo->ms_f * 4u) +
-                                 (lo->ms_v * 3u * GR_TR_MS_DIRS + lo->ms_f * 3u) *
-                                     GR_TR_MS_BATCHES) *
-                            sizeof(float));
+    off = align16(off + (size_t)ms_floats(lo) * sizeof(float));
     lo->total = off;
     return GR_OK;
 }
@@ -286,18 +296,33 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->ms_nx = s->render.ms_grid[0];
     tr->ms_nz = s->render.ms_grid[1];
     tr->ms_ny = s->render.ms_grid[2];
-    tr->ms_photons = s->render.ms_photons;
-    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = tr->ms_acc = NULL;
+    tr->ms_orders = s->render.ms_orders;
+    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = NULL;
+    tr->ms_jc = tr->ms_jn = tr->ms_ec = tr->ms_en = tr->ms_t = tr->ms_tab = NULL;
+    tr->ms_prim = NULL;
+    tr->ms_conn = NULL;
+    tr->ms_sub = NULL;
+    tr->ms_cube = NULL;
+    tr->ms_phase = 0;
     tr->ms_done = 0;
     if (lo.ms_v > 0) {
         float *m = (float *)(void *)(base + lo.off_ms);
-        size_t k = 0;
+        size_t k = 0, dv = (size_t)lo.ms_v * (3u * GR_TR_MS_D);
         tr->ms_j = m;
         tr->ms_floor = m + (size_t)lo.ms_v * (3u * GR_TR_MS_DIRS);
         tr->ms_w = tr->ms_floor + (size_t)lo.ms_f * 3u;
         tr->ms_wf = tr->ms_w + (size_t)lo.ms_v;
-        tr->ms_acc = tr->ms_wf + (size_t)lo.ms_f;
-        for (k = 0; k < (size_t)(lo.ms_v * (3u * GR_TR_MS_DIRS + 1u) + lo.ms_f * 4u); k++) {
+        tr->ms_jc = tr->ms_wf + (size_t)lo.ms_f;
+        tr->ms_jn = tr->ms_jc + dv;
+        tr->ms_ec = tr->ms_jn + dv;
+        tr->ms_en = tr->ms_ec + (size_t)lo.ms_v * 18u;
+        tr->ms_t = tr->ms_en + (size_t)lo.ms_v * 18u;
+        tr->ms_prim = (int32_t *)(void *)(tr->ms_t + (size_t)lo.ms_v * (2u * GR_TR_MS_D));
+        tr->ms_conn = (uint32_t *)(void *)(tr->ms_prim + (size_t)lo.ms_v * GR_TR_MS_D);
+        tr->ms_sub = (uint8_t *)(void *)(tr->ms_conn + (size_t)lo.ms_v);
+        tr->ms_cube = (float *)(void *)(tr->ms_sub + (size_t)lo.ms_v * GR_TR_MS_SUBCELLS);
+        tr->ms_tab = tr->ms_cube + (size_t)lo.ms_v * 18u;
+        for (k = 0; k < (size_t)ms_floats(&lo); k++) {
             m[k] = 0.0f;
         }
         gr__tr_ms_views(tr);
@@ -820,6 +845,7 @@ void gr_transport_set_sky(gr_transport *tr, const gr_sky *sky)
         scatter_table(tr, sky);
     }
     tr->ms_done = 0; /* the multiple-scattering grid is per sky */
+    tr->ms_phase = 0;
 }
 
 static uint64_t fnv_real(uint64_t h, gr_real x) { return gr_hash_f32(h, x); }
@@ -1055,57 +1081,37 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
 static void ms_interp(const gr_transport *tr, gr_vec3 p, const int *vi, const gr_real *vw,
                       gr_real *out)
 {
-    int ix = 0, iz = 0, iy = 0, k = 0, q = 0, c = 0;
-    gr_real fx = 0, fz = 0, fy = 0, wsum = 0;
-    size_t plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz;
-    cell(p.x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
-    cell(p.z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
-    cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &iy, &fy);
+    size_t nd[8];
+    gr_real wt[8];
+    int n = gr__tr_ms_stencil_at(tr, p, nd, wt), k = 0, q = 0, c = 0;
     out[0] = out[1] = out[2] = GR_R(0.0);
-    for (q = 0; q < 8; q++) {
-        int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
-        size_t n = ((size_t)(iy + dy) * plane) + (size_t)((iz + dz) * tr->ms_nx) + (size_t)(ix + dx);
-        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
-                    (dy ? fy : GR_R(1.0) - fy) * tr->ms_w[n];
-        const float *v = &tr->ms_j[n * (3u * GR_TR_MS_DIRS)];
-        if (!(w > GR_R(0.0))) {
-            continue;
-        }
-        wsum += w;
+    for (q = 0; q < n; q++) {
+        const float *v = &tr->ms_j[nd[q] * (3u * GR_TR_MS_DIRS)];
         for (c = 0; c < 3; c++) {
             gr_real j = GR_R(0.0);
             for (k = 0; k < 4; k++) {
                 j += vw[k] * v[(c * GR_TR_MS_DIRS) + vi[k]];
             }
-            out[c] += w * j;
+            out[c] += wt[q] * j;
         }
-    }
-    for (c = 0; c < 3 && wsum > GR_R(0.0); c++) {
-        out[c] /= wsum;
     }
 }
 
 /* The floor's irradiance by the multiply scattered light at (x, z),
- * likewise. */
+ * likewise (the bottom level's nodes). */
 static gr_vec3 ms_floor_at(const gr_transport *tr, gr_real x, gr_real z)
 {
-    int ix = 0, iz = 0, q = 0;
-    gr_real fx = 0, fz = 0, wsum = 0;
+    size_t nd[8], plane = (size_t)tr->ms_nx * (size_t)tr->ms_nz, bot = plane * (size_t)(tr->ms_ny - 1);
+    gr_real wt[8];
+    int n = gr__tr_ms_stencil_at(tr, gr_v3(x, -tr->depth, z), nd, wt), q = 0;
     gr_vec3 e = gr_v3(0.0f, 0.0f, 0.0f);
-    cell(x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
-    cell(z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
-    for (q = 0; q < 4; q++) {
-        int dx = q & 1, dz = q >> 1;
-        size_t n = (size_t)((iz + dz) * tr->ms_nx) + (size_t)(ix + dx);
-        gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) * tr->ms_wf[n];
-        const float *v = &tr->ms_floor[n * 3u];
-        if (!(w > GR_R(0.0))) {
-            continue;
+    for (q = 0; q < n; q++) {
+        const float *v = nd[q] >= bot ? &tr->ms_floor[(nd[q] - bot) * 3u] : NULL;
+        if (v != NULL) {
+            e = gr_v3_add(e, gr_v3(wt[q] * v[0], wt[q] * v[1], wt[q] * v[2]));
         }
-        wsum += w;
-        e = gr_v3_add(e, gr_v3(w * v[0], w * v[1], w * v[2]));
     }
-    return (wsum > GR_R(0.0)) ? gr_v3_scale(e, GR_R(1.0) / wsum) : e;
+    return e;
 }
 
 int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len)
@@ -1252,7 +1258,17 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
         att = gr_v3_scale(att, exit);
         if (tr->ms_j != NULL) {
             out->multi = v3_pos(gr_v3_scale(gr_v3(ms_acc[0], ms_acc[1], ms_acc[2]), exit));
-            if (!hit) {
+            if (hit) {
+                /* the rock under the water lit by that light: f_r E */
+                int behind = 0;
+                gr_vec3 nn = gr__tr_tri_normal(tr, h.prim, wv, &behind);
+                gr_vec3 fr = gr_v3_scale(tr->scene->cave.albedo, GR_R(1.0) / GR_PIF);
+                if (gr_v3_dot(nn, wv) > GR_R(0.0)) {
+                    nn = gr_v3_scale(nn, GR_R(-1.0));
+                }
+                out->multi = gr_v3_add(out->multi,
+                                       gr_v3_mul(gr_v3_mul(fr, att), gr__tr_ms_irradiance(tr, bottom, nn)));
+            } else {
                 /* the floor lit by that light: f_r E_d */
                 gr_vec3 fr = gr_v3_scale(tr->scene->water.floor_albedo, GR_R(1.0) / GR_PIF);
                 out->multi = gr_v3_add(out->multi, gr_v3_mul(gr_v3_mul(fr, att),

@@ -53,7 +53,20 @@ void gr__tr_sun_pattern(gr_transport *tr);
  * the eye-side factor; h keys its random numbers. */
 gr_vec3 gr__tr_multi(const gr_transport *tr, const gr_sky *sky, gr_vec3 x, gr_vec3 wv, uint64_t h);
 
-/* multiple.c: the multiple-scattering grid's views (tr->ms_wv), and the
+/* The unit geometric normal of triangle prim (the side the cave's winding
+ * faces: open space), and whether dir meets it from behind (multiple.c). */
+gr_vec3 gr__tr_tri_normal(const gr_transport *tr, uint32_t prim, gr_vec3 dir, int *behind);
+/* ms_grid.c: the trilinear stencil of p over the multiple-scattering
+ * grid's nodes in the water that p's nearest node sees (indices and
+ * weights, up to 8; returns the count). */
+int gr__tr_ms_stencil_at(const gr_transport *tr, gr_vec3 p, size_t *nd, gr_real *wt);
+/* ms_grid.c: the irradiance at p (under the water) on a surface with
+ * unit normal nn facing the water, by the light that has met something
+ * (the grid's cubes; the rock the eye sees under the water). */
+gr_vec3 gr__tr_ms_irradiance(const gr_transport *tr, gr_vec3 p, gr_vec3 nn);
+/* ms_grid.c: the floats of the solver's direction tables (ms_tab). */
+size_t gr__tr_ms_tab_floats(void);
+/* ms_grid.c: the multiple-scattering grid's views (tr->ms_wv), and the
  * stencil of the view q = n (w_v.x, w_v.z) over them: four indices and
  * weights (bilinear in ring radius and azimuth). */
 void gr__tr_ms_views(gr_transport *tr);

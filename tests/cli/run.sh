@@ -314,7 +314,7 @@ if command -v python3 >/dev/null 2>&1; then
     expect 0 '' -- $G render $Q --set render.scattering=multiple --method reference --spp 4 \
         --aov multiple -o "$T/ms-ref.pfm"
     nonzero_pfm "$T/ms-ref.pfm" && ok || bad "the reference's multiple scattering is black"
-    expect 0 '' -- $G render $Q --set render.scattering=multiple --set render.ms_photons=20000 \
+    expect 0 '' -- $G render $Q --set render.scattering=multiple --set render.ms_grid="8 16 6" --set render.ms_orders=3 \
         --aov multiple -o "$T/ms-fast.pfm"
     nonzero_pfm "$T/ms-fast.pfm" && ok || bad "the fast path's multiple scattering is black"
 fi
@@ -694,7 +694,7 @@ for sc in tests/scenes/*.ini; do
     for m in "--method fast --set render.rays=64" "--method reference --spp 4"; do
         for ms in single multiple; do
             expect 0 '' -- $G render "$sc" --size 32x24 $m --set render.scattering=$ms \
-                --set render.ms_photons=16384 --quiet -o "$T/lim.pfm"
+                --set render.ms_orders=3 --quiet -o "$T/lim.pfm"
             pfm_sane "$T/lim.pfm" && ok || bad "$sc ($m, $ms): NaN, infinity or negative radiance"
         done
     done

@@ -171,7 +171,7 @@ static void test_error_keys(void **state)
                  "depth, floor_albedo)");
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, ms_grid, ms_photons, sh_bands, steps, spp, samples, "
+                 "floor_grid, volume_grid, rays, ms_grid, ms_orders, sh_bands, steps, spp, samples, "
                  "extent, interface, occlusion, occluded_reflection, sun_visibility, scatter_sky, "
                  "scattering)");
     {
@@ -182,7 +182,7 @@ static void test_error_keys(void **state)
         snprintf(text, sizeof text, "[render]\n%s = 1\n", x);
         snprintf(want, sizeof want,
                  "scene.ini:2: unknown key '%s' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, ms_grid, ms_photons, ...)",
+                 "floor_grid, volume_grid, rays, ms_grid, ms_orders, ...)",
                  x);
         expect_error(text, GR_EFORMAT, want);
     }

@@ -62,32 +62,36 @@ if [ "${1:-}" = --case ]; then
     fi
     exit $fail
 fi
-# name | scene and options
+# name | scene and options. Cases made before the glow was modelled pin
+# its former stand-in (cave.ambient) and, rendering the fast path, single
+# scattering (quick.ini does both): their images keep their bytes.
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 CASES_FILE=$(mktemp)
 trap 'rm -f "$CASES_FILE"' EXIT
 grep -v '^$' >"$CASES_FILE" <<'CASES'
-calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first_light
-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light
-rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light
-builtin|--set image.exposure=2 --method first_light
-paper-fast|demos/paper.ini --set image.exposure=2 --set render.rays=48 --set render.steps=8
-open-sea|demos/open-sea.ini --set image.exposure=-1 --method first_light
+calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --method first_light --set cave.ambient=0.04,0.09,0.15
+rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --method first_light --set cave.ambient=0.04,0.09,0.15
+rough-sea-raycast|demos/rough-sea.ini --set image.exposure=-1 --time 5 --primary raycast --method first_light --set cave.ambient=0.04,0.09,0.15
+builtin|--set image.exposure=2 --method first_light --set cave.ambient=0.04,0.09,0.15
+paper-fast|demos/paper.ini --set image.exposure=2 --set render.rays=48 --set render.steps=8 --set render.scattering=single --set cave.ambient=0.04,0.09,0.15
+open-sea|demos/open-sea.ini --set image.exposure=-1 --method first_light --set cave.ambient=0.04,0.09,0.15
 fast-grotto|tests/golden/quick.ini
 fast-grotto-paper-form|tests/golden/quick.ini --set render.interface=paper --set render.occlusion=above_water --set render.occluded_reflection=black --set render.scatter_sky=triple
 fast-grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid
 reference-grotto|tests/golden/quick.ini --method reference --spp 8
-fast-open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8
-fast-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --set render.rays=48 --set render.steps=8
-builtin-auto-filmic|--method first_light --set image.tone=filmic
+fast-open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8 --set render.scattering=single --set cave.ambient=0.04,0.09,0.15
+fast-rough-sea|demos/rough-sea.ini --set image.exposure=-1 --time 5 --set render.rays=48 --set render.steps=8 --set render.scattering=single --set cave.ambient=0.04,0.09,0.15
+builtin-auto-filmic|--method first_light --set image.tone=filmic --set cave.ambient=0.04,0.09,0.15
+fast-grotto-glow|tests/golden/glow.ini
+reference-grotto-glow|tests/golden/glow.ini --method reference --spp 4
 fixed/grotto|tests/golden/quick.ini --arithmetic fixed
 fixed/grotto-sun-grid|tests/golden/quick.ini --set render.sun_visibility=grid --arithmetic fixed
 fixed/grotto-sun-traced|tests/golden/quick.ini --set render.sun_visibility=traced --arithmetic fixed
 fixed/grotto-samples|tests/golden/quick.ini --samples 2 --arithmetic fixed
-fixed/builtin|--set image.exposure=2 --method first_light --arithmetic fixed
-fixed/open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8 --arithmetic fixed
-fixed/calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --set render.rays=48 --set render.steps=8 --arithmetic fixed
-fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --arithmetic fixed
+fixed/builtin|--set image.exposure=2 --method first_light --set render.scattering=single --set cave.ambient=0.04,0.09,0.15 --arithmetic fixed
+fixed/open-sea|demos/open-sea.ini --set image.exposure=-1 --set render.rays=48 --set render.steps=8 --set render.scattering=single --set cave.ambient=0.04,0.09,0.15 --arithmetic fixed
+fixed/calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --set render.rays=48 --set render.steps=8 --set render.scattering=single --set cave.ambient=0.04,0.09,0.15 --arithmetic fixed
+fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --set render.scattering=single --set cave.ambient=0.04,0.09,0.15 --arithmetic fixed
 CASES
 # each line to one process; xargs fails (123) if any case did
 tr '\n' '\0' <"$CASES_FILE" | xargs -0 -P "$JOBS" -n 1 sh "$0" --case

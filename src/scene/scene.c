@@ -150,7 +150,7 @@ void gr_scene_default(gr_scene *s)
     gr_scene_copy_path(s->cave.obj, "");
     s->cave.obj_line = 0;
     s->cave.albedo = gr_v3(0.3f, 0.27f, 0.24f);   /* limestone in shadow */
-    s->cave.ambient = gr_v3(0.04f, 0.09f, 0.15f); /* stand-in for the blue glow */
+    s->cave.ambient = gr_v3(0.0f, 0.0f, 0.0f); /* an artistic extra: the glow is modelled */
 
     /* [render]: the precompute sizes are the paper's: N = 32 x 32 floor
      * points, K = 32 x 32 x 8 volume points, M = 3072 rays per point,
@@ -183,7 +183,7 @@ void gr_scene_default(gr_scene *s)
     s->render.sun_grid = 0;
     s->render.sun_map = 1;
     s->render.scatter_triple = 0;
-    s->render.multiple = 0;
+    s->render.multiple = 1; /* the glow: every order of scattering */
 
     /* ==== end of the defaults =========================================== */
 

@@ -12,7 +12,9 @@ pass=0
 failed=0
 # The checks of the CLI itself use first light: no precompute, quick.
 # The transport has its own section below.
-SMALL="--size 48x36 --quiet --method first_light"
+# (first_light with the walls' former stand-in for the glow, so that the
+# tone-map and exposure checks see the rock lit as before)
+SMALL="--size 48x36 --quiet --method first_light --set cave.ambient=0.04,0.09,0.15"
 
 ok() { pass=$((pass + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
@@ -287,7 +289,7 @@ if command -v python3 >/dev/null 2>&1; then
 fi
 
 # The paper's transport (render.method fast and reference) on small grids.
-printf '[render]\nfloor_grid = 8 8\nvolume_grid = 8 8 3\nrays = 48\nsteps = 8\n' >"$T/quick.ini"
+printf '[render]\nfloor_grid = 8 8\nvolume_grid = 8 8 3\nrays = 48\nsteps = 8\nms_grid = 8 16 6\nms_orders = 3\n' >"$T/quick.ini"
 Q="$T/quick.ini --size 48x36 --quiet"
 expect 0 '' -- $G render $Q -o "$T/q.ppm"
 expect 0 '' -- $G render $Q --threads 1 -o "$T/q1.ppm"
@@ -310,7 +312,9 @@ done
 # methods (the reference's paths, the fast path's photons).
 nonzero_pfm() { python3 -c "import struct,sys;b=open(sys.argv[1],'rb').read();h=b.split(b'\n',3);w,hh=map(int,h[1].split());v=struct.unpack(('<' if float(h[2])<0 else '>')+'%df'%(3*w*hh),h[3][:12*w*hh]);sys.exit(0 if max(v)>0 else 1)" "$1"; }
 if command -v python3 >/dev/null 2>&1; then
-    nonzero_pfm "$T/aov-multiple.pfm" && bad "--aov multiple is not black with single scattering" || ok
+    nonzero_pfm "$T/aov-multiple.pfm" && ok || bad "--aov multiple is black with the default (multiple) scattering"
+    expect 0 '' -- $G render $Q --set render.scattering=single --aov multiple -o "$T/aov-multiple1.pfm"
+    nonzero_pfm "$T/aov-multiple1.pfm" && bad "--aov multiple is not black with single scattering" || ok
     expect 0 '' -- $G render $Q --set render.scattering=multiple --method reference --spp 4 \
         --aov multiple -o "$T/ms-ref.pfm"
     nonzero_pfm "$T/ms-ref.pfm" && ok || bad "the reference's multiple scattering is black"
@@ -648,7 +652,7 @@ python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); sys.exit(0 if sorted
 # --stats: key=value lines on stdout after the image, the settings and the
 # times; the image itself unchanged.
 expect 0 '' -- $G render $Q --stats -o "$T/st.ppm"
-for k in threads= width=48 height=36 method=fast scattering=single precompute_s= frame_ms= \
+for k in threads= width=48 height=36 method=fast scattering=multiple precompute_s= frame_ms= \
          raster_cpu_ms= shade_cpu_ms= write_ms= peak_rss_bytes= frames=1; do
     grep -q "^$k" "$T/out" && ok || bad "--stats lacks $k"
 done

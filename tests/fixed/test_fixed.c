@@ -79,6 +79,12 @@ static void setup(rend *rd, int w, int h, int board, gr_aov aov)
     size_t bytes = 0;
     memset(&d, 0, sizeof d);
     gr_scene_default(&rd->s);
+    rd->s.render.multiple = 0; /* the integer frame is single scattering */
+    /* The walls' former stand-in for the glow: without it (and without
+     * the glow, which the integer frame lacks) this view is exposed at
+     * 18.6 stops, so dark that the integer radiance's quantum moves the
+     * automatic exposure by 0.06 stops. */
+    rd->s.cave.ambient = gr_v3(0.04f, 0.09f, 0.15f);
     rd->s.image.width = w;
     rd->s.image.height = h;
     rd->s.render.floor_grid[0] = rd->s.render.floor_grid[1] = 16;
@@ -317,6 +323,7 @@ static void test_refused(void **state)
     (void)state;
     memset(&d, 0, sizeof d);
     gr_scene_default(&s);
+    s.render.multiple = 0;
     s.image.width = 8;
     s.image.height = 6;
     s.render.method = GR_METHOD_REFERENCE;

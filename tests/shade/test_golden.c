@@ -46,6 +46,8 @@ static void load(world *w, const char *scene_path)
     } else {
         gr_scene_default(&w->scene);
     }
+    /* the walls' stand-in for the glow the images were made with */
+    w->scene.cave.ambient = gr_v3(0.04f, 0.09f, 0.15f);
     w->scene.image.width = W;
     w->scene.image.height = H;
     gr_test_world_build(w);

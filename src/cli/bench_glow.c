@@ -103,8 +103,9 @@ static void regions(const gr_scene *s, const cli_world *world, const gr_shader_p
     }
 }
 
-/* Per region and channel: the mean of the multiple part (k = 7), of the
- * transmitted light (k = 1) or of the rock seen directly (region 3). */
+/* Per region and channel: the mean of part k (7 the multiple part, 1 the
+ * transmitted light, -1 the water's whole radiance, reflection and
+ * transmission) or of the rock seen directly (region 3). */
 static void region_means(const gr_shader_pixel *px, const signed char *reg, size_t n, int k,
                          double out[GLOW_REGIONS][3], size_t cnt[GLOW_REGIONS])
 {
@@ -121,7 +122,9 @@ static void region_means(const gr_shader_pixel *px, const signed char *reg, size
         if (reg[i] < 0) {
             continue;
         }
-        v = (reg[i] == 3) ? px[i].rock : bt_part(&px[i], k);
+        v = (reg[i] == 3) ? px[i].rock
+            : (k < 0)     ? gr_v3_add(bt_part(&px[i], 0), bt_part(&px[i], 1))
+                          : bt_part(&px[i], k);
         out[reg[i]][0] += (double)v.x;
         out[reg[i]][1] += (double)v.y;
         out[reg[i]][2] += (double)v.z;
@@ -232,13 +235,17 @@ int cli_bench_glow(int argc, char **argv)
             printf("    %-13s %8.4f  [%.4f]\n", bt_part_names[k], bt_rel_rmse(fast, ref, n, k),
                    bt_rel_rmse(ref2, ref, n, k) / gr_sqrt(2.0));
         }
-        region_means(fast, reg, n, 1, mf, cnt);
-        region_means(single, reg, n, 1, mr, cnt);
-        printf("  the glow, fast path: transmitted light with multiple / with single scattering\n");
-        for (r = 0; r < 3; r++) {
-            if (cnt[r] > 0) {
-                printf("    %-20s R %.2f  G %.2f  B %.2f\n", glow_names[r], ratio(mf[r][0], mr[r][0]),
-                       ratio(mf[r][1], mr[r][1]), ratio(mf[r][2], mr[r][2]));
+        printf("  the glow, fast path: with multiple / with single scattering\n");
+        for (k = 0; k < 2; k++) {
+            region_means(fast, reg, n, (k == 0) ? 1 : -1, mf, cnt);
+            region_means(single, reg, n, (k == 0) ? 1 : -1, mr, cnt);
+            for (r = 0; r < 3; r++) {
+                if (cnt[r] > 0) {
+                    printf("    %-13s %-20s R %6.2f  G %6.2f  B %6.2f\n",
+                           (k == 0) ? "transmitted" : "water pixel", glow_names[r],
+                           ratio(mf[r][0], mr[r][0]), ratio(mf[r][1], mr[r][1]),
+                           ratio(mf[r][2], mr[r][2]));
+                }
             }
         }
     }

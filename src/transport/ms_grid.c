@@ -49,6 +49,7 @@
 #include "grotto/optics.h"
 
 #define MS_SUB 4   /* sub-directions per side of a cell for the tables */
+#define MS_REFL_SUB 256 /* heights in a band for its Fresnel reflectance */
 #define MS_SKY_T 12 /* air directions for the sky: cos theta strata */
 #define MS_SKY_P 24 /* azimuths */
 #define MS_SKY (MS_SKY_T * MS_SKY_P)
@@ -170,8 +171,7 @@ static void tables_item(gr_transport *tr, int i)
     int u = 0, j = 0, k = 0, f = 0, ns = MS_SUB * MS_SUB;
     for (u = 0; u < ns; u++) {
         sub[u] = cell_dir(i, u / MS_SUB, u % MS_SUB);
-        /* at the surface from below (or, going down, its mirror image) */
-        r += gr_fresnel_dielectric(gr_absr(sub[u].y), GR_R(1.0) / tr->ior);
+
         for (f = 0; f < 6; f++) {
             gr_real d = -((face_n[f][0] * sub[u].x) + (face_n[f][1] * sub[u].y) +
                           (face_n[f][2] * sub[u].z));
@@ -181,7 +181,18 @@ static void tables_item(gr_transport *tr, int i)
     t[TAB_DIR + (3 * i) + 0] = (float)c.x;
     t[TAB_DIR + (3 * i) + 1] = (float)c.y;
     t[TAB_DIR + (3 * i) + 2] = (float)c.z;
-    t[TAB_REFL + i] = (float)(r / (gr_real)ns);
+    /* Fresnel from below (or, going down, at the mirror image), averaged
+     * over the cell's band finely: the critical angle cuts a band, and
+     * MS_SUB samples put it a quarter band off, which at equilibrium left
+     * 5 % too much light in the water (too much total reflection) */
+    for (u = 0; u < MS_REFL_SUB; u++) {
+        int b = i / GR_TR_MS_NA;
+        gr_real y = GR_R(-1.0) + (GR_R(2.0) * ((gr_real)b + (((gr_real)u + GR_R(0.5)) /
+                                                             (gr_real)MS_REFL_SUB)) /
+                                  (gr_real)GR_TR_MS_NB);
+        r += gr_fresnel_dielectric(gr_absr(y), GR_R(1.0) / tr->ior);
+    }
+    t[TAB_REFL + i] = (float)(r / (gr_real)MS_REFL_SUB);
     for (f = 0; f < 6; f++) {
         t[TAB_FACE + (6 * i) + f] = (float)(fw[f] * dw / (gr_real)ns);
     }
@@ -225,7 +236,33 @@ static void tables_finish(gr_transport *tr)
 {
     float *t = tr->ms_tab;
     gr_real dw = domega();
-    int i = 0, k = 0;
+    int i = 0, k = 0, it = 0;
+    /* P's columns too: light of cell j scatters into the cells in all
+     * (a column sums to 1) as an isotropic field stays isotropic (a row
+     * sums to 1). The rows were normalised alone; the cells' shapes (thin
+     * at the poles) leave the columns 0.99-1.01, a gain or loss at every
+     * scattering. Alternate scalings (Sinkhorn) make both 1 to within
+     * float rounding. */
+    for (it = 0; it < 32; it++) {
+        for (k = 0; k < GR_TR_MS_D; k++) {
+            double c = 0.0;
+            for (i = 0; i < GR_TR_MS_D; i++) {
+                c += (double)t[TAB_PM + (i * GR_TR_MS_D) + k];
+            }
+            for (i = 0; i < GR_TR_MS_D && c > 0.0; i++) {
+                t[TAB_PM + (i * GR_TR_MS_D) + k] = (float)((double)t[TAB_PM + (i * GR_TR_MS_D) + k] / c);
+            }
+        }
+        for (i = 0; i < GR_TR_MS_D; i++) {
+            double r = 0.0;
+            for (k = 0; k < GR_TR_MS_D; k++) {
+                r += (double)t[TAB_PM + (i * GR_TR_MS_D) + k];
+            }
+            for (k = 0; k < GR_TR_MS_D && r > 0.0; k++) {
+                t[TAB_PM + (i * GR_TR_MS_D) + k] = (float)((double)t[TAB_PM + (i * GR_TR_MS_D) + k] / r);
+            }
+        }
+    }
     for (k = 0; k < GR_TR_MS_DIRS; k++) {
         gr_real s = GR_R(0.0);
         for (i = 0; i < GR_TR_MS_D; i++) {

@@ -618,6 +618,59 @@ static void test_multiple_equilibrium(void **state)
     }
 }
 
+/* The same equilibrium through the fast path's grid of orders
+ * (ms_grid.c): T(theta_v) L for the transmitted parts together, the
+ * single-scattering parts from the fields and the rest from the grid. No
+ * Monte Carlo: the error is the solver's (the cells' Fresnel and phase
+ * function averages, the read of the 25 views, and the geometric tail
+ * after the orders gathered, which with no absorption falls slowly). */
+static void test_fast_multiple_equilibrium(void **state)
+{
+    static const float gs[2] = {0.0f, 0.9f};
+    static const double eq_views[3][3] = {{0.0, -1.0, 0.0}, {0.4, -1.0, 0.1}, {-1.2, -1.0, 0.5}};
+    int gi = 0, v = 0, c = 0;
+    (void)state;
+    for (gi = 0; gi < 2; gi++) {
+        world w;
+        open_sea(&w);
+        w.s.sky.color = gr_v3(1.0f, 1.0f, 1.0f);
+        w.s.sun.radiance = gr_v3(0.0f, 0.0f, 0.0f);
+        w.s.water.sigma_a = gr_v3(0.0f, 0.0f, 0.0f);
+        w.s.water.sigma_s = gr_v3(0.2f, 0.5f, 1.0f);
+        w.s.water.g = gs[gi];
+        w.s.water.depth = 2.0f;
+        w.s.water.floor_albedo = gr_v3(1.0f, 1.0f, 1.0f);
+        w.s.render.multiple = 1;
+        w.s.render.ms_grid[0] = w.s.render.ms_grid[1] = 4;
+        w.s.render.ms_grid[2] = 5;
+        w.s.render.ms_orders = 24;
+        setup(&w);
+        while (gr_transport_ms_points(&w.tr) > 0) {
+            gr_transport_ms(&w.tr, &w.sky, 0, gr_transport_ms_points(&w.tr));
+            gr_transport_ms_finish(&w.tr);
+        }
+        for (v = 0; v < 3; v++) {
+            double d[3];
+            gr_vec3 df;
+            gr_tr_parts o;
+            unit(eq_views[v], d, &df);
+            gr_transport_pixel(&w.tr, gr_v3(0.0f, 0.0f, 0.0f), df, NULL, NULL, &o);
+            for (c = 0; c < 3; c++) {
+                double t = chan(o.floor_sky, c) + chan(o.scat_sky, c) + chan(o.multi, c);
+                double want = 1.0 - gr_test_fresnel(-d[1], 1.0, (double)w.s.water.ior);
+                print_message("fast equilibrium, g %.1f, view %d, channel %d: transmitted %.5f, "
+                              "T L %.5f (%+.2f%%; multiple %.5f)\n",
+                              (double)gs[gi], v, c, t, want, 100.0 * (t - want) / want,
+                              chan(o.multi, c));
+                /* measured +1.4 to +2.4 % (the cells' Fresnel and the sky's
+                 * samples balance the surface to within that) */
+                assert_true(fabs(t - want) <= 0.03 * want);
+            }
+        }
+        teardown(&w);
+    }
+}
+
 static void test_precompute_split_independent(void **state)
 {
     world a, b;
@@ -691,6 +744,7 @@ int main(void)
         cmocka_unit_test(test_underwater_opening),
         cmocka_unit_test(test_sun_disc_penumbra),
         cmocka_unit_test(test_multiple_equilibrium),
+        cmocka_unit_test(test_fast_multiple_equilibrium),
         cmocka_unit_test(test_advise),
         cmocka_unit_test(test_precompute_split_independent),
     };

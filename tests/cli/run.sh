@@ -15,6 +15,8 @@ failed=0
 # (first_light with the walls' former stand-in for the glow, so that the
 # tone-map and exposure checks see the rock lit as before)
 SMALL="--size 48x36 --quiet --method first_light --set cave.ambient=0.04,0.09,0.15"
+# (the fast path's glow on a coarse grid, where a check is not about it)
+MSQ="--set render.ms_grid=8,16,6 --set render.ms_orders=3"
 
 ok() { pass=$((pass + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
@@ -90,11 +92,11 @@ cmp -s "$T/t1.ppm" "$T/a.ppm" && ok || bad "default threads change the image"
 
 # Progress: silent when stderr is not a terminal; on a terminal (through
 # script(1), from util-linux, when present) a percent line; --quiet hushes it.
-$G render --size 48x36 --set render.rays=16 -o "$T/p.ppm" 2>"$T/perr" && [ ! -s "$T/perr" ] && ok || bad "progress printed to a non-terminal"
+$G render --size 48x36 --set render.rays=16 $MSQ -o "$T/p.ppm" 2>"$T/perr" && [ ! -s "$T/perr" ] && ok || bad "progress printed to a non-terminal"
 if command -v script >/dev/null 2>&1 && [ -z "$RUN" ]; then
-    script -qec "$G render --size 64x48 --set render.rays=16 -o $T/p.ppm" "$T/tty" >/dev/null 2>&1
+    script -qec "$G render --size 64x48 --set render.rays=16 $MSQ -o $T/p.ppm" "$T/tty" >/dev/null 2>&1
     grep -q 'rendering.*%.*elapsed.*left' "$T/tty" && ok || bad "no progress line on a terminal"
-    script -qec "$G render --size 64x48 --set render.rays=16 --quiet -o $T/p.ppm" "$T/tty2" >/dev/null 2>&1
+    script -qec "$G render --size 64x48 --set render.rays=16 $MSQ --quiet -o $T/p.ppm" "$T/tty2" >/dev/null 2>&1
     grep -q 'rendering' "$T/tty2" && bad "--quiet still shows progress" || ok
 fi
 
@@ -698,18 +700,18 @@ for sc in tests/scenes/*.ini; do
     for m in "--method fast --set render.rays=64" "--method reference --spp 4"; do
         for ms in single multiple; do
             expect 0 '' -- $G render "$sc" --size 32x24 $m --set render.scattering=$ms \
-                --set render.ms_orders=3 --quiet -o "$T/lim.pfm"
+                $MSQ --quiet -o "$T/lim.pfm"
             pfm_sane "$T/lim.pfm" && ok || bad "$sc ($m, $ms): NaN, infinity or negative radiance"
         done
     done
 done
 
 # Settings known to fail get a notice (and still render); the defaults none.
-expect 0 '' -- $G render tests/scenes/deep-few-levels.ini --size 16x12 --set render.rays=16 \
+expect 0 '' -- $G render tests/scenes/deep-few-levels.ini --size 16x12 --set render.rays=16 $MSQ \
     --quiet -o "$T/adv.png"
 grep -q '^grotto: notice: render.volume_grid: 2 depth levels over 120 m' "$T/err" && ok ||
     bad "deep water with 2 levels gives no notice: $(cat "$T/err")"
-expect 0 '' -- $G render --size 16x12 --set render.rays=16 --quiet -o "$T/adv.png"
+expect 0 '' -- $G render --size 16x12 --set render.rays=16 $MSQ --quiet -o "$T/adv.png"
 [ ! -s "$T/err" ] && ok || bad "the default render prints on stderr: $(cat "$T/err")"
 
 # bench pareto: a smoke run over the four default scenes (numbers never

@@ -10,7 +10,10 @@
 # converged reference must fall.
 #
 # The sweep runs at 64x48 with a 2048-spp reference and M = 384 as the
-# scenes' base (the M series sets its own), so the whole check takes about
+# scenes' base (the M series sets its own), with single scattering (the
+# knobs are the paper's precompute's; behind underwater-opening's small
+# opening the reference's multiple scattering is heavy-tailed, and its
+# 2048-spp ruler is not converged there), so the whole check takes about
 # a minute; CONV_CSV=FILE checks a CSV made already instead (the committed
 # docs/img/convergence.csv of the full-size run, say).
 set -u
@@ -24,7 +27,8 @@ trap 'rm -rf "$T"' EXIT
 csv=${CONV_CSV:-}
 if [ -z "$csv" ]; then
     if ! $G bench pareto builtin tests/scenes/underwater-opening.ini tests/scenes/turbid-water.ini \
-        --size 64x48 --ref-spp 2048 --runs 1 --set render.rays=384 --out "$T/out" \
+        --size 64x48 --ref-spp 2048 --runs 1 --set render.rays=384 --set render.scattering=single \
+        --out "$T/out" \
         --cache "$T/cache" >"$T/log" 2>&1; then
         echo "convergence: FAIL: bench pareto failed: $(tail -n 3 "$T/log")"
         exit 1

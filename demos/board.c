@@ -112,6 +112,9 @@ static void board_scene(gr_scene *s)
     s->render.rays = 48;
     s->render.steps = 8;
     s->render.sun_map = 0; /* sun_visibility = traced */
+    /* single scattering: the glow's grid needs tens of megabytes, and the
+     * integer frame has none */
+    s->render.multiple = 0;
     s->waves.grid = 64;
 }
 

@@ -1,9 +1,10 @@
 /*
  * hello.c - the smallest program built on the installed library: renders
- * the built-in Blue Grotto by the paper's method (the precomputed fields of
- * transmitted light, occluded reflection) at 160x120 through the whole-
- * pipeline API of grotto/render.h, and writes it as a PPM exposed as the
- * scene says (by default automatically, from the image itself).
+ * the built-in Blue Grotto by the default model (the paper's precomputed
+ * fields of transmitted light and occluded reflection, and the glow's grid
+ * of multiple scattering) at 160x120 through the whole-pipeline API of
+ * grotto/render.h, and writes it as a PPM exposed as the scene says (by
+ * default automatically, from the image itself).
  *
  *   cc hello.c $(pkg-config --cflags --libs grotto) -o hello && ./hello out.ppm
  */

@@ -36,7 +36,7 @@ ok() { pass=$((pass + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
 
 # Small fields (a 245 KB cache) keep each render well under a second.
-A="--size 160x120 --set render.rays=64 --set render.floor_grid=16,16 --set render.volume_grid=16,16,4 --quiet"
+A="--size 160x120 --set render.rays=64 --set render.floor_grid=16,16 --set render.volume_grid=16,16,4 --set render.ms_grid=8,16,6 --set render.ms_orders=3 --quiet"
 OLD="--set sun.elevation=30"          # the old images: another scene
 STALE="--set water.depth=12"          # the old cache: written for other inputs
 SEED=${KILL_SEED:-$(od -An -N4 -tu4 /dev/urandom | tr -d ' ')}

@@ -21,7 +21,7 @@ printf 'PF\n4 2\n-1.0\n' >"$T/sky.pfm"
 i=0
 while [ $i -lt 24 ]; do printf '\000\000\200\077' >>"$T/sky.pfm"; i=$((i + 1)); done
 printf '[cave]\nmesh = cave.obj\n[sky]\nmodel = envmap\nenvmap = sky.pfm\n' >"$T/obj.ini"
-printf '[render]\nfloor_grid = 4 4\nvolume_grid = 4 4 2\nrays = 8\nsteps = 4\n' >"$T/quick.ini"
+printf '[render]\nfloor_grid = 4 4\nvolume_grid = 4 4 2\nrays = 8\nsteps = 4\nms_grid = 4 8 4\nms_orders = 2\n' >"$T/quick.ini"
 
 run_case() {
     name=$1

@@ -36,10 +36,13 @@
  * the nodes inside the rock left out; beyond the extent its edge
  * (clamped: the water there is taken as the edge's, the open sea).
  * The phase function's average over a pair of cells is its mean over
- * 4 x 4 directions in each, each row normalised to conserve energy
- * exactly; the forward peak of the water's HG (g ~ 0.9, narrower than a
- * cell) so mostly stays in its own cell: light that scatters forward goes
- * on as if unscattered, which is what it does.
+ * 4 x 4 directions in each, scaled so that every row and every column
+ * sums to 1 (no light made or lost, an isotropic field kept isotropic);
+ * the forward peak of the water's HG (g ~ 0.9) is narrower than a cell,
+ * and a third of the light a cell scatters stays in it (its mean cosine
+ * is 0.88 for the water's 0.89). A node marches each cell along a
+ * direction drawn in the cell per node (against ray effects), and its
+ * sky along directions drawn in fixed strata per node.
  * Every work item is one node (or one cell for the tables) writing its
  * own outputs, and every sum runs in a fixed order: the same bits for
  * any thread count.

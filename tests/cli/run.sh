@@ -669,7 +669,7 @@ expect 2 '^grotto: --runs' -- $G bench paper --runs 0
 expect 0 '' -- $G bench transport --help
 grep -q 'usage: grotto bench transport' "$T/out" && ok || bad "bench transport --help shows usage"
 expect 2 '^grotto: --spp' -- $G bench transport --spp 0
-expect 0 '' -- $G bench transport --quick --json
+expect 0 '' -- $G bench transport --quick --json --set render.scattering=single
 for k in '"bench": "transport"' '"precompute_s_1"' '"frame_s_all"' '"rrmse_fast"' '"reference_noise"' \
          '"scatter-sky"' '"floor-sun"'; do
     grep -qF "$k" "$T/out" && ok || bad "bench transport --json lacks $k"
@@ -724,7 +724,7 @@ expect 2 '^grotto: --ref-spp' -- $G bench pareto --ref-spp 0
 expect 2 '^grotto: unknown argument' -- $G bench pareto --frob
 : >"$T/afile"
 expect 2 '^grotto: --out: the directory cannot be made' -- $G bench pareto --quick --out "$T/afile/sub"
-expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
+expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache" --set render.scattering=single
 [ "$(grep -c . "$T/pareto/pareto.csv")" -eq 25 ] && ok || bad "bench pareto: the CSV has not 24 rows and a header"
 for sc in builtin paper open-sea underwater-opening; do
     for c in pareto-$sc-frame pareto-$sc-total convergence-$sc; do
@@ -735,7 +735,7 @@ for sc in builtin paper open-sea underwater-opening; do
 done
 [ "$(ls "$T/pcache" | grep -c '^ref-.*\.cache$')" -eq 4 ] && ok || bad "bench pareto: not one cached reference a scene"
 cp "$T/pareto/pareto.csv" "$T/pareto1.csv"
-expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache"
+expect 0 '' -- $G bench pareto --quick --out "$T/pareto" --cache "$T/pcache" --set render.scattering=single
 [ "$(ls "$T/pcache" | grep -c '^ref-')" -eq 4 ] && ok || bad "bench pareto: a rerun made new references"
 cut -d, -f6- "$T/pareto1.csv" | sed 's/,[01],[01]$//' >"$T/e1"
 cut -d, -f6- "$T/pareto/pareto.csv" | sed 's/,[01],[01]$//' >"$T/e2"

@@ -158,6 +158,8 @@ typedef struct gr_render_desc {
                              z and depth over the volume grid's extent,
                              2..256 */
     int ms_orders;        /* orders of scattering gathered on it, 1..64 */
+    int ms_steps;         /* samples of that grid along the refracted view
+                             ray (the frame), 1..4096 */
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
     int spp;              /* reference: samples per integral, 1..1048576 */

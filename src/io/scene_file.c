@@ -173,6 +173,7 @@ static const key_def keys[] = {
     KINT("render", "rays", V_INT, render.rays, 1, 1048576),
     KINT("render", "ms_grid", V_INT3, render.ms_grid, 2, 256),
     KINT("render", "ms_orders", V_INT, render.ms_orders, 1, 64),
+    KINT("render", "ms_steps", V_INT, render.ms_steps, 1, 4096),
     KINT("render", "sh_bands", V_INT, render.sh_bands, 1, 8),
     KINT("render", "steps", V_INT, render.steps, 1, 4096),
     KINT("render", "spp", V_INT, render.spp, 1, 1048576),
@@ -1358,6 +1359,7 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
     put(&b, "ms_grid = %d %d %d\n", s->render.ms_grid[0], s->render.ms_grid[1],
         s->render.ms_grid[2]);
     put(&b, "ms_orders = %d\n", s->render.ms_orders);
+    put(&b, "ms_steps = %d\n", s->render.ms_steps);
     put(&b, "rays = %d\n", s->render.rays);
     put(&b, "sh_bands = %d\n", s->render.sh_bands);
     put(&b, "steps = %d\n", s->render.steps);

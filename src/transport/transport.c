@@ -1200,7 +1200,6 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
     na.used = 0;
     for (c = 0; c < 3; c++) {
         seg_rec_init(&rv[c], kvol[c], dl);
-        seg_rec_init(&rm[c], ch(sig_t, c), dl);
         seg_rec_init(&rs[c], ksun[c], dl);
     }
     for (s = 0; s < steps; s++) {
@@ -1213,15 +1212,6 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             }
             vol_add(tr, p, seg, &na, acc);
         }
-        if (tr->ms_j != NULL) {
-            /* the light of two or more interactions scattered toward the
-             * eye, J(w_v), from the grid */
-            gr_real mj[3];
-            ms_interp(tr, p, ms_vi, ms_vw, mj);
-            for (c = 0; c < 3; c++) {
-                ms_acc[c] += mj[c] * seg_rec_next(&rm[c]);
-            }
-        }
         /* Eq. 10 with the exponentials integrated exactly over the step;
          * the visibility at the step's midpoint. */
         if (tr->sun_up) {
@@ -1230,6 +1220,26 @@ void gr_transport_pixel(const gr_transport *tr, gr_vec3 x, gr_vec3 d, gr_tr_rock
             gr_real vis = sun_vis(tr, p, (s * 5) % GR_TR_SUN_DIRS);
             for (c = 0; c < 3; c++) {
                 sun_acc[c] += vis * seg_rec_next(&rs[c]);
+            }
+        }
+    }
+    if (tr->ms_j != NULL) {
+        /* The light of two or more interactions scattered toward the eye,
+         * J(w_v), from the grid, read at render.ms_steps midpoints of
+         * their own, not at every step of the march: J is trilinear
+         * between nodes about 2 m apart, and the read (a stencil that
+         * skips the rock, then 8 corners x 4 views x 3 channels) is the
+         * march's costliest. docs/transport.md measures the quadrature. */
+        int ms_steps = tr->scene->render.ms_steps;
+        gr_real dm = lend / (gr_real)ms_steps;
+        for (c = 0; c < 3; c++) {
+            seg_rec_init(&rm[c], ch(sig_t, c), dm);
+        }
+        for (s = 0; s < ms_steps; s++) {
+            gr_real mj[3], l0 = dm * (gr_real)s, l1 = dm * (gr_real)(s + 1);
+            ms_interp(tr, gr_v3_madd(x, wv, GR_R(0.5) * (l0 + l1)), ms_vi, ms_vw, mj);
+            for (c = 0; c < 3; c++) {
+                ms_acc[c] += mj[c] * seg_rec_next(&rm[c]);
             }
         }
     }

@@ -171,9 +171,10 @@ static void test_error_keys(void **state)
                  "depth, floor_albedo)");
     expect_error("[render]\nbands = 4\n", GR_EFORMAT,
                  "scene.ini:2: unknown key 'bands' in [render] (known: method, threads, seed, "
-                 "floor_grid, volume_grid, rays, ms_grid, ms_orders, sh_bands, steps, spp, samples, "
+                 "floor_grid, volume_grid, rays, ms_grid, ms_orders, ms_steps, sh_bands, steps, spp, "
+                 "samples, "
                  "extent, interface, occlusion, occluded_reflection, sun_visibility, scatter_sky, "
-                 "scattering)");
+                 "...)");
     {
         /* A line too long for every key: the list ends at a key, in ", ...". */
         char text[200], want[300], x[121];

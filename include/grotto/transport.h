@@ -119,7 +119,7 @@ typedef struct gr_transport {
      * GR_TR_MS_DIRS floats, per channel; between them interpolated on the
      * disc of q = n (w_v.x, w_v.z)), per node of the bottom level the
      * floor's irradiance by light that has met something (ms_floor, 3
-     * floats), and a weight per node (ms_w, ms_wf: 0 inside the rock, 1 in
+     * floats), and a weight per node (ms_w: 0 inside the rock, 1 in
      * the water; interpolation skips the rock). The solver's state: J of
      * the current and the next order per node and cell (ms_jc, ms_jn,
      * 3 * GR_TR_MS_D floats), the irradiance on six axis normals of the
@@ -132,7 +132,7 @@ typedef struct gr_transport {
     int ms_nx, ms_nz, ms_ny, ms_orders;
     int ms_phase;    /* the solver's phase (ms_grid.c) */
     gr_vec3 sky_irr;
-    float *ms_j, *ms_floor, *ms_w, *ms_wf;
+    float *ms_j, *ms_floor, *ms_w;
     float *ms_jc, *ms_jn, *ms_ec, *ms_en, *ms_t, *ms_tab;
     float *ms_cube;  /* per node: the irradiance cube of the light that has met something */
     int32_t *ms_prim;

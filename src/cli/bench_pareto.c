@@ -77,6 +77,25 @@ static const pt_setting pt_full[] = {
     {"reference", "256 spp", 1, 256, {NULL, NULL}, 256, 1},
 };
 
+/* A scene with render.scattering = multiple (the glow) sweeps these too:
+ * the multiple-scattering grid's knobs, and single scattering itself as
+ * a point, measured against the glow's reference (the light it leaves
+ * out). The multiple part is part 7 (bt_part_names). */
+static const pt_setting pt_ms[] = {
+    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1},
+    {"scattering", "multiple", 0, 0, {"render.scattering=multiple", NULL}, 0, -1},
+    {"MS grid", "MS 8x16x6", 0, 0, {"render.ms_grid=8 16 6", NULL}, 768, 7},
+    {"MS grid", "MS 16x40x10", 0, 0, {"render.ms_grid=16 40 10", NULL}, 6400, 7},
+    {"MS grid", "MS 24x60x15", 0, 0, {"render.ms_grid=24 60 15", NULL}, 21600, 7},
+    {"MS orders", "2 orders", 0, 0, {"render.ms_orders=2", NULL}, 2, 7},
+    {"MS orders", "4 orders", 0, 0, {"render.ms_orders=4", NULL}, 4, 7},
+    {"MS orders", "6 orders", 0, 0, {"render.ms_orders=6", NULL}, 6, 7},
+    {"MS orders", "8 orders", 0, 0, {"render.ms_orders=8", NULL}, 8, 7},
+    {"MS steps", "MS 8 steps", 0, 0, {"render.ms_steps=8", NULL}, 8, 7},
+    {"MS steps", "MS 16 steps", 0, 0, {"render.ms_steps=16", NULL}, 16, 7},
+    {"MS steps", "MS 32 steps", 0, 0, {"render.ms_steps=32", NULL}, 32, 7},
+};
+
 /* --quick: a smoke test of the whole command (numbers meaningless). */
 static const pt_setting pt_quick[] = {
     {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3},
@@ -85,9 +104,12 @@ static const pt_setting pt_quick[] = {
     {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4},
     {"reference", "2 spp", 1, 2, {NULL, NULL}, 2, 1},
     {"reference", "8 spp", 1, 8, {NULL, NULL}, 8, 1},
+    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1},
+    {"MS grid", "MS 4x8x4", 0, 0, {"render.ms_grid=4 8 4", NULL}, 128, 7},
 };
+#define PT_QUICK_SINGLE 6 /* pt_quick's rows without its glow rows */
 
-#define PT_MAX_POINTS 64
+#define PT_MAX_POINTS 96
 #define PT_MAX_SCENES 16
 #define PT_MAX_SERIES 16
 
@@ -116,6 +138,10 @@ void cli_help_bench_pareto(void)
            "and DIR/pareto-SCENE-frame.svg and -total.svg, and DIR/convergence-SCENE.svg:\n"
            "each knob's error (of the part it drives) against its size (default DIR:\n"
            "build/pareto; docs/limits.md).\n"
+           "The scenes are rendered with single scattering (the paper's model) unless\n"
+           "--set render.scattering=multiple: then the multiple-scattering grid's knobs\n"
+           "(MS grid, orders, steps) and single scattering as a point are swept too, each\n"
+           "against the glow's reference (heavier: docs/bench.md gives a smaller size).\n"
            "--set applies to every scene. --quick: a smoke test (numbers meaningless).\n");
 }
 
@@ -518,8 +544,9 @@ int cli_bench_pareto(int argc, char **argv)
     const char *out = "build/pareto", *cache = "build/pareto-cache";
     const char *sets[256];
     int n_scenes = 0, n_sets = 0, i = 0, quick = 0, runs = 3, ref_spp = 4096, w = 160, h = 120;
-    int all = 1, sc = 0, np_set = 0;
-    const pt_setting *settings = pt_full;
+    int all = 1, sc = 0, np_set = 0, np_single = 0, np_all = 0;
+    static pt_setting all_set[PT_MAX_POINTS];
+    const pt_setting *settings = all_set;
     char csv_path[4096];
     bench_buf csv;
     struct stat sb;
@@ -573,10 +600,15 @@ int cli_bench_pareto(int argc, char **argv)
             scenes[n_scenes++] = defaults[i];
         }
     }
-    np_set = (int)(sizeof pt_full / sizeof pt_full[0]);
+    /* the sweep: pt_full, then pt_ms for the scenes with the glow */
+    np_single = (int)(sizeof pt_full / sizeof pt_full[0]);
+    np_all = np_single + (int)(sizeof pt_ms / sizeof pt_ms[0]);
+    memcpy(all_set, pt_full, sizeof pt_full);
+    memcpy(&all_set[np_single], pt_ms, sizeof pt_ms);
     if (quick) {
-        settings = pt_quick;
-        np_set = (int)(sizeof pt_quick / sizeof pt_quick[0]);
+        np_single = PT_QUICK_SINGLE;
+        np_all = (int)(sizeof pt_quick / sizeof pt_quick[0]);
+        memcpy(all_set, pt_quick, sizeof pt_quick);
         runs = 1;
         ref_spp = 32;
         w = 32;
@@ -586,7 +618,7 @@ int cli_bench_pareto(int argc, char **argv)
     if (stat(out, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         return cli_fail(GR_EIO, "--out: the directory cannot be made");
     }
-    csv.cap = 4096u + (size_t)n_scenes * (size_t)np_set * 512u;
+    csv.cap = 4096u + (size_t)n_scenes * (size_t)np_all * 512u;
     csv.len = 0;
     csv.overflow = 0;
     csv.p = (char *)cli_malloc(csv.cap);
@@ -613,6 +645,8 @@ int cli_bench_pareto(int argc, char **argv)
         memset(&o, 0, sizeof o);
         memset(&world, 0, sizeof world);
         o.path = scenes[sc];
+        /* the paper's model unless a --set asks for the glow */
+        o.sets[o.n_sets++] = "render.scattering=single";
         for (i = 0; i < n_sets; i++) {
             o.sets[o.n_sets++] = sets[i];
         }
@@ -621,6 +655,7 @@ int cli_bench_pareto(int argc, char **argv)
         }
         scene_name(o.path, name, sizeof name);
         st = bt_load(&o, &s, &world, &all, &err);
+        np_set = (st == GR_OK && s.render.multiple) ? np_all : np_single;
         if (st == GR_OK) {
             ref = converged(&s, &world, w, h, ref_spp, all, cache, &err);
             st = (ref == NULL) ? err.code : GR_OK;

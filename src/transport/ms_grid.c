@@ -71,8 +71,7 @@
 #define MS_CLEAN 0x80000000u     /* ms_conn: all eight corners in the water, all pairs clear */
 
 /* ms_tab's parts, in floats */
-#define TAB_DIR 0                                   /* D x 3: cell centres */
-#define TAB_REFL (TAB_DIR + (3 * GR_TR_MS_D))       /* D: Fresnel from below */
+#define TAB_REFL 0                                  /* D: Fresnel from below */
 #define TAB_FACE (TAB_REFL + GR_TR_MS_D)            /* D x 6: cube weights */
 #define TAB_PM (TAB_FACE + (6 * GR_TR_MS_D))        /* D x D: cell to cell */
 #define TAB_PV (TAB_PM + (GR_TR_MS_D * GR_TR_MS_D)) /* views x D */
@@ -169,7 +168,7 @@ static gr_real phase_avg(const gr_transport *tr, int i, gr_vec3 d)
 static void tables_item(gr_transport *tr, int i)
 {
     float *t = tr->ms_tab;
-    gr_vec3 sub[MS_SUB * MS_SUB], c = cell_dir(i, -1, -1);
+    gr_vec3 sub[MS_SUB * MS_SUB];
     gr_real dw = domega(), row = GR_R(0.0), r = GR_R(0.0), fw[6] = {0, 0, 0, 0, 0, 0};
     int u = 0, j = 0, k = 0, f = 0, ns = MS_SUB * MS_SUB;
     for (u = 0; u < ns; u++) {
@@ -181,9 +180,6 @@ static void tables_item(gr_transport *tr, int i)
             fw[f] += gr_maxr(d, GR_R(0.0));
         }
     }
-    t[TAB_DIR + (3 * i) + 0] = (float)c.x;
-    t[TAB_DIR + (3 * i) + 1] = (float)c.y;
-    t[TAB_DIR + (3 * i) + 2] = (float)c.z;
     /* Fresnel from below (or, going down, at the mirror image), averaged
      * over the cell's band finely: the critical angle cuts a band, and
      * MS_SUB samples put it a quarter band off, which at equilibrium left
@@ -324,22 +320,6 @@ static gr_vec3 node_pos(const gr_transport *tr, size_t m, int *lev)
     return p;
 }
 
-/* Grid coordinate of v in [a, b] with n nodes, clamped to the edge. */
-static void ms_cell(gr_real v, gr_real a, gr_real b, int n, int *i, gr_real *f)
-{
-    gr_real t = (v - a) / (b - a) * (gr_real)(n - 1);
-    if (!(t > GR_R(0.0))) {
-        t = GR_R(0.0);
-    }
-    if (t >= (gr_real)(n - 1)) {
-        *i = n - 2;
-        *f = GR_R(1.0);
-        return;
-    }
-    *i = (int)t;
-    *f = t - (gr_real)*i;
-}
-
 static int sub_index(int a, int b) { return (a < b) ? a : b; }
 
 /* The bit of the pair of cell corners (a, b), a != b, in a node's
@@ -364,9 +344,9 @@ int gr__tr_ms_stencil_at(const gr_transport *tr, gr_vec3 p, size_t *nd, gr_real 
     gr_real fx = 0, fz = 0, fy = 0, ws = GR_R(0.0), w8[8], wb = GR_R(0.0);
     size_t plane = plane_of(tr), base = 0, k8[8];
     uint32_t conn = 0, sub = 0;
-    ms_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
-    ms_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
-    ms_cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &iy, &fy);
+    gr__tr_cell(p.x, tr->x0, tr->x1, tr->ms_nx, &ix, &fx);
+    gr__tr_cell(p.z, tr->z0, tr->z1, tr->ms_nz, &iz, &fz);
+    gr__tr_cell(-p.y, GR_R(0.0), tr->depth, tr->ms_ny, &iy, &fy);
     base = ((size_t)iy * plane) + (size_t)(iz * tr->ms_nx) + (size_t)ix;
     conn = tr->ms_conn[base];
     if (conn & MS_CLEAN) {
@@ -610,7 +590,6 @@ static void sources_item(gr_transport *tr, const gr_sky *sky, size_t m)
     tr->ms_w[m] = w;
     tr->ms_conn[m] = cell_conn(tr, m);
     if (lev == tr->ms_ny - 1) {
-        tr->ms_wf[r] = w;
         for (c = 0; c < 3; c++) {
             tr->ms_floor[(r * 3u) + (size_t)c] = 0.0f;
         }
@@ -773,7 +752,6 @@ static void order_item(gr_transport *tr, size_t m)
     gr_real h0 = GR_R(0.75) * gr_minr(gr_minr((tr->x1 - tr->x0) / (gr_real)(tr->ms_nx - 1),
                                               (tr->z1 - tr->z0) / (gr_real)(tr->ms_nz - 1)),
                                       tr->depth / (gr_real)(tr->ms_ny - 1));
-    gr_real tail = GR_R(1.0);
     int last = (tr->ms_phase == PH_ORDER0 + tr->ms_orders - 1);
     if (!(tr->ms_w[m] > 0.0f)) {
         for (k = 0; k < 3u * GR_TR_MS_D; k++) {
@@ -816,7 +794,7 @@ static void order_item(gr_transport *tr, size_t m)
         ss[1] = tr->sigma_s.y;
         ss[2] = tr->sigma_s.z;
         for (c = 0; c < 3; c++) {
-            tl[c] = last ? GR_R(1.0) / (GR_R(1.0) - gr_clampr(rho[c], GR_R(0.0), MS_TAIL_MAX)) : tail;
+            tl[c] = last ? GR_R(1.0) / (GR_R(1.0) - gr_clampr(rho[c], GR_R(0.0), MS_TAIL_MAX)) : GR_R(1.0);
         }
         for (k = 0; k < (size_t)GR_TR_MS_DIRS; k++) {
             const float *pv = &tab[TAB_PV + (k * GR_TR_MS_D)];

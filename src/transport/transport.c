@@ -52,7 +52,7 @@ static uint64_t ms_floats(const tr_layout *lo)
     if (lo->ms_v == 0) {
         return 0;
     }
-    return (lo->ms_v * (3u * GR_TR_MS_DIRS + 1u)) + (lo->ms_f * 4u) +
+    return (lo->ms_v * (3u * GR_TR_MS_DIRS + 1u)) + (lo->ms_f * 3u) +
            (lo->ms_v * ((2u * 3u * GR_TR_MS_D) + 36u + (3u * GR_TR_MS_D) + 1u + (GR_TR_MS_SUBCELLS / 4u) + 18u)) +
            (uint64_t)gr__tr_ms_tab_floats();
 }
@@ -297,7 +297,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->ms_nz = s->render.ms_grid[1];
     tr->ms_ny = s->render.ms_grid[2];
     tr->ms_orders = s->render.ms_orders;
-    tr->ms_j = tr->ms_floor = tr->ms_w = tr->ms_wf = NULL;
+    tr->ms_j = tr->ms_floor = tr->ms_w = NULL;
     tr->ms_jc = tr->ms_jn = tr->ms_ec = tr->ms_en = tr->ms_t = tr->ms_tab = NULL;
     tr->ms_prim = NULL;
     tr->ms_conn = NULL;
@@ -311,8 +311,7 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
         tr->ms_j = m;
         tr->ms_floor = m + (size_t)lo.ms_v * (3u * GR_TR_MS_DIRS);
         tr->ms_w = tr->ms_floor + (size_t)lo.ms_f * 3u;
-        tr->ms_wf = tr->ms_w + (size_t)lo.ms_v;
-        tr->ms_jc = tr->ms_wf + (size_t)lo.ms_f;
+        tr->ms_jc = tr->ms_w + (size_t)lo.ms_v;
         tr->ms_jn = tr->ms_jc + dv;
         tr->ms_ec = tr->ms_jn + dv;
         tr->ms_en = tr->ms_ec + (size_t)lo.ms_v * 18u;
@@ -895,30 +894,13 @@ uint64_t gr_transport_key(const gr_transport *tr)
 
 /* ---- the per-pixel fast path ---- */
 
-/* Grid coordinate of v in [a, b] with n nodes: cell index and fraction,
- * clamped to the grid (beyond the extent the edge's values hold). */
-static void cell(gr_real v, gr_real a, gr_real b, int n, int *i, gr_real *f)
-{
-    gr_real t = (v - a) / (b - a) * (gr_real)(n - 1);
-    if (!(t > GR_R(0.0))) {
-        t = GR_R(0.0);
-    }
-    if (t >= (gr_real)(n - 1)) {
-        *i = n - 2;
-        *f = GR_R(1.0);
-        return;
-    }
-    *i = (int)t;
-    *f = t - (gr_real)*i;
-}
-
 static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *out)
 {
     int ix = 0, iz = 0, k = 0, m = 3 * tr->nc;
     gr_real fx = 0, fz = 0;
     const float *a, *b, *c, *d;
-    cell(x, tr->x0, tr->x1, tr->fnx, &ix, &fx);
-    cell(z, tr->z0, tr->z1, tr->fnz, &iz, &fz);
+    gr__tr_cell(x, tr->x0, tr->x1, tr->fnx, &ix, &fx);
+    gr__tr_cell(z, tr->z0, tr->z1, tr->fnz, &iz, &fz);
     a = &tr->floor_e[(size_t)((iz * tr->fnx) + ix) * (size_t)m];
     b = a + m;
     c = a + ((size_t)tr->fnx * (size_t)m);
@@ -1017,9 +999,9 @@ static void vol_add(const gr_transport *tr, gr_vec3 p, const gr_real *seg, node_
     int ix = 0, iz = 0, iy = 0, q = 0;
     gr_real fx = 0, fz = 0, fy = 0;
     uint32_t plane = (uint32_t)(tr->vnx * tr->vnz);
-    cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
-    cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
-    cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    gr__tr_cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
+    gr__tr_cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
+    gr__tr_cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
@@ -1060,9 +1042,9 @@ static gr_real sun_vis(const gr_transport *tr, gr_vec3 p, int j)
     if (!tr->sun_up) {
         return GR_R(0.0);
     }
-    cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
-    cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
-    cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    gr__tr_cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
+    gr__tr_cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
+    gr__tr_cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
     o = ((size_t)iy * plane) + (size_t)((iz * tr->vnx) + ix);
     a = v[o] + (fx * (v[o + 1] - v[o]));
     b = v[o + (size_t)tr->vnx] + (fx * (v[o + (size_t)tr->vnx + 1] - v[o + (size_t)tr->vnx]));

@@ -31,6 +31,23 @@ static GR_INLINE gr_real gr__tr_lerp(gr_real a, gr_real b, int i, int n)
 {
     return a + ((b - a) * (gr_real)i / (gr_real)(n - 1));
 }
+/* Grid coordinate of v in [a, b] with n nodes: cell index *i and
+ * fraction *f, clamped to the grid (beyond the extent the edge's values
+ * hold). Every grid of transport/ reads through it. */
+static GR_INLINE void gr__tr_cell(gr_real v, gr_real a, gr_real b, int n, int *i, gr_real *f)
+{
+    gr_real t = (v - a) / (b - a) * (gr_real)(n - 1);
+    if (!(t > GR_R(0.0))) {
+        t = GR_R(0.0);
+    }
+    if (t >= (gr_real)(n - 1)) {
+        *i = n - 2;
+        *f = GR_R(1.0);
+        return;
+    }
+    *i = (int)t;
+    *f = t - (gr_real)*i;
+}
 /* The refracted sun's irradiance after l metres of water, times k (the
  * cosine on the surface, and the visibility): per channel
  * sun_e k exp(-sigma_t l). */

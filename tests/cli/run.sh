@@ -745,6 +745,13 @@ awk -F, 'NR > 1 { n++; sc[n] = $1; t[n] = $5; e[n] = $10; f[n] = $(NF - 1) }
               if (j != i && sc[j] == sc[i] && t[j] > 0 && e[j] > 0 && t[j] <= t[i] && e[j] <= e[i] &&
                   (t[j] < t[i] || e[j] < e[i])) bad = 1
           exit bad }' "$T/pareto/pareto.csv" && ok || bad "bench pareto: a point on the front is dominated"
+# With the glow the sweep adds the multiple-scattering knobs and single
+# scattering as a point; without it (the default above) it does not.
+grep -q ',scattering,' "$T/pareto/pareto.csv" && bad "bench pareto: single-scattering scenes swept the glow's knobs" || ok
+expect 0 '' -- $G bench pareto builtin --quick --out "$T/pglow" --cache "$T/pcache" --set render.scattering=multiple $MSQ
+[ "$(grep -c . "$T/pglow/pareto.csv")" -eq 9 ] && ok || bad "bench pareto: the glow's CSV has not 8 rows and a header"
+grep -q '^builtin,scattering,single,' "$T/pglow/pareto.csv" && grep -q '^builtin,MS grid,MS 4x8x4,' "$T/pglow/pareto.csv" \
+    && ok || bad "bench pareto: the glow's sweep lacks single scattering or the MS grid"
 
 echo "cli: $pass passed, $failed failed"
 [ "$failed" -eq 0 ]

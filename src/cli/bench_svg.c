@@ -20,9 +20,11 @@
 #define SVG_T 44
 #define SVG_B 64
 
+/* 14 colours: a sweep with the glow's knobs has 12 series */
 static const char *const svg_colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-#define SVG_N_COLOURS 10
+                                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+                                          "#000080", "#b8860b", "#006400", "#ff00ff"};
+#define SVG_N_COLOURS (int)(sizeof svg_colours / sizeof svg_colours[0])
 
 void bench_put(bench_buf *b, const char *fmt, ...)
 {

@@ -122,6 +122,9 @@ typedef struct gr_renderer {
     int sub_w, sub_h, band_rows;
     gr_gbuffer *gbs;         /* one a thread */
     gr_image *bands;         /* one band image a thread (gr_renderer_frame_bands) */
+    unsigned char *keep;     /* per thread keep_bytes: render.transmission_tol's
+                                rows (NULL: every pixel marches) */
+    size_t keep_bytes;
     double *raster_s, *shade_s; /* per thread */
     gr_error *fail;          /* per thread: its band's failure, if any */
     int *fail_band;          /* and that band */

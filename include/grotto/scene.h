@@ -160,6 +160,9 @@ typedef struct gr_render_desc {
     int ms_orders;        /* orders of scattering gathered on it, 1..64 */
     int ms_steps;         /* samples of that grid along the refracted view
                              ray (the frame), 1..4096 */
+    gr_real transmission_tol; /* 0..1: a pixel between two neighbours whose
+                             transmitted parts agree within this fraction
+                             takes their mean (0: every pixel marches) */
     int sh_bands;         /* SH bands L (L^2 coefficients), 1..8 */
     int steps;            /* samples along the refracted view ray, 1..4096 */
     int spp;              /* reference: samples per integral, 1..1048576 */

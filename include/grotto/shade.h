@@ -171,6 +171,20 @@ GR_API void gr_shader_render_rows_into(const gr_shader *fl, int y0, int y1, gr_i
 GR_API void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb,
                                      gr_image *rows, int y_first);
 
+/* Bytes of the scratch the two calls below need for an image width
+ * pixels wide (two rows of transmitted parts; aligned as for floats). */
+GR_API size_t gr_shader_blocks_size(int width);
+
+/* gr_shader_shade_gbuffer_into where render.transmission_tol > 0 (the
+ * fast transport, S = 1): in the band's rows, a pixel between two
+ * neighbours whose transmitted parts agree within tol takes their mean
+ * instead of marching its own ray (shader.c says the rule; its bits depend
+ * only on the band, so bands must be the same for any thread count).
+ * keep: gr_shader_blocks_size(rows->width) bytes of the caller's. With tol
+ * 0, S > 1, the reference or keep NULL: gr_shader_shade_gbuffer_into. */
+GR_API void gr_shader_shade_gbuffer_blocks(const gr_shader *fl, const gr_gbuffer *gb,
+                                           gr_image *rows, int y_first, void *keep);
+
 /* Everything one pixel shows, in parts (what the AOVs pick from). */
 typedef struct gr_shader_pixel {
     gr_tr_parts w; /* water: R L_R and the transmitted parts (zero if none) */
@@ -183,6 +197,12 @@ typedef struct gr_shader_pixel {
  * ray-cast path, as gr_shader_render_rows at S = 1; one ray whatever
  * render.samples; for measurements). */
 GR_API void gr_shader_pixel_parts(const gr_shader *fl, int x, int y, gr_shader_pixel *out);
+
+/* The parts of rows [y0, y1) along camera rays, as gr_shader_pixel_parts,
+ * with the rule of gr_shader_shade_gbuffer_blocks over those rows, into
+ * out[(y - y0) * width + x] (for measurements: pass the frame's bands). */
+GR_API void gr_shader_parts_rows(const gr_shader *fl, int y0, int y1, gr_shader_pixel *out,
+                                 void *keep);
 
 /* Radiance along one camera ray (for tests and probes). */
 GR_API gr_vec3 gr_shader_radiance(const gr_shader *fl, const gr_ray *ray);

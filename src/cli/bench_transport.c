@@ -120,18 +120,21 @@ gr_status bt_setup(bt_ctx *c, int w, int h, int threads, double *pre_s, gr_error
 }
 
 /* Every pixel's parts into px[w * h]. */
+/* Every pixel's parts along camera rays, in the frame's bands of 16 rows
+ * (render.transmission_tol's rule runs per band, as in the frame). */
 void bt_parts(const bt_ctx *c, int w, int h, int threads, gr_shader_pixel *px)
 {
-    int y = 0;
+    int b = 0, nb = (h + 15) / 16;
+    size_t kb = gr_shader_blocks_size(w);
     (void)threads;
 #if GR_OPENMP
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
 #endif
-    for (y = 0; y < h; y++) {
-        int x = 0;
-        for (x = 0; x < w; x++) {
-            gr_shader_pixel_parts(&c->r.fl, x, y, &px[(size_t)y * (size_t)w + (size_t)x]);
-        }
+    for (b = 0; b < nb; b++) {
+        int y0 = 16 * b, y1 = (y0 + 16 < h) ? (y0 + 16) : h;
+        void *keep = malloc(kb);
+        gr_shader_parts_rows(&c->r.fl, y0, y1, &px[(size_t)y0 * (size_t)w], keep);
+        free(keep); /* NULL (no memory): every pixel marches, as tol 0 */
     }
 }
 

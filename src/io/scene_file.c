@@ -185,6 +185,7 @@ static const key_def keys[] = {
     KENUM("render", "sun_visibility", SP_SUN_VIS, "map, traced, grid"),
     KENUM("render", "scatter_sky", SP_SCATTER_SKY, "table, triple"),
     KENUM("render", "scattering", SP_SCATTERING, "single, multiple"),
+    KREAL("render", "transmission_tol", V_REAL, SP_NONE, render.transmission_tol, 0.0f, 1.0f, 0, 0),
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -1382,6 +1383,11 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
         s->render.sun_grid ? "grid" : (s->render.sun_map ? "map" : "traced"));
     put(&b, "scatter_sky = %s\n", s->render.scatter_triple ? "triple" : "table");
     put(&b, "scattering = %s\n", s->render.multiple ? "multiple" : "single");
+    {
+        char t[32];
+        real_text(s->render.transmission_tol, t, sizeof t);
+        put(&b, "transmission_tol = %s\n", t);
+    }
     return b.len;
 }
 

@@ -92,7 +92,7 @@ typedef struct plan {
     size_t o_gbs, o_bands;    /* the arrays of structs */
     size_t o_frame;           /* from here: per thread buffers, or the BVH scratch */
     size_t gb_bytes, band_bytes;
-    size_t o_gb_mem, o_band_mem;
+    size_t o_gb_mem, o_band_mem, o_keep, keep_bytes; /* keep: render.transmission_tol's rows */
     size_t o_sidx, o_rowband, o_spos, o_snrm, o_sxf; /* the grid's strips (frame) */
     int n_threads, sub_w, sub_h, band_rows, raster, transport;
     size_t total;
@@ -227,6 +227,16 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
     p->o_band_mem = l.n;
     for (i = 0; i < p->n_threads; i++) {
         (void)take(&l, p->band_bytes);
+    }
+    /* per thread two rows of transmitted parts, where pixels may take
+     * their neighbours' mean (the raster path at S = 1) */
+    p->keep_bytes = 0;
+    if (p->raster && s->render.samples == 1 && s->render.transmission_tol > 0.0f) {
+        p->keep_bytes = (gr_shader_blocks_size(s->image.width) + (ALIGN - 1u)) & ~(size_t)(ALIGN - 1u);
+    }
+    p->o_keep = l.n;
+    for (i = 0; i < p->n_threads && p->keep_bytes > 0; i++) {
+        (void)take(&l, p->keep_bytes);
     }
     if (p->raster) {
         /* a strip's triangles (the same for every strip), each row of
@@ -421,6 +431,8 @@ gr_status gr_renderer_init(gr_renderer *r, const gr_renderer_desc *desc, void *m
     r->sub_w = p.sub_w;
     r->sub_h = p.sub_h;
     r->band_rows = p.raster ? p.band_rows : BAND_ROWS;
+    r->keep = (p.keep_bytes > 0) ? (unsigned char *)(m + p.o_keep) : NULL;
+    r->keep_bytes = p.keep_bytes;
     for (i = 0; i < p.n_threads; i++) {
         r->bands[i].width = s->image.width;
         r->bands[i].height = p.raster ? (p.band_rows / s->render.samples) : BAND_ROWS;
@@ -746,7 +758,9 @@ static void band_item(void *ctx, uint32_t i, int me)
         tb = now(r);
         r->raster_s[me] += tb - ta;
         if (st == GR_OK) {
-            gr_shader_shade_gbuffer_into(&r->fl, &r->gbs[me], out, y_first);
+            gr_shader_shade_gbuffer_blocks(&r->fl, &r->gbs[me], out, y_first,
+                                           (r->keep != NULL) ? (void *)(r->keep + ((size_t)me * r->keep_bytes))
+                                                             : NULL);
             r->shade_s[me] += now(r) - tb;
         } else if (r->fail[me].code == GR_OK || b < r->fail_band[me]) {
             r->fail[me] = e;

@@ -425,14 +425,14 @@ static void px_zero(px_parts *o)
  * about the horizontal. For a flat sea neither happens. key: the pixel,
  * for the reference's random numbers. */
 static void water_radiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d, uint64_t key,
-                           px_parts *o)
+                           int with_tr, px_parts *o)
 {
     gr_real c = -gr_v3_dot(d, n);
     gr_vec3 r = gr_reflect(d, n), lr;
     gr_ray refl;
     int rock = 0;
     o->water = 1;
-    if (fl->tr != NULL) {
+    if (fl->tr != NULL && with_tr) {
         gr_vec3 x = gr_v3(p.x, 0.0f, p.z);
         if (fl->reference) {
             gr_transport_reference(fl->tr, fl->sky, x, d, fl->spp, key, rock_below, fl, &o->w);
@@ -469,7 +469,8 @@ void gr_shader_set_transport(gr_shader *fl, const gr_transport *tr, int referenc
     fl->spp = (spp > 0) ? spp : 1;
 }
 
-static void radiance_parts(const gr_shader *fl, const gr_ray *ray, uint64_t key, px_parts *o)
+static void radiance_parts(const gr_shader *fl, const gr_ray *ray, uint64_t key, int with_tr,
+                           px_parts *o)
 {
     gr_real t_water = GR_SHADER_FAR;
     gr_hit h;
@@ -497,7 +498,7 @@ static void radiance_parts(const gr_shader *fl, const gr_ray *ray, uint64_t key,
              * surface for where the view ray meets the water. */
             gr_waves_sample(fl->waves, p.x, p.z, NULL, &n);
         }
-        water_radiance(fl, p, n, gr_v3_normalize(ray->dir), key, o);
+        water_radiance(fl, p, n, gr_v3_normalize(ray->dir), key, with_tr, o);
         return;
     }
     o->other = trace_above(fl, ray, &rock);
@@ -545,7 +546,7 @@ static gr_vec3 pick(const gr_shader *fl, const px_parts *o)
 gr_vec3 gr_shader_radiance(const gr_shader *fl, const gr_ray *ray)
 {
     px_parts o;
-    radiance_parts(fl, ray, 0, &o);
+    radiance_parts(fl, ray, 0, 1, &o);
     return pick(fl, &o);
 }
 
@@ -568,25 +569,31 @@ static gr_vec3 mean_of(gr_vec3 sum, int s)
 /* Sample (x, y) of the sample grid (pixel (x, y) at S = 1) from the
  * G-buffer band gb; row_w samples a row (the key of the random numbers is
  * the sample's index in the grid). */
-static GR_INLINE gr_vec3 gb_sample(const gr_shader *fl, const gr_gbuffer *gb, int x, int y,
-                         uint64_t row_w)
+static GR_INLINE void gb_parts(const gr_shader *fl, const gr_gbuffer *gb, int x, int y,
+                               uint64_t row_w, int with_tr, px_parts *o)
 {
     size_t k = ((size_t)(y - gb->y0) * (size_t)gb->width) + (size_t)x;
     gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
     uint64_t key = ((uint64_t)y * row_w) + (uint64_t)x;
-    px_parts o;
-    px_zero(&o);
+    px_zero(o);
     if (gb->what[k] == GR_GB_ROCK && gb->id[k] < fl->mesh->n_tris) {
-        o.rock = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
+        o->rock = rock_radiance(fl, gb->pos[k], gb->id[k], gb->u[k], gb->v[k], r.dir);
     } else if (gb->what[k] == GR_GB_WATER && r.org.y > GR_R(0.0)) {
         gr_vec3 n = gb->nrm[k];
         if (gb->flags[k] & GR_GB_BACK) {
             n = gr_v3_scale(n, GR_R(-1.0));
         }
-        water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir, key, &o);
+        water_radiance(fl, gb->pos[k], gr_v3_normalize(n), r.dir, key, with_tr, o);
     } else {
-        radiance_parts(fl, &r, key, &o);
+        radiance_parts(fl, &r, key, with_tr, o);
     }
+}
+
+static GR_INLINE gr_vec3 gb_sample(const gr_shader *fl, const gr_gbuffer *gb, int x, int y,
+                                   uint64_t row_w)
+{
+    px_parts o;
+    gb_parts(fl, gb, x, y, row_w, 1, &o);
     return pick(fl, &o);
 }
 
@@ -621,6 +628,213 @@ void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb, gr_
     }
 }
 
+/* ---- The transmitted light between neighbours (render.transmission_tol) ----
+ *
+ * Under the water the light is smooth across the image except where the
+ * view ray's end changes (rock against floor, a shadow's edge on the
+ * floor, a shaft's edge), so most pixels need not march their own ray. In
+ * a run of rows [y0, y1) (a band: the rule starts anew in every band, so
+ * its bits do not depend on threads), rows y0, y0 + 2, ... compute the
+ * pixels at even x and give an odd x the mean of its two neighbours when
+ * those agree; the rows between take the mean of the rows above and below
+ * when they agree; every other pixel marches its own ray, as does every
+ * pixel of a band's last row when it has no row below. Two neighbours
+ * agree when every transmitted part (floor sun and sky, scattered sun and
+ * sky, rock below, multiple) differs by at most tol times their mean
+ * transmitted light, in every channel: an edge between them fails it
+ * (docs/transport.md measures what the rule costs and saves). The
+ * reflection, the rock and the sky are every pixel's own. */
+
+typedef struct keep_px {
+    gr_tr_parts w;
+    int ok; /* the pixel sees the water and w's transmitted parts are set */
+} keep_px;
+
+typedef void (*blk_src)(const gr_shader *fl, const void *src, int x, int y, int with_tr,
+                        px_parts *o);
+typedef void (*blk_emit)(void *dst, int x, int y, const px_parts *o);
+
+size_t gr_shader_blocks_size(int width)
+{
+    return (width > 0) ? 2u * (size_t)width * sizeof(keep_px) : 0u;
+}
+
+static int part_agree(gr_vec3 a, gr_vec3 b, gr_vec3 lim)
+{
+    return gr_absr(a.x - b.x) <= lim.x && gr_absr(a.y - b.y) <= lim.y &&
+           gr_absr(a.z - b.z) <= lim.z;
+}
+
+static gr_vec3 tr_sum(const gr_tr_parts *w)
+{
+    return gr_v3_add(gr_v3_add(gr_v3_add(w->floor_sun, w->floor_sky), gr_v3_add(w->scat_sun, w->scat_sky)),
+                     gr_v3_add(w->rock_below, w->multi));
+}
+
+static int tr_agree(const keep_px *a, const keep_px *b, gr_real tol)
+{
+    gr_vec3 lim;
+    if (!a->ok || !b->ok) {
+        return 0;
+    }
+    lim = gr_v3_scale(gr_v3_add(tr_sum(&a->w), tr_sum(&b->w)), GR_R(0.5) * tol);
+    return part_agree(a->w.floor_sun, b->w.floor_sun, lim) &&
+           part_agree(a->w.floor_sky, b->w.floor_sky, lim) &&
+           part_agree(a->w.scat_sun, b->w.scat_sun, lim) &&
+           part_agree(a->w.scat_sky, b->w.scat_sky, lim) &&
+           part_agree(a->w.rock_below, b->w.rock_below, lim) && part_agree(a->w.multi, b->w.multi, lim);
+}
+
+static gr_vec3 v3_mean(gr_vec3 a, gr_vec3 b) { return gr_v3_scale(gr_v3_add(a, b), GR_R(0.5)); }
+
+/* Pixel (x, y): between neighbours a and b when they agree, else its own
+ * march; its transmitted parts kept in *k. */
+static void blk_pixel(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
+                      int x, int y, const keep_px *a, const keep_px *b, gr_real tol, keep_px *k)
+{
+    px_parts o;
+    if (a != NULL && b != NULL && tr_agree(a, b, tol)) {
+        src(fl, sc, x, y, 0, &o);
+        if (o.water) {
+            o.w.floor_sun = v3_mean(a->w.floor_sun, b->w.floor_sun);
+            o.w.floor_sky = v3_mean(a->w.floor_sky, b->w.floor_sky);
+            o.w.scat_sun = v3_mean(a->w.scat_sun, b->w.scat_sun);
+            o.w.scat_sky = v3_mean(a->w.scat_sky, b->w.scat_sky);
+            o.w.rock_below = v3_mean(a->w.rock_below, b->w.rock_below);
+            o.w.multi = v3_mean(a->w.multi, b->w.multi);
+        }
+    } else {
+        src(fl, sc, x, y, 1, &o);
+    }
+    k->w = o.w;
+    k->ok = o.water;
+    emit(dst, x, y, &o);
+}
+
+/* A computed row: even x march, odd x between their neighbours. */
+static void blk_row(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
+                    int w, int y, gr_real tol, keep_px *k)
+{
+    int x = 0;
+    for (x = 0; x < w; x += 2) {
+        blk_pixel(fl, src, sc, emit, dst, x, y, NULL, NULL, tol, &k[x]);
+    }
+    for (x = 1; x < w; x += 2) {
+        const keep_px *r = (x + 1 < w) ? &k[x + 1] : NULL;
+        blk_pixel(fl, src, sc, emit, dst, x, y, &k[x - 1], r, tol, &k[x]);
+    }
+}
+
+static void blk_rows(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
+                     int w, int y0, int y1, void *keep)
+{
+    keep_px *a = (keep_px *)keep, *b = a + w, *t = NULL, mid;
+    gr_real tol = fl->scene->render.transmission_tol;
+    int y = y0, x = 0;
+    if (y0 >= y1) {
+        return;
+    }
+    blk_row(fl, src, sc, emit, dst, w, y0, tol, a);
+    for (y = y0 + 2; y < y1; y += 2) {
+        blk_row(fl, src, sc, emit, dst, w, y, tol, b);
+        for (x = 0; x < w; x++) {
+            blk_pixel(fl, src, sc, emit, dst, x, y - 1, &a[x], &b[x], tol, &mid);
+        }
+        t = a;
+        a = b;
+        b = t;
+    }
+    if (y == y1) {
+        /* the band's last row, with no row below */
+        blk_row(fl, src, sc, emit, dst, w, y1 - 1, tol, b);
+    }
+}
+
+static int blocks_on(const gr_shader *fl)
+{
+    return fl->tr != NULL && !fl->reference && fl->samples == 1 &&
+           fl->scene->render.transmission_tol > GR_R(0.0);
+}
+
+typedef struct gb_dst {
+    const gr_shader *fl;
+    gr_image *rows;
+    int y_first;
+} gb_dst;
+
+static void gb_src(const gr_shader *fl, const void *src, int x, int y, int with_tr, px_parts *o)
+{
+    gb_parts(fl, (const gr_gbuffer *)src, x, y, (uint64_t)fl->cam.width, with_tr, o);
+}
+
+static void gb_emit(void *dst, int x, int y, const px_parts *o)
+{
+    gb_dst *d = (gb_dst *)dst;
+    put_px(d->rows, x, y, d->y_first, pick(d->fl, o));
+}
+
+void gr_shader_shade_gbuffer_blocks(const gr_shader *fl, const gr_gbuffer *gb, gr_image *rows,
+                                    int y_first, void *keep)
+{
+    int y_end = y_first + rows->height, y0 = 0, y1 = 0, w = rows->width;
+    gb_dst d;
+    if (!blocks_on(fl) || keep == NULL) {
+        gr_shader_shade_gbuffer_into(fl, gb, rows, y_first);
+        return;
+    }
+    if (y_end > fl->cam.height) {
+        y_end = fl->cam.height;
+    }
+    if (gb->width < w) {
+        w = gb->width;
+    }
+    y0 = (gb->y0 > y_first) ? gb->y0 : y_first;
+    y1 = (gb->y1 < y_end) ? gb->y1 : y_end;
+    d.fl = fl;
+    d.rows = rows;
+    d.y_first = y_first;
+    blk_rows(fl, gb_src, gb, gb_emit, &d, w, y0, y1, keep);
+}
+
+typedef struct parts_dst {
+    gr_shader_pixel *out;
+    int width, y0;
+} parts_dst;
+
+static void ray_src(const gr_shader *fl, const void *src, int x, int y, int with_tr, px_parts *o)
+{
+    gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+    (void)src;
+    radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, with_tr, o);
+}
+
+static void parts_emit(void *dst, int x, int y, const px_parts *o)
+{
+    parts_dst *d = (parts_dst *)dst;
+    d->out[((size_t)(y - d->y0) * (size_t)d->width) + (size_t)x] = *o;
+}
+
+void gr_shader_parts_rows(const gr_shader *fl, int y0, int y1, gr_shader_pixel *out, void *keep)
+{
+    parts_dst d;
+    int x = 0, y = 0;
+    d.out = out;
+    d.width = fl->cam.width;
+    d.y0 = y0;
+    if (y1 > fl->cam.height) {
+        y1 = fl->cam.height;
+    }
+    if (!blocks_on(fl) || keep == NULL) {
+        for (y = y0; y < y1; y++) {
+            for (x = 0; x < fl->cam.width; x++) {
+                gr_shader_pixel_parts(fl, x, y, &out[((size_t)(y - y0) * (size_t)d.width) + (size_t)x]);
+            }
+        }
+        return;
+    }
+    blk_rows(fl, ray_src, NULL, parts_emit, &d, fl->cam.width, y0, y1, keep);
+}
+
 void gr_shader_shade_gbuffer(const gr_shader *fl, const gr_gbuffer *gb, gr_image *img)
 {
     gr_shader_shade_gbuffer_into(fl, gb, img, 0);
@@ -629,7 +843,7 @@ void gr_shader_shade_gbuffer(const gr_shader *fl, const gr_gbuffer *gb, gr_image
 void gr_shader_pixel_parts(const gr_shader *fl, int x, int y, gr_shader_pixel *out)
 {
     gr_ray r = gr_camera_ray(&fl->cam, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
-    radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, out);
+    radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, 1, out);
 }
 
 /* Sample (x, y) of the sample grid along its camera ray; row_w as for
@@ -638,7 +852,7 @@ static GR_INLINE gr_vec3 ray_sample(const gr_shader *fl, int x, int y, uint64_t 
 {
     gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
     px_parts o;
-    radiance_parts(fl, &r, ((uint64_t)y * row_w) + (uint64_t)x, &o);
+    radiance_parts(fl, &r, ((uint64_t)y * row_w) + (uint64_t)x, 1, &o);
     return pick(fl, &o);
 }
 

@@ -184,6 +184,11 @@ GR_API size_t gr_shader_blocks_size(int width);
  * 0, S > 1, the reference or keep NULL: gr_shader_shade_gbuffer_into. */
 GR_API void gr_shader_shade_gbuffer_blocks(const gr_shader *fl, const gr_gbuffer *gb,
                                            gr_image *rows, int y_first, void *keep);
+/* gr_shader_render_rows_into with the same rule over rows [y0, y1) (the
+ * ray-cast path; the same bits as the G-buffer's where the two primaries
+ * agree pixel by pixel, as on a flat sea). */
+GR_API void gr_shader_render_rows_blocks(const gr_shader *fl, int y0, int y1, gr_image *rows,
+                                         int y_first, void *keep);
 
 /* Everything one pixel shows, in parts (what the AOVs pick from). */
 typedef struct gr_shader_pixel {
@@ -191,6 +196,8 @@ typedef struct gr_shader_pixel {
     gr_vec3 rock;  /* rock seen directly */
     gr_vec3 other; /* sky and sun seen directly */
     int water;     /* 1 if the pixel sees the water */
+    uint32_t sig;  /* gr_transport_sun_signature of its view (fast path, with
+                      render.transmission_tol; else 0) */
 } gr_shader_pixel;
 
 /* The parts of pixel (x, y) along the camera ray through its centre (the

@@ -273,6 +273,17 @@ GR_API gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, g
  * directions first: when they agree, that is the answer), so a shadow's
  * edge has a penumbra as wide as the disc makes it. */
 #define GR_TR_SUN_DIRS 16
+
+/* Where the sun is seen along the refracted view of d from x on the
+ * surface, as bits: the sun map's answers at 4 points of the ray down to
+ * the floor plane and at the floor (no ray traced but in a texel's depth
+ * band), or, with no map, the disc centre's visibility traced at 2 of
+ * them, and two opposite points of the disc's rim traced at the floor;
+ * 0 with no sun or the sun grid (whose visibility is smooth). Cheap beside a march: render.transmission_tol lets two pixels share their light only
+ * where the middle one's signature is theirs, so a patch of sun on the
+ * floor or a shaft narrower than the pixels' spacing is not averaged
+ * away. */
+GR_API uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d);
 GR_API gr_real gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p);
 
 /* Is direction j of that pattern (j mod GR_TR_SUN_DIRS) clear from p?

@@ -228,10 +228,10 @@ static gr_status make_plan(const gr_renderer_desc *d, plan *p, gr_error *err)
     for (i = 0; i < p->n_threads; i++) {
         (void)take(&l, p->band_bytes);
     }
-    /* per thread two rows of transmitted parts, where pixels may take
-     * their neighbours' mean (the raster path at S = 1) */
+    /* per thread three rows of transmitted parts, where pixels may take
+     * their neighbours' mean (at S = 1) */
     p->keep_bytes = 0;
-    if (p->raster && s->render.samples == 1 && s->render.transmission_tol > 0.0f) {
+    if (s->render.samples == 1 && s->render.transmission_tol > 0.0f) {
         p->keep_bytes = (gr_shader_blocks_size(s->image.width) + (ALIGN - 1u)) & ~(size_t)(ALIGN - 1u);
     }
     p->o_keep = l.n;
@@ -771,7 +771,9 @@ static void band_item(void *ctx, uint32_t i, int me)
         int y0 = b * BAND_ROWS;
         int y1 = (y0 + BAND_ROWS < h) ? (y0 + BAND_ROWS) : h;
         double ta = now(r);
-        gr_shader_render_rows_into(&r->fl, y0, y1, out, y_first);
+        gr_shader_render_rows_blocks(&r->fl, y0, y1, out, y_first,
+                                     (r->keep != NULL) ? (void *)(r->keep + ((size_t)me * r->keep_bytes))
+                                                       : NULL);
         r->shade_s[me] += now(r) - ta;
     }
     /* by band index, not a shared count (threads would race on it): the

@@ -412,6 +412,7 @@ static void px_zero(px_parts *o)
     o->w.rock_below = z;
     o->rock = o->other = z;
     o->water = 0;
+    o->sig = 0u;
 }
 
 /* Light the water sends toward -d from p on the surface with unit normal
@@ -432,6 +433,10 @@ static void water_radiance(const gr_shader *fl, gr_vec3 p, gr_vec3 n, gr_vec3 d,
     gr_ray refl;
     int rock = 0;
     o->water = 1;
+    if (fl->tr != NULL && !fl->reference && fl->samples == 1 &&
+        fl->scene->render.transmission_tol > GR_R(0.0)) {
+        o->sig = gr_transport_sun_signature(fl->tr, gr_v3(p.x, 0.0f, p.z), d);
+    }
     if (fl->tr != NULL && with_tr) {
         gr_vec3 x = gr_v3(p.x, 0.0f, p.z);
         if (fl->reference) {
@@ -634,11 +639,13 @@ void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb, gr_
  * view ray's end changes (rock against floor, a shadow's edge on the
  * floor, a shaft's edge), so most pixels need not march their own ray. In
  * a run of rows [y0, y1) (a band: the rule starts anew in every band, so
- * its bits do not depend on threads), rows y0, y0 + 2, ... compute the
- * pixels at even x and give an odd x the mean of its two neighbours when
- * those agree; the rows between take the mean of the rows above and below
- * when they agree; every other pixel marches its own ray, as does every
- * pixel of a band's last row when it has no row below. Two neighbours
+ * its bits do not depend on threads), rows y0, y0 + 4, ... march the
+ * pixels at x = 0, 4, 8, ...; a pixel halfway between two marched ones
+ * takes their mean when they agree, then the pixels halfway between
+ * those, likewise; rows between take the mean of the rows above and
+ * below (two rows away, then one) when they agree: bilinear where the
+ * light is, the hierarchy of adaptive subdivision. Every other pixel
+ * marches its own ray, as do a band's last rows that have none below. Two neighbours
  * agree when every transmitted part (floor sun and sky, scattered sun and
  * sky, rock below, multiple) differs by at most tol times their mean
  * transmitted light, in every channel: an edge between them fails it
@@ -647,16 +654,19 @@ void gr_shader_shade_gbuffer_into(const gr_shader *fl, const gr_gbuffer *gb, gr_
 
 typedef struct keep_px {
     gr_tr_parts w;
-    int ok; /* the pixel sees the water and w's transmitted parts are set */
+    uint32_t sig; /* its sun signature */
+    int ok;       /* the pixel sees the water and w's transmitted parts are set */
 } keep_px;
 
 typedef void (*blk_src)(const gr_shader *fl, const void *src, int x, int y, int with_tr,
                         px_parts *o);
 typedef void (*blk_emit)(void *dst, int x, int y, const px_parts *o);
 
+#define BLK_STEP 4 /* computed rows and columns 4 apart; a power of two */
+
 size_t gr_shader_blocks_size(int width)
 {
-    return (width > 0) ? 2u * (size_t)width * sizeof(keep_px) : 0u;
+    return (width > 0) ? 3u * (size_t)width * sizeof(keep_px) : 0u;
 }
 
 static int part_agree(gr_vec3 a, gr_vec3 b, gr_vec3 lim)
@@ -674,7 +684,7 @@ static gr_vec3 tr_sum(const gr_tr_parts *w)
 static int tr_agree(const keep_px *a, const keep_px *b, gr_real tol)
 {
     gr_vec3 lim;
-    if (!a->ok || !b->ok) {
+    if (!a->ok || !b->ok || a->sig != b->sig) {
         return 0;
     }
     lim = gr_v3_scale(gr_v3_add(tr_sum(&a->w), tr_sum(&b->w)), GR_R(0.5) * tol);
@@ -695,7 +705,9 @@ static void blk_pixel(const gr_shader *fl, blk_src src, const void *sc, blk_emit
     px_parts o;
     if (a != NULL && b != NULL && tr_agree(a, b, tol)) {
         src(fl, sc, x, y, 0, &o);
-        if (o.water) {
+        if (o.water && o.sig != a->sig) {
+            src(fl, sc, x, y, 1, &o); /* the sun differs in between: its own */
+        } else if (o.water) {
             o.w.floor_sun = v3_mean(a->w.floor_sun, b->w.floor_sun);
             o.w.floor_sky = v3_mean(a->w.floor_sky, b->w.floor_sky);
             o.w.scat_sun = v3_mean(a->w.scat_sun, b->w.scat_sun);
@@ -707,46 +719,75 @@ static void blk_pixel(const gr_shader *fl, blk_src src, const void *sc, blk_emit
         src(fl, sc, x, y, 1, &o);
     }
     k->w = o.w;
+    k->sig = o.sig;
     k->ok = o.water;
     emit(dst, x, y, &o);
 }
 
-/* A computed row: even x march, odd x between their neighbours. */
+/* A row the rule computes: x = 0, 4, 8, ... march; then x = 2 mod 4
+ * between x - 2 and x + 2, then odd x between x - 1 and x + 1, each
+ * marching its own ray where the two do not agree (or one is missing). */
 static void blk_row(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
                     int w, int y, gr_real tol, keep_px *k)
 {
-    int x = 0;
-    for (x = 0; x < w; x += 2) {
+    int x = 0, h = 0;
+    for (x = 0; x < w; x += BLK_STEP) {
         blk_pixel(fl, src, sc, emit, dst, x, y, NULL, NULL, tol, &k[x]);
     }
-    for (x = 1; x < w; x += 2) {
-        const keep_px *r = (x + 1 < w) ? &k[x + 1] : NULL;
-        blk_pixel(fl, src, sc, emit, dst, x, y, &k[x - 1], r, tol, &k[x]);
+    for (h = BLK_STEP / 2; h >= 1; h /= 2) {
+        for (x = h; x < w; x += 2 * h) {
+            const keep_px *r = (x + h < w) ? &k[x + h] : NULL;
+            blk_pixel(fl, src, sc, emit, dst, x, y, &k[x - h], r, tol, &k[x]);
+        }
     }
 }
 
+/* Row y between rows a and b (equally far above and below); its values
+ * into *m when m is not NULL. */
+static void blk_between(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
+                        int w, int y, const keep_px *a, const keep_px *b, gr_real tol, keep_px *m)
+{
+    int x = 0;
+    keep_px t;
+    for (x = 0; x < w; x++) {
+        blk_pixel(fl, src, sc, emit, dst, x, y, &a[x], &b[x], tol, (m != NULL) ? &m[x] : &t);
+    }
+}
+
+/* Rows [y0, y1): rows y0, y0 + 4, ... computed (blk_row), the row halfway
+ * between two of them from those two, the rows a quarter of the way from
+ * their neighbours; past the last such row, what is left of a group of
+ * four rows is done with the rows it has (a row with none below is
+ * computed). */
 static void blk_rows(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
                      int w, int y0, int y1, void *keep)
 {
-    keep_px *a = (keep_px *)keep, *b = a + w, *t = NULL, mid;
+    keep_px *a = (keep_px *)keep, *m = a + w, *b = m + w, *t = NULL;
     gr_real tol = fl->scene->render.transmission_tol;
-    int y = y0, x = 0;
+    int y = y0;
     if (y0 >= y1) {
         return;
     }
     blk_row(fl, src, sc, emit, dst, w, y0, tol, a);
-    for (y = y0 + 2; y < y1; y += 2) {
+    for (y = y0 + 4; y < y1; y += 4) {
         blk_row(fl, src, sc, emit, dst, w, y, tol, b);
-        for (x = 0; x < w; x++) {
-            blk_pixel(fl, src, sc, emit, dst, x, y - 1, &a[x], &b[x], tol, &mid);
-        }
+        blk_between(fl, src, sc, emit, dst, w, y - 2, a, b, tol, m);
+        blk_between(fl, src, sc, emit, dst, w, y - 3, a, m, tol, NULL);
+        blk_between(fl, src, sc, emit, dst, w, y - 1, m, b, tol, NULL);
         t = a;
         a = b;
         b = t;
     }
-    if (y == y1) {
-        /* the band's last row, with no row below */
-        blk_row(fl, src, sc, emit, dst, w, y1 - 1, tol, b);
+    /* y - 4 is the last row done; rows y - 3 .. y1 - 1 remain (0 to 3) */
+    y -= 4;
+    if (y + 2 < y1) {
+        blk_row(fl, src, sc, emit, dst, w, y + 2, tol, m);
+        blk_between(fl, src, sc, emit, dst, w, y + 1, a, m, tol, NULL);
+        if (y + 3 < y1) {
+            blk_row(fl, src, sc, emit, dst, w, y + 3, tol, b);
+        }
+    } else if (y + 1 < y1) {
+        blk_row(fl, src, sc, emit, dst, w, y + 1, tol, m);
     }
 }
 
@@ -794,6 +835,35 @@ void gr_shader_shade_gbuffer_blocks(const gr_shader *fl, const gr_gbuffer *gb, g
     d.rows = rows;
     d.y_first = y_first;
     blk_rows(fl, gb_src, gb, gb_emit, &d, w, y0, y1, keep);
+}
+
+static void rays_src(const gr_shader *fl, const void *src, int x, int y, int with_tr, px_parts *o)
+{
+    gr_ray r = gr_camera_ray(&fl->sub, (gr_real)x + GR_R(0.5), (gr_real)y + GR_R(0.5));
+    (void)src;
+    radiance_parts(fl, &r, ((uint64_t)y * (uint64_t)fl->cam.width) + (uint64_t)x, with_tr, o);
+}
+
+void gr_shader_render_rows_blocks(const gr_shader *fl, int y0, int y1, gr_image *rows, int y_first,
+                                  void *keep)
+{
+    int y_end = y_first + rows->height, w = rows->width;
+    gb_dst d;
+    if (!blocks_on(fl) || keep == NULL) {
+        gr_shader_render_rows_into(fl, y0, y1, rows, y_first);
+        return;
+    }
+    if (y_end > fl->cam.height) {
+        y_end = fl->cam.height;
+    }
+    if (w > fl->cam.width) {
+        w = fl->cam.width;
+    }
+    d.fl = fl;
+    d.rows = rows;
+    d.y_first = y_first;
+    blk_rows(fl, rays_src, NULL, gb_emit, &d, w, (y0 > y_first) ? y0 : y_first,
+             (y1 < y_end) ? y1 : y_end, keep);
 }
 
 typedef struct parts_dst {

@@ -589,6 +589,47 @@ static int sun_map_at(const gr_transport *tr, gr_vec3 p)
     return (l < sm_depth(tr, iv, iu)) ? 1 : 0;
 }
 
+uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d)
+{
+    gr_vec3 wv;
+    gr_real exit = 0, len = 0;
+    uint32_t sig = 1u; /* nonzero: a signature was taken */
+    int k = 0, map = tr->sun_map_ready;
+    if (!tr->sun_up || tr->sun_v != NULL) {
+        return 0u; /* no sun, or the sun grid's smooth visibility */
+    }
+    x.y = GR_R(0.0);
+    if (!gr__tr_view(tr, d, &wv, &exit, &len)) {
+        return 0u;
+    }
+    /* the map's answer (-1, 0, 1) at 4 midpoints of the ray to the floor
+     * plane and at its end, 2 bits each; with no map (the sun traced, or
+     * the paper's occlusion above the water only) a ray of the disc's
+     * centre at 2 midpoints */
+    for (k = 0; k <= 4; k++) {
+        gr_real l = (k < 4) ? (len * ((gr_real)k + GR_R(0.5)) / GR_R(4.0)) : len;
+        gr_vec3 p = gr_v3_madd(x, wv, l);
+        int v = 0;
+        p.y = gr_minr(p.y, -GR_TR_EPS);
+        if (map) {
+            v = sun_map_at(tr, p) + 1;
+        } else if (k == 1 || k == 3) {
+            v = gr_transport_sun_dir_visible(tr, p, 0) ? 2 : 1;
+        }
+        sig |= (uint32_t)v << (2 * k + 1);
+    }
+    /* and at the floor two opposite points of the disc's rim, traced: a
+     * penumbra the disc's centre does not see (the floor's sun is the
+     * disc's visible fraction) */
+    {
+        gr_vec3 p = gr_v3_madd(x, wv, len);
+        p.y = gr_minr(p.y, -GR_TR_EPS);
+        sig |= (uint32_t)gr_transport_sun_dir_visible(tr, p, 0) << 11;
+        sig |= (uint32_t)gr_transport_sun_dir_visible(tr, p, 2) << 12;
+    }
+    return sig;
+}
+
 /* The view direction under the water of scattering-table node (i, j):
  * its horizontal part on a square grid over the disc of refracted view
  * directions (radius 1/n, the critical angle's sine), clamped to it. */

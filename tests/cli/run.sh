@@ -422,9 +422,11 @@ fi
 : >"$T/cases"
 # samples_case NAME S "SMALL OPTIONS" "BIG OPTIONS" "COMMON OPTIONS"
 samples_case() {
+    # render.transmission_tol's neighbours' means run on the pixel grid at
+    # S = 1 only (docs/scene.md), so the larger image marches every pixel
     # shellcheck disable=SC2086
     if $G render $5 $3 --arithmetic float --samples $2 -o "$T/ss-$1.pfm" 2>"$T/err" &&
-        $G render $5 $4 --arithmetic float -o "$T/sb-$1.pfm" 2>>"$T/err"; then
+        $G render $5 $4 --arithmetic float --set render.transmission_tol=0 -o "$T/sb-$1.pfm" 2>>"$T/err"; then
         echo "$1 $2 $T/sb-$1.pfm $T/ss-$1.pfm" >>"$T/cases"
     else
         bad "--samples $2 ($1): $(head -c 300 "$T/err")"

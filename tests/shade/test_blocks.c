@@ -6,12 +6,14 @@
  * The oracle is every pixel's own march (gr_shader_pixel_parts, the same
  * camera rays). Checked, on the built-in grotto in bands of 16 rows:
  *  - a pixel's reflection, rock and sky are always its own, to the bit;
- *  - the pixels the rule computes (even x of a band's rows y0, y0 + 2, ...)
- *    are their own march, to the bit;
+ *  - the pixels the rule marches (x = 0, 4, ... of a band's rows y0,
+ *    y0 + 4, ...) are their own march, to the bit;
  *  - every other pixel is either its own march or, to the bit, the mean of
- *    its left and right or its upper and lower neighbours' values, and
- *    then those two agree within tol in every part and channel (checked
- *    here in double, independently of the library's test);
+ *    a pair of pixels 1 or 2 away on either side, left and right or above
+ *    and below in its band, and then those two agree within tol in every
+ *    part and channel (checked here in double, independently of the
+ *    library's test), and the three have one sun signature (the sun
+ *    map's answers along their views);
  *  - the rule does take means (9 % of the water pixels at tol 0.05, 47 %
  *    at 0.2, at this small size) and its error is small: the relative
  *    RMSE of the transmitted light over the water pixels within tol / 10
@@ -30,8 +32,13 @@
 
 #include "grotto/render.h"
 
+#ifndef W
 #define W 64
-#define H 40 /* bands 0-15, 16-31 and a short one, 32-39 */
+#endif
+#ifndef H
+#define H 40
+#endif
+/* (64 x 40: bands 0-15, 16-31 and a short one, 32-39) */
 
 typedef struct rig {
     gr_scene s;
@@ -167,8 +174,6 @@ static void check_rule(double tol, double min_means)
     int x = 0, y = 0, means = 0, water = 0;
     double num = 0.0, den = 0.0;
     for (y = 0; y < H; y++) {
-        int row = y % 16, last = (y == H - 1) || (row == 15);
-        int computed_row = (row % 2 == 0) || last;
         for (x = 0; x < W; x++) {
             const gr_shader_pixel *o = &g->blk[(y * W) + x], *m = &g->own[(y * W) + x];
             int c = 0;
@@ -180,25 +185,37 @@ static void check_rule(double tol, double min_means)
                 continue;
             }
             water++;
-            if (computed_row && x % 2 == 0) {
+            if ((y % 16) % 4 == 0 && x % 4 == 0) {
                 if (!same_tr(o, m)) {
-                    fail_msg("pixel (%d, %d): a computed pixel is not its own march", x, y);
+                    fail_msg("pixel (%d, %d): a marched pixel is not its own march", x, y);
                 }
             } else if (!same_tr(o, m)) {
-                const gr_shader_pixel *l = NULL, *r = NULL;
-                if (computed_row) {
-                    l = &g->blk[(y * W) + x - 1];
-                    r = (x + 1 < W) ? &g->blk[(y * W) + x + 1] : NULL;
-                } else {
-                    l = &g->blk[((y - 1) * W) + x];
-                    r = &g->blk[((y + 1) * W) + x];
+                /* the mean of a pair 1 or 2 apart, left-right or up-down,
+                 * in the same band, that agree */
+                int found = 0, h = 0, v = 0;
+                for (v = 0; v < 2 && !found; v++) {
+                    for (h = 1; h <= 2 && !found; h++) {
+                        const gr_shader_pixel *l = NULL, *r = NULL;
+                        if (v == 0 && x - h >= 0 && x + h < W) {
+                            l = &g->blk[(y * W) + x - h];
+                            r = &g->blk[(y * W) + x + h];
+                        } else if (v == 1 && (y - h) / 16 == y / 16 && y - h >= 0 && (y + h) / 16 == y / 16 &&
+                                   y + h < H) {
+                            l = &g->blk[((y - h) * W) + x];
+                            r = &g->blk[((y + h) * W) + x];
+                        }
+                        if (l != NULL && is_mean(o, l, r)) {
+                            if (!agree(l, r, tol) || l->sig != o->sig || r->sig != o->sig) {
+                                fail_msg("pixel (%d, %d): a mean of neighbours that do not agree "
+                                         "within %g or see the sun elsewhere",
+                                         x, y, tol);
+                            }
+                            found = 1;
+                        }
+                    }
                 }
-                if (r == NULL || !is_mean(o, l, r)) {
-                    fail_msg("pixel (%d, %d): neither its own march nor its neighbours' mean", x, y);
-                }
-                if (!agree(l, r, tol)) {
-                    fail_msg("pixel (%d, %d): a mean of neighbours that do not agree within %g", x,
-                             y, tol);
+                if (!found) {
+                    fail_msg("pixel (%d, %d): neither its own march nor a neighbour pair's mean", x, y);
                 }
                 means++;
             }

@@ -169,7 +169,7 @@ void gr_scene_default(gr_scene *s)
     s->render.ms_grid[2] = 10;
     s->render.ms_orders = 6;
     s->render.ms_steps = 16;
-    s->render.transmission_tol = 0.05f;
+    s->render.transmission_tol = 0.1f;
     s->render.sh_bands = 4;
     s->render.steps = 32;
     s->render.spp = 64;

@@ -278,7 +278,8 @@ GR_API gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, g
  * surface, as bits: the sun map's answers at 4 points of the ray down to
  * the floor plane and at the floor (no ray traced but in a texel's depth
  * band), or, with no map, the disc centre's visibility traced at 2 of
- * them, and two opposite points of the disc's rim traced at the floor;
+ * them and at the floor, and two opposite points of the disc's rim at
+ * the floor (from the map, or traced);
  * 0 with no sun or the sun grid (whose visibility is smooth). Cheap beside a march: render.transmission_tol lets two pixels share their light only
  * where the middle one's signature is theirs, so a patch of sun on the
  * floor or a shaft narrower than the pixels' spacing is not averaged

@@ -605,7 +605,7 @@ uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d
     /* the map's answer (-1, 0, 1) at 4 midpoints of the ray to the floor
      * plane and at its end, 2 bits each; with no map (the sun traced, or
      * the paper's occlusion above the water only) a ray of the disc's
-     * centre at 2 midpoints */
+     * centre at 2 midpoints and at the end */
     for (k = 0; k <= 4; k++) {
         gr_real l = (k < 4) ? (len * ((gr_real)k + GR_R(0.5)) / GR_R(4.0)) : len;
         gr_vec3 p = gr_v3_madd(x, wv, l);
@@ -613,19 +613,36 @@ uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d
         p.y = gr_minr(p.y, -GR_TR_EPS);
         if (map) {
             v = sun_map_at(tr, p) + 1;
-        } else if (k == 1 || k == 3) {
+        } else if (k == 1 || k == 3 || k == 4) {
             v = gr_transport_sun_dir_visible(tr, p, 0) ? 2 : 1;
         }
         sig |= (uint32_t)v << (2 * k + 1);
     }
-    /* and at the floor two opposite points of the disc's rim, traced: a
-     * penumbra the disc's centre does not see (the floor's sun is the
-     * disc's visible fraction) */
-    {
+    /* and at the floor two opposite points of the disc's rim: a penumbra
+     * the disc's centre does not see (the floor's sun is the disc's
+     * visible fraction). With the map, its answer at the point whose
+     * centre ray meets the surface where the rim's ray from the floor
+     * does (the two parallel in the water but for the disc's 0.2 degrees:
+     * a signature, not the light); without, traced. */
+    if (tr->sun_s2 > GR_R(0.0)) {
         gr_vec3 p = gr_v3_madd(x, wv, len);
+        int j = 0;
         p.y = gr_minr(p.y, -GR_TR_EPS);
-        sig |= (uint32_t)gr_transport_sun_dir_visible(tr, p, 0) << 11;
-        sig |= (uint32_t)gr_transport_sun_dir_visible(tr, p, 2) << 12;
+        for (j = 0; j <= 2; j += 2) {
+            gr_vec3 a = tr->sun_pat_w[j], q = p;
+            int v = 0;
+            if (!(a.y > GR_R(1e-6))) {
+                continue;
+            }
+            if (map) {
+                q.x += -p.y * ((a.x / a.y) - (tr->sun_w.x / tr->sun_w.y));
+                q.z += -p.y * ((a.z / a.y) - (tr->sun_w.z / tr->sun_w.y));
+                v = sun_map_at(tr, q) + 1;
+            } else {
+                v = gr_transport_sun_dir_visible(tr, p, j) ? 2 : 1;
+            }
+            sig |= (uint32_t)v << (11 + j);
+        }
     }
     return sig;
 }

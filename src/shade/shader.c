@@ -662,11 +662,15 @@ typedef void (*blk_src)(const gr_shader *fl, const void *src, int x, int y, int 
                         px_parts *o);
 typedef void (*blk_emit)(void *dst, int x, int y, const px_parts *o);
 
-#define BLK_STEP 4 /* computed rows and columns 4 apart; a power of two */
+#ifndef BLK_STEP
+#define BLK_STEP 4 /* computed rows and columns BLK_STEP apart; a power of two */
+#endif
+#define BLK_LEVELS ((BLK_STEP >= 16) ? 4 : ((BLK_STEP >= 8) ? 3 : ((BLK_STEP >= 4) ? 2 : 1)))
 
 size_t gr_shader_blocks_size(int width)
 {
-    return (width > 0) ? 3u * (size_t)width * sizeof(keep_px) : 0u;
+    /* two computed rows and a filled row a level of halving */
+    return (width > 0) ? (size_t)(2 + BLK_LEVELS) * (size_t)width * sizeof(keep_px) : 0u;
 }
 
 static int part_agree(gr_vec3 a, gr_vec3 b, gr_vec3 lim)
@@ -754,40 +758,46 @@ static void blk_between(const gr_shader *fl, blk_src src, const void *sc, blk_em
     }
 }
 
-/* Rows [y0, y1): rows y0, y0 + 4, ... computed (blk_row), the row halfway
- * between two of them from those two, the rows a quarter of the way from
- * their neighbours; past the last such row, what is left of a group of
- * four rows is done with the rows it has (a row with none below is
+/* The rows strictly between ya and yb (computed or filled, their values in
+ * a and b), halving: the middle row from the two, then each half. mid
+ * holds one row a level. */
+static void blk_fill(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
+                     int w, int ya, int yb, const keep_px *a, const keep_px *b, gr_real tol,
+                     keep_px *mid)
+{
+    int ym = (ya + yb) / 2;
+    if (yb - ya < 2) {
+        return;
+    }
+    blk_between(fl, src, sc, emit, dst, w, ym, a, b, tol, mid);
+    blk_fill(fl, src, sc, emit, dst, w, ya, ym, a, mid, tol, mid + w);
+    blk_fill(fl, src, sc, emit, dst, w, ym, yb, mid, b, tol, mid + w);
+}
+
+/* Rows [y0, y1): rows y0, y0 + BLK_STEP, ... computed (blk_row), the rows
+ * between filled by halves (blk_fill); past the last of them, the next
+ * row computed is the farthest a power of two away that the band still
+ * has, until none is left (a band's last row, with none below, is
  * computed). */
 static void blk_rows(const gr_shader *fl, blk_src src, const void *sc, blk_emit emit, void *dst,
                      int w, int y0, int y1, void *keep)
 {
-    keep_px *a = (keep_px *)keep, *m = a + w, *b = m + w, *t = NULL;
+    keep_px *a = (keep_px *)keep, *b = a + w, *mid = b + w, *t = NULL;
     gr_real tol = fl->scene->render.transmission_tol;
-    int y = y0;
+    int c = y0, h = 0;
     if (y0 >= y1) {
         return;
     }
     blk_row(fl, src, sc, emit, dst, w, y0, tol, a);
-    for (y = y0 + 4; y < y1; y += 4) {
-        blk_row(fl, src, sc, emit, dst, w, y, tol, b);
-        blk_between(fl, src, sc, emit, dst, w, y - 2, a, b, tol, m);
-        blk_between(fl, src, sc, emit, dst, w, y - 3, a, m, tol, NULL);
-        blk_between(fl, src, sc, emit, dst, w, y - 1, m, b, tol, NULL);
+    while (c + 1 < y1) {
+        for (h = BLK_STEP; c + h >= y1; h /= 2) {
+        }
+        blk_row(fl, src, sc, emit, dst, w, c + h, tol, b);
+        blk_fill(fl, src, sc, emit, dst, w, c, c + h, a, b, tol, mid);
         t = a;
         a = b;
         b = t;
-    }
-    /* y - 4 is the last row done; rows y - 3 .. y1 - 1 remain (0 to 3) */
-    y -= 4;
-    if (y + 2 < y1) {
-        blk_row(fl, src, sc, emit, dst, w, y + 2, tol, m);
-        blk_between(fl, src, sc, emit, dst, w, y + 1, a, m, tol, NULL);
-        if (y + 3 < y1) {
-            blk_row(fl, src, sc, emit, dst, w, y + 3, tol, b);
-        }
-    } else if (y + 1 < y1) {
-        blk_row(fl, src, sc, emit, dst, w, y + 1, tol, m);
+        c += h;
     }
 }
 

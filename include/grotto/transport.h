@@ -277,13 +277,13 @@ GR_API gr_vec3 gr_transport_path(const gr_transport *tr, gr_vec3 p, gr_vec3 w, g
 /* Where the sun is seen along the refracted view of d from x on the
  * surface, as bits: the sun map's answers at 4 points of the ray down to
  * the floor plane and at the floor (no ray traced but in a texel's depth
- * band), or, with no map, the disc centre's visibility traced at 2 of
- * them and at the floor, and two opposite points of the disc's rim at
- * the floor (from the map, or traced);
- * 0 with no sun or the sun grid (whose visibility is smooth). Cheap beside a march: render.transmission_tol lets two pixels share their light only
- * where the middle one's signature is theirs, so a patch of sun on the
- * floor or a shaft narrower than the pixels' spacing is not averaged
- * away. */
+ * band), or, with no map (the sun traced or from the grid, or the paper's
+ * occlusion test), the disc centre traced at 2 of them and at the floor;
+ * and two opposite points of the disc's rim at the floor (from the map,
+ * or traced). 0 with no sun. Cheap beside a march: render.transmission_tol
+ * lets two pixels share their light only where the middle one's
+ * signature is theirs, so a patch of sun on the floor or a shadow or
+ * shaft narrower than the pixels' spacing is not averaged away. */
 GR_API uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d);
 GR_API gr_real gr_transport_sun_visible(const gr_transport *tr, gr_vec3 p);
 

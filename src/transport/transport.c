@@ -594,9 +594,9 @@ uint32_t gr_transport_sun_signature(const gr_transport *tr, gr_vec3 x, gr_vec3 d
     gr_vec3 wv;
     gr_real exit = 0, len = 0;
     uint32_t sig = 1u; /* nonzero: a signature was taken */
-    int k = 0, map = tr->sun_map_ready;
-    if (!tr->sun_up || tr->sun_v != NULL) {
-        return 0u; /* no sun, or the sun grid's smooth visibility */
+    int k = 0, map = tr->sun_map_ready && tr->sun_v == NULL;
+    if (!tr->sun_up) {
+        return 0u;
     }
     x.y = GR_R(0.0);
     if (!gr__tr_view(tr, d, &wv, &exit, &len)) {

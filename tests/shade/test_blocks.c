@@ -48,7 +48,8 @@ typedef struct rig {
     void *keep;
 } rig;
 
-static rig *setup(double tol)
+/* sun: 0 the map (default), 1 the grid, 2 traced */
+static rig *setup(double tol, int sun)
 {
     rig *g = (rig *)calloc(1, sizeof *g);
     gr_renderer_desc d;
@@ -69,6 +70,8 @@ static rig *setup(double tol)
     g->s.render.ms_grid[2] = 6;
     g->s.render.ms_orders = 3;
     g->s.render.transmission_tol = (gr_real)tol;
+    g->s.render.sun_map = (sun == 0);
+    g->s.render.sun_grid = (sun == 1);
     memset(&d, 0, sizeof d);
     d.scene = &g->s;
     assert_int_equal(gr_renderer_size(&d, &bytes, &err), GR_OK);
@@ -168,9 +171,9 @@ static int agree(const gr_shader_pixel *a, const gr_shader_pixel *b, double tol)
     return 1;
 }
 
-static void check_rule(double tol, double min_means)
+static void check_rule(double tol, double min_means, int sun)
 {
-    rig *g = setup(tol);
+    rig *g = setup(tol, sun);
     int x = 0, y = 0, means = 0, water = 0;
     double num = 0.0, den = 0.0;
     for (y = 0; y < H; y++) {
@@ -231,7 +234,8 @@ static void check_rule(double tol, double min_means)
             }
         }
     }
-    print_message("tol %g: %d of %d water pixels took a mean, relative RMSE %.5f\n", tol, means,
+    print_message("tol %g, sun %s: %d of %d water pixels took a mean, relative RMSE %.5f\n", tol,
+                  (sun == 0) ? "map" : ((sun == 1) ? "grid" : "traced"), means,
                   water, (den > 0.0) ? gr_sqrt(num / den) : 0.0);
     assert_true(water > W * H / 4);
     if (tol > 0.0) {
@@ -246,24 +250,40 @@ static void check_rule(double tol, double min_means)
 static void test_rule_005(void **state)
 {
     (void)state;
-    check_rule(0.05, 0.05); /* 9 % at this size: neighbours 10x farther apart than at 640 x 480 */
+    check_rule(0.05, 0.05, 0); /* 9 % at this size: neighbours 10x farther apart than at 640 x 480 */
 }
 
 static void test_rule_02(void **state)
 {
     (void)state;
-    check_rule(0.2, 0.4);
+    check_rule(0.2, 0.4, 0);
 }
 
 static void test_tol_zero(void **state)
 {
     (void)state;
-    check_rule(0.0, 0.0);
+    check_rule(0.0, 0.0, 0);
+}
+
+/* Without the map the signature is traced: the rule holds there too.
+ * (The failure that made the grid traced, a one-pixel shadow line
+ * averaged away, is paper.ini's at 160 x 120, not this scene's: bench
+ * pareto's "sun visibility grid" row shows it.) */
+static void test_rule_sun_grid(void **state)
+{
+    (void)state;
+    check_rule(0.1, 0.2, 1);
+}
+
+static void test_rule_sun_traced(void **state)
+{
+    (void)state;
+    check_rule(0.1, 0.2, 2);
 }
 
 static void test_no_scratch(void **state)
 {
-    rig *g = setup(0.05);
+    rig *g = setup(0.05, 0);
     int b = 0;
     (void)state;
     for (b = 0; b < H; b += 16) {
@@ -279,6 +299,8 @@ int main(void)
         cmocka_unit_test(test_rule_005),
         cmocka_unit_test(test_rule_02),
         cmocka_unit_test(test_tol_zero),
+        cmocka_unit_test(test_rule_sun_grid),
+        cmocka_unit_test(test_rule_sun_traced),
         cmocka_unit_test(test_no_scratch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

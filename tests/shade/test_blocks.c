@@ -114,7 +114,10 @@ static const gr_vec3 *tr_part(const gr_shader_pixel *p, int k)
     return parts[k];
 }
 
-static double comp(const gr_vec3 *v, int c) { return (c == 0) ? v->x : ((c == 1) ? v->y : v->z); }
+static double comp(const gr_vec3 *v, int c)
+{
+    return (double)((c == 0) ? v->x : ((c == 1) ? v->y : v->z));
+}
 
 static int same_v3(const gr_vec3 *a, const gr_vec3 *b)
 {

@@ -335,6 +335,9 @@ static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs,
            s->render.floor_grid[0], s->render.floor_grid[1], s->render.volume_grid[0],
            s->render.volume_grid[1], s->render.volume_grid[2], s->render.rays,
            s->render.sh_bands, s->render.steps, s->render.spp);
+    fprintf(o, "ms_grid=%d %d %d\nms_orders=%d\nms_steps=%d\ntransmission_tol=%g\n",
+           s->render.ms_grid[0], s->render.ms_grid[1], s->render.ms_grid[2], s->render.ms_orders,
+           s->render.ms_steps, (double)s->render.transmission_tol);
     fprintf(o, "cache=%s\n", rs->fields_loaded ? "loaded" : "none");
     fprintf(o, "precompute_s=%.4f\n", rs->precompute_s);
     fprintf(o, "multiple_scattering_s=%.4f\n", rs->ms_s);

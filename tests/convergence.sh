@@ -43,6 +43,13 @@ fi
 # reference point's error scaled by sqrt(spp / REF_SPP)) is "at the noise".
 # The volume levels are reported, not asserted: at the scenes' 32 x 32
 # nodes across, the spacing's error hides theirs (docs/limits.md).
+# The ratio (but the reference's own) is of the errors with that noise
+# taken out in quadrature (an
+# RMSE against a noisy ruler is sqrt(err^2 + noise^2)): where a knob's
+# error has fallen near the floor that the ruler and the other knobs set
+# (turbid-water's N, whose 8 x 8 reads 0.12 against 0.10 at 64 x 64 since
+# the fields are read with the rock as a wall), the raw ratio hides the
+# fall.
 awk -F, -v margin="$MARGIN" -v refspp="$REF_SPP" '
     NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     {
@@ -61,14 +68,16 @@ awk -F, -v margin="$MARGIN" -v refspp="$REF_SPP" '
         bad = 0
         for (i = 1; i <= n; i++) {
             k = order[i]; split(k, a, SUBSEP)
-            r = (first[k] > 0) ? last[k] / first[k] : 1
             nz = noise[a[1], "err_" kpart[k]]
+            f2 = first[k] * first[k] - nz * nz; l2 = last[k] * last[k] - nz * nz
+            r = (f2 > 0) ? sqrt((l2 > 0) ? l2 / f2 : 0) : 1
+            if (a[2] == "reference") r = (first[k] > 0) ? last[k] / first[k] : 1
             if (first[k] == 0 && last[k] == 0) verdict = "n/a: the part is zero here"
             else if (a[2] != "reference" && first[k] <= 2 * nz) verdict = sprintf("at the noise (%.2g)", nz)
             else if (a[2] == "volume levels") verdict = "reported, not asserted"
             else if (r <= margin) verdict = "ok"
             else { verdict = "FAIL"; bad = 1 }
-            printf "convergence: %-19s %-14s %-12s %-10s %.4g -> %-10s %.4g (x%.2f) %s\n", a[1], a[2],
+            printf "convergence: %-19s %-14s %-12s %-10s %.4g -> %-10s %.4g (x%.2f less the noise) %s\n", a[1], a[2],
                    kpart[k], flabel[k], first[k], llabel[k], last[k], r, verdict
         }
         if (n == 0) { print "convergence: FAIL: no ordered knob in the CSV"; bad = 1 }

@@ -124,6 +124,9 @@ typedef struct gr_fx {
     int fnx, fnz, vnx, vnz, vny;
     int32_t fsx, fsz, vsx, vsz, vsy;      /* grid nodes per metre, Q16.16 */
     gr_fx_block floor_e, vol_e, table, sky_w;
+    /* the fields read with the rock as a wall (the float build's masks,
+     * gr_transport.wall_*; NULL: the plain weights) */
+    const uint8_t *wall_node, *wall_fsub, *wall_vsub;
     const uint32_t *phase;     /* HG at cos = -1 + i / 1024, i = 0 .. 2048, Q16.16 */
     int sun_up;
     int32_t sun_w[3];          /* the refracted sun, Q16.16 */

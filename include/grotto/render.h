@@ -88,7 +88,7 @@ typedef struct gr_renderer_desc {
 
 /* Seconds each phase took (zero without desc.clock) and what ran. */
 typedef struct gr_renderer_stats {
-    double bvh_s, precompute_s, sun_map_s, ms_s, sky_light_s, water_light_s;
+    double bvh_s, precompute_s, walls_s, sun_map_s, ms_s, sky_light_s, water_light_s;
     double raster_s, shade_s; /* the last frame's, summed over threads */
     int fields_loaded;        /* 1: the fields came from gr_renderer_load_fields */
     size_t bytes;             /* the memory block's size */

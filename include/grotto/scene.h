@@ -192,6 +192,10 @@ typedef struct gr_render_desc {
     int sun_grid;         /* 1: the sun's visibility in the water from a
                              grid (the volume grid's points); 0: traced
                              at every sample */
+    int linear_reads;     /* render.interpolation: 1 linear (the fields'
+                             plain weights across walls too), 0 walls
+                             (the default: a point reads the corners of
+                             its cell that it sees, docs/transport.md) */
 } gr_render_desc;
 
 typedef struct gr_scene {

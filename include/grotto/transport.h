@@ -71,6 +71,10 @@ typedef struct gr_tr_parts {
 #endif
 #define GR_TR_MS_D (GR_TR_MS_NB * GR_TR_MS_NA)
 #define GR_TR_MS_SUBCELLS 64 /* sub-cells of a grid cell that a wall cuts */
+/* The floor's and the volume's cells cut by a wall: sub-cells a cell
+ * (4 x 4 on the floor, 4 x 4 x 2 in the volume; walls.c) */
+#define GR_TR_WALL_FSUB 16
+#define GR_TR_WALL_VSUB 32
 
 typedef struct gr_transport {
     const gr_scene *scene;
@@ -94,6 +98,13 @@ typedef struct gr_transport {
     int rays_theta, rays_phi; /* M = rays_theta * rays_phi */
     float *floor_e;  /* fnx * fnz points, 3 * nc floats each (channel-major) */
     float *vol_e;    /* vnx * vnz * vny points, 3 * nc floats each */
+    /* The fields read with the rock as a wall (walls.c; NULL with
+     * render.interpolation = linear): per point (floor, then volume) 1 in
+     * the water, 0 in the rock; per floor and volume node, as its cell's
+     * lowest corner, GR_TR_WALL_FSUB or GR_TR_WALL_VSUB sub-cells' masks
+     * of the corners in sight. Used once walls_ready is set. */
+    uint8_t *wall_node, *wall_fsub, *wall_vsub;
+    int walls_ready;
     /* render.sun_visibility = grid: the refracted sun's visibility (0 or
      * 1) at the volume points, interpolated in between (filled by
      * gr_transport_sun_grid for the scene's sun); NULL: traced */
@@ -197,6 +208,14 @@ GR_API gr_status gr_transport_init(gr_transport *tr, const gr_scene *scene, cons
 /* The number of floor and volume points (the precompute's work items:
  * items [0, n_floor) are floor points, the rest volume points). */
 GR_API uint32_t gr_transport_points(const gr_transport *tr);
+
+/* The walls' masks (walls.c): the work items of both steps (the points;
+ * 0 with no mesh or render.interpolation = linear); first every item's
+ * node (in the rock or not), then every item's cell. Set walls_ready
+ * after the second. */
+GR_API uint32_t gr_transport_walls_items(const gr_transport *tr);
+GR_API void gr_transport_walls_nodes(gr_transport *tr, uint32_t i0, uint32_t i1);
+GR_API void gr_transport_walls_cells(gr_transport *tr, uint32_t i0, uint32_t i1);
 
 /* Precomputes items [i0, i1) (see gr_transport_points). Independent per
  * item, so ranges may run concurrently; the same bits for any split. */

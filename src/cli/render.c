@@ -335,12 +335,14 @@ static void print_stats(FILE *o, const gr_scene *s, const gr_renderer_stats *rs,
            s->render.floor_grid[0], s->render.floor_grid[1], s->render.volume_grid[0],
            s->render.volume_grid[1], s->render.volume_grid[2], s->render.rays,
            s->render.sh_bands, s->render.steps, s->render.spp);
+    fprintf(o, "interpolation=%s\n", s->render.linear_reads ? "linear" : "walls");
     fprintf(o, "ms_grid=%d %d %d\nms_orders=%d\nms_steps=%d\ntransmission_tol=%g\n",
            s->render.ms_grid[0], s->render.ms_grid[1], s->render.ms_grid[2], s->render.ms_orders,
            s->render.ms_steps, (double)s->render.transmission_tol);
     fprintf(o, "cache=%s\n", rs->fields_loaded ? "loaded" : "none");
     fprintf(o, "precompute_s=%.4f\n", rs->precompute_s);
     fprintf(o, "multiple_scattering_s=%.4f\n", rs->ms_s);
+    fprintf(o, "walls_s=%.4f\n", rs->walls_s);
     fprintf(o, "sun_map_s=%.4f\n", rs->sun_map_s);
     fprintf(o, "sky_light_s=%.4f\n", t_sky);
     fprintf(o, "water_light_s=%.4f\n", rs->water_light_s);

@@ -476,6 +476,37 @@ static void node_add(const gr_fx *fx, fx_nodes *na, uint32_t node, const int32_t
     na->w[h][2] += (int64_t)f * seg[2];
 }
 
+/* The linear weights w (Q16.16) of the nq corners idx (point indices)
+ * renormalised over those the sub-cell's mask keeps, else over those in
+ * the water, else unchanged (transport/walls.c). */
+static void wall_weights(const gr_fx *fx, const uint32_t *idx, int32_t *w, int nq, uint8_t mask)
+{
+    int64_t s = 0;
+    int q = 0, pass = 0;
+    for (pass = 0; pass < 2; pass++) {
+        s = 0;
+        for (q = 0; q < nq; q++) {
+            if ((pass == 0) ? ((mask >> q) & 1u) : fx->wall_node[idx[q]]) {
+                s += w[q];
+            }
+        }
+        if (s > 0) {
+            break;
+        }
+    }
+    if (s <= 0) {
+        return;
+    }
+    for (q = 0; q < nq; q++) {
+        int ok = (pass == 0) ? (int)((mask >> q) & 1u) : (int)fx->wall_node[idx[q]];
+        w[q] = ok ? gr__fx_div(w[q], s) : 0;
+    }
+}
+
+/* Sub-cell index (of 4 a side; 2 with half) of a fraction in Q16.16. */
+static int sub4(int32_t f) { return (f >= FX_ONE) ? 3 : (int)(f >> 14); }
+static int sub2(int32_t f) { return (f >= FX_ONE) ? 1 : (int)(f >> 15); }
+
 static void vol_add(const gr_fx *fx, const int32_t *p, const int32_t *seg, fx_nodes *na, int64_t *acc)
 {
     int ix = 0, iz = 0, iy = 0, q = 0;
@@ -484,6 +515,27 @@ static void vol_add(const gr_fx *fx, const int32_t *p, const int32_t *seg, fx_no
     cell(p[0], fx->x0, fx->vsx, fx->vnx, &ix, &fxx);
     cell(p[2], fx->z0, fx->vsz, fx->vnz, &iz, &fz);
     cell(-p[1], 0, fx->vsy, fx->vny, &iy, &fy);
+    if (fx->wall_vsub != NULL) {
+        uint32_t n0 = ((uint32_t)iy * plane) + (uint32_t)((iz * fx->vnx) + ix);
+        uint8_t mask = fx->wall_vsub[((size_t)n0 * GR_TR_WALL_VSUB) +
+                                     (size_t)((sub2(fy) * 16) + (sub4(fz) * 4) + sub4(fxx))];
+        if (mask != 0xffu) {
+            uint32_t idx[8], nf = (uint32_t)(fx->fnx * fx->fnz);
+            int32_t w[8];
+            for (q = 0; q < 8; q++) {
+                int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
+                w[q] = fx_mul(fx_mul(dx ? fxx : FX_ONE - fxx, dz ? fz : FX_ONE - fz), dy ? fy : FX_ONE - fy);
+                idx[q] = nf + n0 + ((uint32_t)dy * plane) + (uint32_t)((dz * fx->vnx) + dx);
+            }
+            wall_weights(fx, idx, w, 8, mask);
+            for (q = 0; q < 8; q++) {
+                if (w[q] > 0) {
+                    node_add(fx, na, idx[q] - nf, seg, w[q], acc);
+                }
+            }
+            return;
+        }
+    }
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         int32_t w = fx_mul(fx_mul(dx ? fxx : FX_ONE - fxx, dz ? fz : FX_ONE - fz), dy ? fy : FX_ONE - fy);
@@ -673,6 +725,24 @@ static void transport_pixel(const gr_fx *fx, const int32_t *x0, const int32_t *d
             cell(bottom[0], fx->x0, fx->fsx, fx->fnx, &ix, &fxx);
             cell(bottom[2], fx->z0, fx->fsz, fx->fnz, &iz, &fz);
             bilerp(fx->floor_e.m, fx->fnx, ix, iz, fxx, fz, 3 * nc, e);
+            if (fx->wall_fsub != NULL) {
+                uint8_t mask = fx->wall_fsub[((size_t)((iz * fx->fnx) + ix) * GR_TR_WALL_FSUB) +
+                                             (size_t)((sub4(fz) * 4) + sub4(fxx))];
+                if (mask != 0x0fu) {
+                    /* a cell a wall cuts: the corners the sub-cell sees */
+                    uint32_t i0 = (uint32_t)((iz * fx->fnx) + ix);
+                    uint32_t idx[4] = {i0, i0 + 1u, i0 + (uint32_t)fx->fnx, i0 + (uint32_t)fx->fnx + 1u};
+                    int32_t w[4] = {fx_mul(FX_ONE - fxx, FX_ONE - fz), fx_mul(fxx, FX_ONE - fz),
+                                    fx_mul(FX_ONE - fxx, fz), fx_mul(fxx, fz)};
+                    const int32_t *fe = fx->floor_e.m;
+                    size_t m = (size_t)(3 * nc);
+                    wall_weights(fx, idx, w, 4, mask);
+                    for (k = 0; k < 3 * nc; k++) {
+                        e[k] = fx_mul(w[0], fe[(idx[0] * m) + (size_t)k]) + fx_mul(w[1], fe[(idx[1] * m) + (size_t)k]) +
+                               fx_mul(w[2], fe[(idx[2] * m) + (size_t)k]) + fx_mul(w[3], fe[(idx[3] * m) + (size_t)k]);
+                    }
+                }
+            }
             if (fx->sun_up) {
                 int32_t lp = gr__fx_div(fx->depth, fx->sun_w[1]);
                 sun_at(fx, lp, fx_mul(sun_vis(fx, bottom, -1), fx->sun_w[1]), esun);

@@ -80,8 +80,8 @@ static gr_vec3 octa_dir(float x, float z)
 typedef struct fx_plan {
     size_t o_rtri, o_cam;
     size_t o_sx, o_sy, o_vpos, o_vn, o_idx, o_skyvis, o_water, o_tris, o_nodes, o_sky, o_fres,
-        o_phase, o_floor, o_vol, o_table, o_skyw, o_smap, o_sgrid, total;
-    size_t n_floor, n_vol, n_table;
+        o_phase, o_floor, o_vol, o_table, o_skyw, o_smap, o_sgrid, o_wall, total;
+    size_t n_floor, n_vol, n_table, n_wall;
 } fx_plan;
 
 static size_t take(size_t *at, size_t bytes)
@@ -167,6 +167,10 @@ static void plan_of(const gr_renderer *r, fx_plan *p)
                                   ? (size_t)GR_TR_SUN_MAP * GR_TR_SUN_MAP * 2u
                                   : 0u);
         p->o_sgrid = take(&at, (tr->sun_v != NULL) ? (size_t)tr->vnx * tr->vnz * tr->vny * 4u : 0u);
+        p->n_wall = tr->walls_ready ? ((size_t)tr->fnx * tr->fnz * (1u + GR_TR_WALL_FSUB)) +
+                                          ((size_t)tr->vnx * tr->vnz * tr->vny * (1u + GR_TR_WALL_VSUB))
+                                    : 0u;
+        p->o_wall = take(&at, p->n_wall);
     }
     p->total = at + 16u; /* the block may start unaligned */
 }
@@ -510,6 +514,15 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
         fx->vsy = q16((float)(tr->vny - 1) / tr->depth);
         fx->floor_e = block(tr->floor_e, p.n_floor, (int32_t *)(void *)(base + p.o_floor));
         fx->vol_e = block(tr->vol_e, p.n_vol, (int32_t *)(void *)(base + p.o_vol));
+        fx->wall_node = fx->wall_fsub = fx->wall_vsub = NULL;
+        if (p.n_wall > 0) {
+            /* the three arrays are one run of bytes in the transport */
+            uint8_t *w = base + p.o_wall;
+            memcpy(w, tr->wall_node, p.n_wall);
+            fx->wall_node = w;
+            fx->wall_fsub = w + (tr->wall_fsub - tr->wall_node);
+            fx->wall_vsub = w + (tr->wall_vsub - tr->wall_node);
+        }
         fx->table = block(tr->sky_wt, p.n_table, (int32_t *)(void *)(base + p.o_table));
         for (k = 0; k < 3 * tr->nc; k++) {
             tf[k] = tr->sky_w[k];

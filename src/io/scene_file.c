@@ -87,6 +87,7 @@ typedef enum special {
     SP_WATER_TYPE, /* water.type: a named preset of sigma_a, sigma_s, g */
     SP_SUN_VIS,
     SP_SCATTER_SKY,
+    SP_INTERP,
     SP_SCATTERING,
     SP_EXPOSURE, /* image.exposure: auto, or a number of stops */
     SP_TONE
@@ -185,6 +186,7 @@ static const key_def keys[] = {
     KENUM("render", "sun_visibility", SP_SUN_VIS, "map, traced, grid"),
     KENUM("render", "scatter_sky", SP_SCATTER_SKY, "table, triple"),
     KENUM("render", "scattering", SP_SCATTERING, "single, multiple"),
+    KENUM("render", "interpolation", SP_INTERP, "walls, linear"),
     KREAL("render", "transmission_tol", V_REAL, SP_NONE, render.transmission_tol, 0.0f, 1.0f, 0, 0),
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
@@ -572,6 +574,10 @@ static gr_status set_enum(gr_scene *s, const key_def *k, const char *v, vmsg *m)
     case SP_SCATTERING:
         ok = (strcmp(v, "single") == 0 || strcmp(v, "multiple") == 0);
         s->render.multiple = (strcmp(v, "multiple") == 0);
+        break;
+    case SP_INTERP:
+        ok = (strcmp(v, "walls") == 0 || strcmp(v, "linear") == 0);
+        s->render.linear_reads = (strcmp(v, "linear") == 0);
         break;
     case SP_SUN_VIS:
         ok = (strcmp(v, "traced") == 0 || strcmp(v, "grid") == 0 || strcmp(v, "map") == 0);
@@ -1383,6 +1389,7 @@ size_t gr_scene_format(const gr_scene *s, char *buf, size_t cap)
         s->render.sun_grid ? "grid" : (s->render.sun_map ? "map" : "traced"));
     put(&b, "scatter_sky = %s\n", s->render.scatter_triple ? "triple" : "table");
     put(&b, "scattering = %s\n", s->render.multiple ? "multiple" : "single");
+    put(&b, "interpolation = %s\n", s->render.linear_reads ? "linear" : "walls");
     {
         char t[32];
         real_text(s->render.transmission_tol, t, sizeof t);

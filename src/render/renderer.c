@@ -530,6 +530,16 @@ void gr_renderer_precompute(gr_renderer *r)
     r->fields_ready = 1;
 }
 
+static void walls_node_item(gr_renderer *r, uint32_t i)
+{
+    gr_transport_walls_nodes(&r->tr, i, i + 1u);
+}
+
+static void walls_cell_item(gr_renderer *r, uint32_t i)
+{
+    gr_transport_walls_cells(&r->tr, i, i + 1u);
+}
+
 static void sun_grid_item(gr_renderer *r, uint32_t i)
 {
     gr_transport_sun_grid(&r->tr, i, i + 1u);
@@ -563,6 +573,13 @@ void gr_renderer_prepare(gr_renderer *r)
     if (r->has_transport && r->scene->render.method != GR_METHOD_REFERENCE) {
         gr_transport *tr = &r->tr;
         gr_renderer_precompute(r);
+        if (gr_transport_walls_items(tr) > 0) {
+            /* the fields read with the rock as a wall (not cached: a few
+             * rays a cell) */
+            r->stats.walls_s = run_step(r, "walls", gr_transport_walls_items(tr), walls_node_item);
+            r->stats.walls_s += run_step(r, "walls", gr_transport_walls_items(tr), walls_cell_item);
+            tr->walls_ready = 1;
+        }
         if (tr->sun_v != NULL) {
             (void)run_step(r, "sun grid", (uint32_t)(tr->vnx * tr->vnz * tr->vny), sun_grid_item);
         }

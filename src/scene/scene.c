@@ -185,6 +185,7 @@ void gr_scene_default(gr_scene *s)
     s->render.sun_grid = 0;
     s->render.sun_map = 1;
     s->render.scatter_triple = 0;
+    s->render.linear_reads = 0;
     s->render.multiple = 1; /* the glow: every order of scattering */
 
     /* ==== end of the defaults =========================================== */

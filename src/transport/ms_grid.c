@@ -284,24 +284,6 @@ static void tables_finish(gr_transport *tr)
     }
 }
 
-/* 1 if p is inside the rock: of the six axis rays that meet a triangle,
- * more meet it from behind than from the front. */
-static int inside_rock(const gr_transport *tr, gr_vec3 p)
-{
-    int k = 0, back = 0, front = 0;
-    for (k = 0; k < 6; k++) {
-        gr_vec3 d = gr_v3(face_n[k][0], face_n[k][1], face_n[k][2]);
-        gr_hit h;
-        if (gr__tr_closest(tr, p, d, GR_TR_FAR, &h)) {
-            int behind = 0;
-            (void)gr__tr_tri_normal(tr, h.prim, d, &behind);
-            back += behind;
-            front += !behind;
-        }
-    }
-    return back > front;
-}
-
 static size_t plane_of(const gr_transport *tr) { return (size_t)tr->ms_nx * (size_t)tr->ms_nz; }
 
 static size_t nodes_of(const gr_transport *tr) { return plane_of(tr) * (size_t)tr->ms_ny; }
@@ -584,7 +566,7 @@ static void sources_item(gr_transport *tr, const gr_sky *sky, size_t m)
     gr_vec3 p = node_pos(tr, m, &lev);
     float w = 1.0f;
     gr_real cube[18], jsum[3 * GR_TR_MS_D];
-    if (tr->mesh != NULL && tr->mesh->n_tris > 0 && inside_rock(tr, p)) {
+    if (tr->mesh != NULL && tr->mesh->n_tris > 0 && gr__tr_inside_rock(tr, p)) {
         w = 0.0f;
     }
     tr->ms_w[m] = w;

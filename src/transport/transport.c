@@ -37,9 +37,9 @@
 
 /* Floats and bytes of each part of the block. */
 typedef struct tr_layout {
-    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d, ms_v, ms_f, smap_f;
+    uint64_t floor_f, vol_f, skym_f, n_gaunt, sun_f, wt_f, gram_d, ms_v, ms_f, smap_f, wall_b;
     size_t off_floor, off_vol, off_skym, off_gaunt, off_gaunt_d, off_sun, off_wt, off_gram, off_ms,
-        off_smap, total;
+        off_smap, off_wall, total;
 } tr_layout;
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
@@ -115,6 +115,10 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     off = align16(off + (size_t)lo->smap_f * sizeof(uint16_t));
     lo->off_ms = off;
     off = align16(off + (size_t)ms_floats(lo) * sizeof(float));
+    /* the walls' masks: a byte a point, and the sub-cells' masks */
+    lo->wall_b = s->render.linear_reads ? 0u : (nf * (1u + GR_TR_WALL_FSUB)) + (nv * (1u + GR_TR_WALL_VSUB));
+    lo->off_wall = off;
+    off = align16(off + (size_t)lo->wall_b);
     lo->total = off;
     return GR_OK;
 }
@@ -288,6 +292,17 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->rays_phi = M / tr->rays_theta;
     tr->floor_e = (float *)(void *)(base + lo.off_floor);
     tr->vol_e = (float *)(void *)(base + lo.off_vol);
+    tr->wall_node = tr->wall_fsub = tr->wall_vsub = NULL;
+    tr->walls_ready = 0;
+    if (lo.wall_b > 0) {
+        size_t np = (size_t)(tr->fnx * tr->fnz) + (size_t)(tr->vnx * tr->vnz * tr->vny);
+        tr->wall_node = base + lo.off_wall;
+        tr->wall_fsub = tr->wall_node + np;
+        tr->wall_vsub = tr->wall_fsub + ((size_t)(tr->fnx * tr->fnz) * GR_TR_WALL_FSUB);
+        for (n = 0; n < (size_t)lo.wall_b; n++) {
+            tr->wall_node[n] = 0xffu; /* every node in the water, every corner in sight */
+        }
+    }
     tr->sky_m = (gr_real *)(void *)(base + lo.off_skym);
     tr->gaunt = (gr_sh_gaunt_entryf *)(void *)(base + lo.off_gaunt);
     tr->sun_v = (lo.sun_f > 0) ? (float *)(void *)(base + lo.off_sun) : NULL;
@@ -408,8 +423,7 @@ uint32_t gr_transport_points(const gr_transport *tr)
 /* The channel c of a vector. */
 static gr_real ch(gr_vec3 v, int c) { return (c == 0) ? v.x : ((c == 1) ? v.y : v.z); }
 
-/* The position of precompute item i. */
-static gr_vec3 item_pos(const gr_transport *tr, uint32_t i, int *is_floor)
+gr_vec3 gr__tr_item_pos(const gr_transport *tr, uint32_t i, int *is_floor)
 {
     uint32_t nf = (uint32_t)(tr->fnx * tr->fnz);
     if (i < nf) {
@@ -438,7 +452,7 @@ void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
 
     for (i = i0; i < i1 && i < n; i++) {
         int is_floor = 0, j = 0, k = 0;
-        gr_vec3 p = item_pos(tr, i, &is_floor);
+        gr_vec3 p = gr__tr_item_pos(tr, i, &is_floor);
         float *out = NULL;
         for (k = 0; k < 3 * nc; k++) {
             acc[k] = 0.0;
@@ -493,7 +507,7 @@ void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
     uint32_t n = (uint32_t)(tr->vnx * tr->vnz * tr->vny);
     for (i = i0; tr->sun_v != NULL && i < i1 && i < n; i++) {
         int is_floor = 0;
-        gr_vec3 p = item_pos(tr, nf + i, &is_floor);
+        gr_vec3 p = gr__tr_item_pos(tr, nf + i, &is_floor);
         tr->sun_v[i] = (float)gr_transport_sun_visible(tr, p);
     }
 }
@@ -963,6 +977,24 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
     b = a + m;
     c = a + ((size_t)tr->fnx * (size_t)m);
     d = c + m;
+    if (tr->walls_ready) {
+        /* a cell a wall cuts: the corners the point's sub-cell sees */
+        uint8_t mask = gr__tr_wall_fmask(tr, ix, iz, fx, fz);
+        if (mask != 0x0fu) {
+            uint32_t i0 = (uint32_t)((iz * tr->fnx) + ix);
+            uint32_t idx[4] = {i0, i0 + 1u, i0 + (uint32_t)tr->fnx, i0 + (uint32_t)tr->fnx + 1u};
+            gr_real w[4] = {(GR_R(1.0) - fx) * (GR_R(1.0) - fz), fx * (GR_R(1.0) - fz),
+                            (GR_R(1.0) - fx) * fz, fx * fz};
+            if (mask == 0u) {
+                mask = gr__tr_wall_trace(tr, gr_v3(x, -tr->depth, z), idx, 4);
+            }
+            (void)gr__tr_wall_weights(tr, idx, w, 4, mask);
+            for (k = 0; k < m; k++) {
+                out[k] = (w[0] * a[k]) + (w[1] * b[k]) + (w[2] * c[k]) + (w[3] * d[k]);
+            }
+            return;
+        }
+    }
     for (k = 0; k < m; k++) {
         gr_real lo = a[k] + (fx * (b[k] - a[k]));
         gr_real hi = c[k] + (fx * (d[k] - c[k]));
@@ -1060,6 +1092,31 @@ static void vol_add(const gr_transport *tr, gr_vec3 p, const gr_real *seg, node_
     gr__tr_cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
     gr__tr_cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
     gr__tr_cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    if (tr->walls_ready) {
+        uint32_t n0 = ((uint32_t)iy * plane) + (uint32_t)((iz * tr->vnx) + ix);
+        uint8_t mask = gr__tr_wall_vmask(tr, n0, fx, fz, fy);
+        if (mask != 0xffu) {
+            /* a cell a wall cuts: the corners the point's sub-cell sees */
+            uint32_t idx[8], nf = (uint32_t)(tr->fnx * tr->fnz);
+            gr_real w[8];
+            for (q = 0; q < 8; q++) {
+                int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
+                w[q] = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *
+                       (dy ? fy : GR_R(1.0) - fy);
+                idx[q] = nf + n0 + ((uint32_t)dy * plane) + (uint32_t)((dz * tr->vnx) + dx);
+            }
+            if (mask == 0u) {
+                mask = gr__tr_wall_trace(tr, p, idx, 8);
+            }
+            (void)gr__tr_wall_weights(tr, idx, w, 8, mask);
+            for (q = 0; q < 8; q++) {
+                if (w[q] > GR_R(0.0)) {
+                    node_add(tr, na, idx[q] - nf, seg, w[q], acc);
+                }
+            }
+            return;
+        }
+    }
     for (q = 0; q < 8; q++) {
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         gr_real w = (dx ? fx : GR_R(1.0) - fx) * (dz ? fz : GR_R(1.0) - fz) *

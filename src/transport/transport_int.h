@@ -26,6 +26,22 @@ gr_vec3 gr__tr_water_dir(const gr_transport *tr, gr_vec3 a);
 int gr__tr_view(const gr_transport *tr, gr_vec3 d, gr_vec3 *wv, gr_real *exit, gr_real *len);
 
 void gr__tr_parts_zero(gr_tr_parts *o);
+/* The position of precompute item i (a floor point if *is_floor). */
+gr_vec3 gr__tr_item_pos(const gr_transport *tr, uint32_t i, int *is_floor);
+/* 1 if p is inside the rock: of the six axis rays that meet a triangle,
+ * more meet it from behind than from the front (walls.c). */
+int gr__tr_inside_rock(const gr_transport *tr, gr_vec3 p);
+/* walls.c: the sub-cell masks at a floor cell (ix, iz) and at a volume
+ * cell (its lowest node), at the fractions within it; and the linear
+ * weights w of the nq corners idx renormalised over those the mask
+ * keeps (0: none kept, w unchanged). */
+uint8_t gr__tr_wall_fmask(const gr_transport *tr, int ix, int iz, gr_real fx, gr_real fz);
+uint8_t gr__tr_wall_vmask(const gr_transport *tr, uint32_t node, gr_real fx, gr_real fz, gr_real fy);
+int gr__tr_wall_weights(const gr_transport *tr, const uint32_t *idx, gr_real *w, int nq,
+                        uint8_t mask);
+/* walls.c: the mask of the corners idx (point indices) that p sees along
+ * clear segments (for a sub-cell whose mask is 0). */
+uint8_t gr__tr_wall_trace(const gr_transport *tr, gr_vec3 p, const uint32_t *idx, int nq);
 /* Node i of n from a to b (the grids' positions). */
 static GR_INLINE gr_real gr__tr_lerp(gr_real a, gr_real b, int i, int n)
 {

@@ -11,6 +11,9 @@
  *     and the underwater wall's shadow, which the paper's above-water test
  *     misses;
  *   - (the sky's parts against their closed forms: test_closed_form.c);
+ *   - a closed box beside the open sea, its wall between two grid nodes:
+ *     no light inside (exactly), which the fields read with the rock as a
+ *     wall keep and plain linear weights do not (walls.c);
  *   - determinism of the precompute for any split of the work.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -382,6 +385,93 @@ static void test_closed_box_is_dark(void **state)
     teardown(&w);
 }
 
+/* The walls' masks over every point (the renderer's "walls" step). */
+static void walls(world *w)
+{
+    uint32_t n = gr_transport_walls_items(&w->tr);
+    gr_transport_walls_nodes(&w->tr, 0, n);
+    gr_transport_walls_cells(&w->tr, 0, n);
+    w->tr.walls_ready = (n > 0);
+}
+
+/* The six faces of the box [lo, hi], wound to face out of it (out = 1:
+ * a block of rock) or into it (0: a hollow in the rock). */
+static void cuboid(world *w, gr_vec3 lo, gr_vec3 hi, int out)
+{
+    gr_vec3 e = gr_v3_sub(hi, lo);
+    gr_vec3 ex = gr_v3(e.x, 0, 0), ey = gr_v3(0, e.y, 0), ez = gr_v3(0, 0, e.z);
+    /* u x v = the face's outward normal of the box; swapped for a hollow */
+    gr_vec3 f[6][3] = {{lo, ex, ez}, {gr_v3(lo.x, hi.y, lo.z), ez, ex},
+                       {lo, ez, ey}, {gr_v3(hi.x, lo.y, lo.z), ey, ez},
+                       {lo, ey, ex}, {gr_v3(lo.x, lo.y, hi.z), ex, ey}};
+    int k = 0;
+    for (k = 0; k < 6; k++) {
+        quad(w, f[k][0], out ? f[k][1] : f[k][2], out ? f[k][2] : f[k][1]);
+    }
+}
+
+/* A closed hollow x in [-10, -0.2] (z in [-10, 10], y in [-30, 10]) in
+ * the open sea, its wall by the sea 0.2 m thick (x in [-0.2, 0]), and
+ * grids over x, z in [-4.5, 4.5] with a node a metre, so that the wall
+ * runs between the floor's nodes x = -0.5 and 0.5, and the volume's cells
+ * straddle it too. Inside the hollow no light arrives at all: with the
+ * walls every part is exactly 0 up to the wall; linear weights lend the
+ * lit nodes' light across it. Far from the wall the cells are clean and
+ * the two read the same bits. */
+static void test_walls_keep_light_out(void **state)
+{
+    world w, lin;
+    int i = 0;
+    double leak = 0.0;
+    (void)state;
+    open_sea(&w);
+    lit_everything(&w);
+    w.s.cave.none = 0;
+    cuboid(&w, gr_v3(-10.0f, -30.0f, -10.0f), gr_v3(-0.2f, 10.0f, 10.0f), 0);
+    cuboid(&w, gr_v3(-10.5f, -30.5f, -10.5f), gr_v3(0.0f, 10.5f, 10.5f), 1);
+    w.s.render.extent_auto = 0;
+    w.s.render.extent[0] = w.s.render.extent[1] = -4.5f;
+    w.s.render.extent[2] = w.s.render.extent[3] = 4.5f;
+    w.s.render.floor_grid[0] = w.s.render.floor_grid[1] = 10;
+    w.s.render.volume_grid[0] = w.s.render.volume_grid[1] = 10;
+    w.s.render.volume_grid[2] = 4;
+    w.s.render.rays = 256;
+    world_copy(&lin, &w);
+    lin.s.render.linear_reads = 1;
+    setup(&w);
+    setup(&lin);
+    walls(&w);
+    walls(&lin);
+    assert_int_equal(gr_transport_walls_items(&lin.tr), 0);
+    assert_true(w.tr.walls_ready);
+    for (i = 0; i < 8; i++) {
+        gr_tr_parts o, l;
+        /* the surface points 0.05 to 0.26 m inside the wall, looking
+         * down and slanting away from it (the floor and the steps stay in
+         * the hollow, in the cells by the wall) */
+        gr_vec3 x = gr_v3(-0.25f - 0.03f * (float)i, 0.0f, -3.0f + 0.8f * (float)i);
+        gr_vec3 d = gr_v3_normalize(gr_v3(-0.1f * (float)(i % 3), -1.0f, 0.1f));
+        gr_transport_pixel(&w.tr, x, d, NULL, NULL, &o);
+        gr_transport_pixel(&lin.tr, x, d, NULL, NULL, &l);
+        assert_true(sum_parts(&o) == 0.0);
+        leak += sum_parts(&l);
+    }
+    print_message("inside the box, by the wall: linear weights let in %.4g, the walls 0\n", leak);
+    assert_true(leak > 0.0); /* the test can fail: the plain weights leak */
+    for (i = 0; i < 4; i++) {
+        /* 2.3 m and more from the wall: clean cells, the same bits */
+        gr_tr_parts o, l;
+        gr_vec3 x = gr_v3(2.3f + 0.5f * (float)i, 0.0f, -2.0f + 1.1f * (float)i);
+        gr_vec3 d = gr_v3_normalize(gr_v3(0.05f, -1.0f, 0.1f));
+        gr_transport_pixel(&w.tr, x, d, NULL, NULL, &o);
+        gr_transport_pixel(&lin.tr, x, d, NULL, NULL, &l);
+        assert_true(sum_parts(&o) > 0.0);
+        assert_memory_equal(&o, &l, sizeof o);
+    }
+    teardown(&w);
+    teardown(&lin);
+}
+
 static void test_underwater_opening(void **state)
 {
     world full, paper;
@@ -742,6 +832,7 @@ int main(void)
         cmocka_unit_test(test_no_scattering_without_sigma_s),
         cmocka_unit_test(test_closed_box_is_dark),
         cmocka_unit_test(test_underwater_opening),
+        cmocka_unit_test(test_walls_keep_light_out),
         cmocka_unit_test(test_sun_disc_penumbra),
         cmocka_unit_test(test_multiple_equilibrium),
         cmocka_unit_test(test_fast_multiple_equilibrium),

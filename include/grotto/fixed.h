@@ -127,6 +127,10 @@ typedef struct gr_fx {
     /* the fields read with the rock as a wall (the float build's masks,
      * gr_transport.wall_*; NULL: the plain weights) */
     const uint8_t *wall_node, *wall_fsub, *wall_vsub;
+    /* past the extent, toward the open water's fields (after the grids'
+     * points in floor_e and vol_e) over 1 / open_inv metres (Q16.16) */
+    int open_ready;
+    int32_t open_inv;
     const uint32_t *phase;     /* HG at cos = -1 + i / 1024, i = 0 .. 2048, Q16.16 */
     int sun_up;
     int32_t sun_w[3];          /* the refracted sun, Q16.16 */

@@ -105,6 +105,13 @@ typedef struct gr_transport {
      * of the corners in sight. Used once walls_ready is set. */
     uint8_t *wall_node, *wall_fsub, *wall_vsub;
     int walls_ready;
+    /* Past the grids' extent the fields move toward the open water's (no
+     * rock; gr_transport_open fills them after floor_e's fnx * fnz
+     * points and vol_e's vnx * vnz * vny, a floor point and a column of
+     * vny), all of it open_blend metres out (0: no rock, the edge holds).
+     * Used once open_ready is set. */
+    gr_real open_blend;
+    int open_ready;
     /* render.sun_visibility = grid: the refracted sun's visibility (0 or
      * 1) at the volume points, interpolated in between (filled by
      * gr_transport_sun_grid for the scene's sun); NULL: traced */
@@ -194,6 +201,17 @@ GR_API int gr_transport_advise(const gr_scene *scene, const gr_mesh *mesh, gr_er
  * this scene. GR_ERANGE if the sizes overflow or exceed the documented
  * limits (docs/transport.md). */
 GR_API gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err);
+
+/* The distance past the grids' extent over which the fields blend into
+ * the open water's: where rock H above the water still hides a share of
+ * the sky (3 H, at most the mesh's footprint, at least 1 m); 0 with no
+ * mesh. The automatic extent's margin is at least this. */
+GR_API gr_real gr_transport_open_blend(const gr_scene *scene, const gr_mesh *mesh);
+
+/* The fields of the open water (no rock), which the reads blend into
+ * past the extent; after the fields are precomputed or loaded (cheap: a
+ * floor point and a column of volume points). Sets open_ready. */
+GR_API void gr_transport_open(gr_transport *tr);
 
 /* The grid extent the scene asks for: render.extent, or (auto) the
  * mesh's footprint as docs/transport.md says. */

@@ -503,18 +503,103 @@ static void wall_weights(const gr_fx *fx, const uint32_t *idx, int32_t *w, int n
     }
 }
 
+/* Point i's position for the walls' segments (walls.c's test_pos), Q16.16:
+ * inside the water by FX_EPS. */
+static void wall_pos(const gr_fx *fx, uint32_t i, int32_t *p)
+{
+    uint32_t nf = (uint32_t)(fx->fnx * fx->fnz);
+    int cx = 0, cz = 0, lev = 0, nx = fx->fnx, nz = fx->fnz, ny = 2;
+    int64_t y = -(int64_t)fx->depth;
+    if (i < nf) {
+        cx = (int)(i % (uint32_t)fx->fnx);
+        cz = (int)(i / (uint32_t)fx->fnx);
+    } else {
+        uint32_t v = i - nf, plane = (uint32_t)(fx->vnx * fx->vnz), r = v % plane;
+        nx = fx->vnx;
+        nz = fx->vnz;
+        ny = fx->vny;
+        cx = (int)(r % (uint32_t)fx->vnx);
+        cz = (int)(r / (uint32_t)fx->vnx);
+        lev = (int)(v / plane);
+        y = -(int64_t)gr__fx_div((int64_t)fx->depth * lev, (int64_t)(ny - 1) * FX_ONE);
+    }
+    p[0] = fx->x0 + gr__fx_div((int64_t)(fx->x1 - fx->x0) * cx, (int64_t)(nx - 1) * FX_ONE);
+    p[2] = fx->z0 + gr__fx_div((int64_t)(fx->z1 - fx->z0) * cz, (int64_t)(nz - 1) * FX_ONE);
+    y = (y < -(int64_t)fx->depth + FX_EPS) ? -(int64_t)fx->depth + FX_EPS : y;
+    p[1] = (int32_t)((y > -FX_EPS) ? -FX_EPS : y);
+}
+
+/* walls.c's trace: the corners in the water that p sees along clear
+ * segments. */
+static uint8_t wall_trace(const gr_fx *fx, const int32_t *pin, const uint32_t *idx, int nq)
+{
+    int32_t p[3] = {pin[0], pin[1], pin[2]}, c[3], d[3];
+    uint8_t mask = 0u;
+    int q = 0, k = 0;
+    p[1] = (p[1] < -fx->depth + FX_EPS) ? -fx->depth + FX_EPS : p[1];
+    p[1] = (p[1] > -FX_EPS) ? -FX_EPS : p[1];
+    for (q = 0; q < nq; q++) {
+        uint64_t l2 = 0;
+        int32_t len = 0;
+        if (!fx->wall_node[idx[q]]) {
+            continue;
+        }
+        wall_pos(fx, idx[q], c);
+        for (k = 0; k < 3; k++) {
+            d[k] = c[k] - p[k];
+            l2 += (uint64_t)((int64_t)d[k] * d[k]);
+        }
+        len = (int32_t)gr__fx_isqrt64(l2);
+        if (len <= 0) {
+            mask = (uint8_t)(mask | (1u << q));
+            continue;
+        }
+        for (k = 0; k < 3; k++) {
+            d[k] = gr__fx_div(d[k], len);
+        }
+        if (!occluded(fx, p, d, len)) {
+            mask = (uint8_t)(mask | (1u << q));
+        }
+    }
+    return mask;
+}
+
 /* Sub-cell index (of 4 a side; 2 with half) of a fraction in Q16.16. */
 static int sub4(int32_t f) { return (f >= FX_ONE) ? 3 : (int)(f >> 14); }
 static int sub2(int32_t f) { return (f >= FX_ONE) ? 1 : (int)(f >> 15); }
 
+/* The share of the open water's fields at (x, z) (transport.c's
+ * open_share), Q16.16. */
+static int32_t open_share(const gr_fx *fx, int32_t x, int32_t z)
+{
+    int64_t d = (int64_t)fx->x0 - x, t = 0;
+    d = ((int64_t)x - fx->x1 > d) ? (int64_t)x - fx->x1 : d;
+    d = ((int64_t)fx->z0 - z > d) ? (int64_t)fx->z0 - z : d;
+    d = ((int64_t)z - fx->z1 > d) ? (int64_t)z - fx->z1 : d;
+    if (!fx->open_ready || d <= 0) {
+        return 0;
+    }
+    t = fx_sar(d * fx->open_inv, 16);
+    return (t >= FX_ONE) ? FX_ONE : (int32_t)t;
+}
+
 static void vol_add(const gr_fx *fx, const int32_t *p, const int32_t *seg, fx_nodes *na, int64_t *acc)
 {
     int ix = 0, iz = 0, iy = 0, q = 0;
-    int32_t fxx = 0, fz = 0, fy = 0;
+    int32_t fxx = 0, fz = 0, fy = 0, t = open_share(fx, p[0], p[2]), keep = FX_ONE - t;
     uint32_t plane = (uint32_t)(fx->vnx * fx->vnz);
     cell(p[0], fx->x0, fx->vsx, fx->vnx, &ix, &fxx);
     cell(p[2], fx->z0, fx->vsz, fx->vnz, &iz, &fz);
     cell(-p[1], 0, fx->vsy, fx->vny, &iy, &fy);
+    if (t > 0) {
+        /* past the extent: toward the open water's column, by depth */
+        uint32_t nv = plane * (uint32_t)fx->vny;
+        node_add(fx, na, nv + (uint32_t)iy, seg, fx_mul(t, FX_ONE - fy), acc);
+        node_add(fx, na, nv + (uint32_t)iy + 1u, seg, fx_mul(t, fy), acc);
+        if (keep <= 0) {
+            return;
+        }
+    }
     if (fx->wall_vsub != NULL) {
         uint32_t n0 = ((uint32_t)iy * plane) + (uint32_t)((iz * fx->vnx) + ix);
         uint8_t mask = fx->wall_vsub[((size_t)n0 * GR_TR_WALL_VSUB) +
@@ -527,8 +612,12 @@ static void vol_add(const gr_fx *fx, const int32_t *p, const int32_t *seg, fx_no
                 w[q] = fx_mul(fx_mul(dx ? fxx : FX_ONE - fxx, dz ? fz : FX_ONE - fz), dy ? fy : FX_ONE - fy);
                 idx[q] = nf + n0 + ((uint32_t)dy * plane) + (uint32_t)((dz * fx->vnx) + dx);
             }
+            if (mask == 0u) {
+                mask = wall_trace(fx, p, idx, 8);
+            }
             wall_weights(fx, idx, w, 8, mask);
             for (q = 0; q < 8; q++) {
+                w[q] = (t > 0) ? fx_mul(w[q], keep) : w[q];
                 if (w[q] > 0) {
                     node_add(fx, na, idx[q] - nf, seg, w[q], acc);
                 }
@@ -540,6 +629,7 @@ static void vol_add(const gr_fx *fx, const int32_t *p, const int32_t *seg, fx_no
         int dx = q & 1, dz = (q >> 1) & 1, dy = q >> 2;
         int32_t w = fx_mul(fx_mul(dx ? fxx : FX_ONE - fxx, dz ? fz : FX_ONE - fz), dy ? fy : FX_ONE - fy);
         uint32_t n = ((uint32_t)(iy + dy) * plane) + (uint32_t)(((iz + dz) * fx->vnx) + ix + dx);
+        w = (t > 0) ? fx_mul(w, keep) : w;
         if (w > 0) {
             node_add(fx, na, n, seg, w, acc);
         }
@@ -736,11 +826,21 @@ static void transport_pixel(const gr_fx *fx, const int32_t *x0, const int32_t *d
                                     fx_mul(FX_ONE - fxx, fz), fx_mul(fxx, fz)};
                     const int32_t *fe = fx->floor_e.m;
                     size_t m = (size_t)(3 * nc);
+                    if (mask == 0u) {
+                        mask = wall_trace(fx, bottom, idx, 4);
+                    }
                     wall_weights(fx, idx, w, 4, mask);
                     for (k = 0; k < 3 * nc; k++) {
                         e[k] = fx_mul(w[0], fe[(idx[0] * m) + (size_t)k]) + fx_mul(w[1], fe[(idx[1] * m) + (size_t)k]) +
                                fx_mul(w[2], fe[(idx[2] * m) + (size_t)k]) + fx_mul(w[3], fe[(idx[3] * m) + (size_t)k]);
                     }
+                }
+            }
+            {
+                int32_t t = open_share(fx, bottom[0], bottom[2]);
+                const int32_t *ow = &fx->floor_e.m[(size_t)(fx->fnx * fx->fnz) * (size_t)(3 * nc)];
+                for (k = 0; k < 3 * nc && t > 0; k++) {
+                    e[k] += fx_mul(t, ow[k] - e[k]);
                 }
             }
             if (fx->sun_up) {

@@ -156,8 +156,9 @@ static void plan_of(const gr_renderer *r, fx_plan *p)
     p->o_phase = take(&at, 2049u * 4u);
     if (r->has_transport) {
         const gr_transport *tr = &r->tr;
-        p->n_floor = (size_t)tr->fnx * (size_t)tr->fnz * 3u * (size_t)nc;
-        p->n_vol = (size_t)tr->vnx * (size_t)tr->vnz * (size_t)tr->vny * 3u * (size_t)nc;
+        /* (and the open water's floor point and column past them) */
+        p->n_floor = ((size_t)tr->fnx * (size_t)tr->fnz + 1u) * 3u * (size_t)nc;
+        p->n_vol = ((size_t)tr->vnx * (size_t)tr->vnz * (size_t)tr->vny + (size_t)tr->vny) * 3u * (size_t)nc;
         p->n_table = (size_t)GR_TR_TABLE * GR_TR_TABLE * 3u * (size_t)nc;
         p->o_floor = take(&at, p->n_floor * 4u);
         p->o_vol = take(&at, p->n_vol * 4u);
@@ -514,6 +515,8 @@ gr_status gr_fx_init(gr_fx *fx, const gr_renderer *r, float exposure_stops, gr_t
         fx->vsy = q16((float)(tr->vny - 1) / tr->depth);
         fx->floor_e = block(tr->floor_e, p.n_floor, (int32_t *)(void *)(base + p.o_floor));
         fx->vol_e = block(tr->vol_e, p.n_vol, (int32_t *)(void *)(base + p.o_vol));
+        fx->open_ready = tr->open_ready;
+        fx->open_inv = tr->open_ready ? q16(1.0f / tr->open_blend) : 0;
         fx->wall_node = fx->wall_fsub = fx->wall_vsub = NULL;
         if (p.n_wall > 0) {
             /* the three arrays are one run of bytes in the transport */

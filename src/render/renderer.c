@@ -573,6 +573,7 @@ void gr_renderer_prepare(gr_renderer *r)
     if (r->has_transport && r->scene->render.method != GR_METHOD_REFERENCE) {
         gr_transport *tr = &r->tr;
         gr_renderer_precompute(r);
+        gr_transport_open(tr);
         if (gr_transport_walls_items(tr) > 0) {
             /* the fields read with the rock as a wall (not cached: a few
              * rays a cell) */

@@ -75,8 +75,10 @@ static gr_status layout(const gr_scene *s, tr_layout *lo, gr_error *err)
     }
     /* Each grid side is at most 1024 (the scene's limit), so nv <= 2^30
      * and the products below stay far inside 64 bits. */
-    lo->floor_f = nf * 3u * nc;
-    lo->vol_f = nv * 3u * nc;
+    /* (and past the grids the fields with no rock: a floor point and a
+     * column of volume points, gr_transport_open) */
+    lo->floor_f = (nf + 1u) * 3u * nc;
+    lo->vol_f = (nv + (uint64_t)s->render.volume_grid[2]) * 3u * nc;
     if (lo->floor_f + lo->vol_f > TR_FIELD_LIMIT) {
         /* (The core's formatter has no 64-bit conversion; millions fit.) */
         return gr_error_set(err, GR_ERANGE,
@@ -174,6 +176,30 @@ gr_status gr_transport_size(const gr_scene *scene, size_t *bytes, gr_error *err)
     return st;
 }
 
+gr_real gr_transport_open_blend(const gr_scene *s, const gr_mesh *mesh)
+{
+    gr_real h = GR_R(0.0), lo = GR_R(0.0), hi = GR_R(0.0), span = GR_R(0.0);
+    uint32_t i = 0;
+    (void)s;
+    if (mesh == NULL || mesh->n_verts == 0 || mesh->n_tris == 0) {
+        return GR_R(0.0); /* nothing occludes: the grids are the open water */
+    }
+    /* Rock H above the water hides the sky below the elevation atan(H /
+     * D) from water D away: a share sin^2 of the sky's irradiance, times
+     * the low Fresnel transmission near the horizon, about 5 % at D = 3 H
+     * (docs/transport.md, "Past the grids"). Capped at the footprint's
+     * larger side, so a tall cliff does not spread the grids thin. */
+    lo = mesh->verts[0].x;
+    hi = lo;
+    for (i = 0; i < mesh->n_verts; i++) {
+        h = gr_maxr(h, mesh->verts[i].y);
+        lo = gr_minr(lo, gr_minr(mesh->verts[i].x, mesh->verts[i].z));
+        hi = gr_maxr(hi, gr_maxr(mesh->verts[i].x, mesh->verts[i].z));
+    }
+    span = hi - lo;
+    return gr_maxr(GR_R(1.0), gr_minr(GR_R(3.0) * h, span));
+}
+
 void gr_transport_extent(const gr_scene *s, const gr_mesh *mesh, gr_real ext[4])
 {
     uint32_t i = 0;
@@ -218,8 +244,9 @@ void gr_transport_extent(const gr_scene *s, const gr_mesh *mesh, gr_real ext[4])
     }
     /* The water around the footprint, where the rock's shadow still falls
      * at the floor and where the floor seen through the water at the
-     * footprint's edge lies: the floor's reach, and never a flat box. */
-    m = gr_maxr(GR_R(1.0), reach);
+     * footprint's edge lies: the floor's reach, and where the rock still
+     * hides much of the sky (gr_transport_open_blend); never a flat box. */
+    m = gr_maxr(GR_R(1.0), gr_maxr(reach, gr_transport_open_blend(s, mesh)));
     ext[0] -= m;
     ext[1] -= m;
     ext[2] += m;
@@ -294,6 +321,8 @@ gr_status gr_transport_init(gr_transport *tr, const gr_scene *s, const gr_mesh *
     tr->vol_e = (float *)(void *)(base + lo.off_vol);
     tr->wall_node = tr->wall_fsub = tr->wall_vsub = NULL;
     tr->walls_ready = 0;
+    tr->open_ready = 0;
+    tr->open_blend = gr_transport_open_blend(s, mesh);
     if (lo.wall_b > 0) {
         size_t np = (size_t)(tr->fnx * tr->fnz) + (size_t)(tr->vnx * tr->vnz * tr->vny);
         tr->wall_node = base + lo.off_wall;
@@ -442,63 +471,89 @@ gr_vec3 gr__tr_item_pos(const gr_transport *tr, uint32_t i, int *is_floor)
     }
 }
 
-void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
+/* The field of point p (is_floor: the floor's), keyed by i, into out
+ * (3 * nc floats). */
+static void point_field(const gr_transport *tr, uint32_t i, gr_vec3 p, int is_floor, float *out)
 {
-    uint32_t i = 0, n = gr_transport_points(tr);
-    int nc = tr->nc, nt = tr->rays_theta, np = tr->rays_phi, M = nt * np;
+    int nc = tr->nc, nt = tr->rays_theta, np = tr->rays_phi, M = nt * np, j = 0, k = 0;
     double acc[3 * GR_TR_MAX_COEFFS];
     gr_real y[GR_TR_MAX_COEFFS];
     uint64_t key = gr_hash64(((uint64_t)tr->scene->render.seed << 32) ^ 0x7472616e73ull);
-
-    for (i = i0; i < i1 && i < n; i++) {
-        int is_floor = 0, j = 0, k = 0;
-        gr_vec3 p = gr__tr_item_pos(tr, i, &is_floor);
-        float *out = NULL;
-        for (k = 0; k < 3 * nc; k++) {
-            acc[k] = 0.0;
-        }
-        for (j = 0; j < M; j++) {
-            uint64_t h = gr_hash64(gr_hash64(key + i) + (uint64_t)j);
-            gr_vec3 a = gr__tr_stratum_dir(j, nt, np, h);
-            gr_real ca = a.y;
-            gr_vec3 w = gr__tr_water_dir(tr, a);
-            gr_vec3 e = gr_transport_path(tr, p, w, NULL);
-            /* Uniform in the air's solid angle: each ray weighs 2 pi / M
-             * there, times the Jacobian to the water's solid angle. */
-            double wt = (2.0 * 3.14159265358979323846 / (double)M) * (double)ca /
-                        ((double)tr->ior * (double)tr->ior * (double)w.y);
-            if (is_floor) {
-                wt *= (double)w.y; /* n_P . w' with n_P = up (eq. 8) */
-            }
-            if (e.x == GR_R(0.0) && e.y == GR_R(0.0) && e.z == GR_R(0.0)) {
-                continue;
-            }
-            gr_sh_eval_f(tr->bands, w, y);
-            for (k = 0; k < nc; k++) {
-                double yk = (double)y[k] * wt;
-                acc[k] += (double)e.x * yk;
-                acc[nc + k] += (double)e.y * yk;
-                acc[(2 * nc) + k] += (double)e.z * yk;
-            }
-        }
+    for (k = 0; k < 3 * nc; k++) {
+        acc[k] = 0.0;
+    }
+    for (j = 0; j < M; j++) {
+        uint64_t h = gr_hash64(gr_hash64(key + i) + (uint64_t)j);
+        gr_vec3 a = gr__tr_stratum_dir(j, nt, np, h);
+        gr_real ca = a.y;
+        gr_vec3 w = gr__tr_water_dir(tr, a);
+        gr_vec3 e = gr_transport_path(tr, p, w, NULL);
+        /* Uniform in the air's solid angle: each ray weighs 2 pi / M
+         * there, times the Jacobian to the water's solid angle. */
+        double wt = (2.0 * 3.14159265358979323846 / (double)M) * (double)ca /
+                    ((double)tr->ior * (double)tr->ior * (double)w.y);
         if (is_floor) {
-            out = &tr->floor_e[(size_t)i * 3u * (size_t)nc];
-        } else {
-            /* Stored with the mean attenuation from the surface taken
-             * out (see vol_rate), put back exactly along the view ray. */
-            int c = 0;
-            out = &tr->vol_e[(size_t)(i - (uint32_t)(tr->fnx * tr->fnz)) * 3u * (size_t)nc];
-            for (c = 0; c < 3; c++) {
-                double f = gr_exp((double)ch(tr->vol_rate, c) * (double)(-p.y));
-                for (k = 0; k < nc; k++) {
-                    acc[(c * nc) + k] *= f;
-                }
-            }
+            wt *= (double)w.y; /* n_P . w' with n_P = up (eq. 8) */
         }
-        for (k = 0; k < 3 * nc; k++) {
-            out[k] = (float)acc[k];
+        if (e.x == GR_R(0.0) && e.y == GR_R(0.0) && e.z == GR_R(0.0)) {
+            continue;
+        }
+        gr_sh_eval_f(tr->bands, w, y);
+        for (k = 0; k < nc; k++) {
+            double yk = (double)y[k] * wt;
+            acc[k] += (double)e.x * yk;
+            acc[nc + k] += (double)e.y * yk;
+            acc[(2 * nc) + k] += (double)e.z * yk;
         }
     }
+    if (!is_floor) {
+        /* Stored with the mean attenuation from the surface taken
+         * out (see vol_rate), put back exactly along the view ray. */
+        int c = 0;
+        for (c = 0; c < 3; c++) {
+            double f = gr_exp((double)ch(tr->vol_rate, c) * (double)(-p.y));
+            for (k = 0; k < nc; k++) {
+                acc[(c * nc) + k] *= f;
+            }
+        }
+    }
+    for (k = 0; k < 3 * nc; k++) {
+        out[k] = (float)acc[k];
+    }
+}
+
+void gr_transport_precompute(gr_transport *tr, uint32_t i0, uint32_t i1)
+{
+    uint32_t i = 0, n = gr_transport_points(tr), nf = (uint32_t)(tr->fnx * tr->fnz);
+    size_t m = 3u * (size_t)tr->nc;
+    for (i = i0; i < i1 && i < n; i++) {
+        int is_floor = 0;
+        gr_vec3 p = gr__tr_item_pos(tr, i, &is_floor);
+        point_field(tr, i, p, is_floor,
+                    is_floor ? &tr->floor_e[(size_t)i * m] : &tr->vol_e[(size_t)(i - nf) * m]);
+    }
+}
+
+void gr_transport_open(gr_transport *tr)
+{
+    /* the same rays with no rock: a floor point and a column of volume
+     * points, keyed past every grid point */
+    gr_transport bare = *tr;
+    uint32_t n = gr_transport_points(tr), k = 0;
+    uint32_t nv = (uint32_t)(tr->vnx * tr->vnz * tr->vny);
+    size_t m = 3u * (size_t)tr->nc;
+    if (tr->open_blend <= GR_R(0.0)) {
+        return;
+    }
+    bare.mesh = NULL;
+    bare.bvh = NULL;
+    point_field(&bare, n, gr_v3(tr->x1, -tr->depth, tr->z1), 1,
+                &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * m]);
+    for (k = 0; k < (uint32_t)tr->vny; k++) {
+        gr_vec3 p = gr_v3(tr->x1, -tr->depth * (gr_real)k / (gr_real)(tr->vny - 1), tr->z1);
+        point_field(&bare, n + 1u + k, p, 0, &tr->vol_e[(size_t)(nv + k) * m]);
+    }
+    tr->open_ready = 1;
 }
 
 void gr_transport_sun_grid(gr_transport *tr, uint32_t i0, uint32_t i1)
@@ -966,6 +1021,29 @@ uint64_t gr_transport_key(const gr_transport *tr)
 
 /* ---- the per-pixel fast path ---- */
 
+/* How far past the grids' extent (x, z) lies, as a share of the blend
+ * distance: 0 inside, 1 where the open water's fields hold alone. */
+static gr_real open_share(const gr_transport *tr, gr_real x, gr_real z)
+{
+    gr_real d = gr_maxr(gr_maxr(tr->x0 - x, x - tr->x1), gr_maxr(tr->z0 - z, z - tr->z1));
+    if (!tr->open_ready || !(d > GR_R(0.0))) {
+        return GR_R(0.0);
+    }
+    return gr_minr(GR_R(1.0), d / tr->open_blend);
+}
+
+/* out (m values, the edge's) moved toward the open water's (o) past the
+ * extent. */
+static void open_blend(const gr_transport *tr, gr_real x, gr_real z, int m, const float *o,
+                       gr_real *out)
+{
+    gr_real t = open_share(tr, x, z);
+    int k = 0;
+    for (k = 0; k < m && t > GR_R(0.0); k++) {
+        out[k] += t * (o[k] - out[k]);
+    }
+}
+
 static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *out)
 {
     int ix = 0, iz = 0, k = 0, m = 3 * tr->nc;
@@ -992,6 +1070,7 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
             for (k = 0; k < m; k++) {
                 out[k] = (w[0] * a[k]) + (w[1] * b[k]) + (w[2] * c[k]) + (w[3] * d[k]);
             }
+            open_blend(tr, x, z, m, &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * (size_t)m], out);
             return;
         }
     }
@@ -1000,6 +1079,8 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
         gr_real hi = c[k] + (fx * (d[k] - c[k]));
         out[k] = lo + (fz * (hi - lo));
     }
+    open_blend(tr, x, z, m, &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * (size_t)m], out);
+    open_blend(tr, x, z, m, &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * (size_t)m], out);
 }
 
 /* The integral of e^{-k l} over the march's equal steps, by recurrence:
@@ -1087,11 +1168,24 @@ static void vol_add(const gr_transport *tr, gr_vec3 p, const gr_real *seg, node_
                     gr_real *acc)
 {
     int ix = 0, iz = 0, iy = 0, q = 0;
-    gr_real fx = 0, fz = 0, fy = 0;
+    gr_real fx = 0, fz = 0, fy = 0, t = open_share(tr, p.x, p.z), sg[3];
     uint32_t plane = (uint32_t)(tr->vnx * tr->vnz);
     gr__tr_cell(p.x, tr->x0, tr->x1, tr->vnx, &ix, &fx);
     gr__tr_cell(p.z, tr->z0, tr->z1, tr->vnz, &iz, &fz);
     gr__tr_cell(-p.y, GR_R(0.0), tr->depth, tr->vny, &iy, &fy);
+    if (t > GR_R(0.0)) {
+        /* past the extent: toward the open water's column, by depth */
+        uint32_t nv = plane * (uint32_t)tr->vny;
+        node_add(tr, na, nv + (uint32_t)iy, seg, t * (GR_R(1.0) - fy), acc);
+        node_add(tr, na, nv + (uint32_t)iy + 1u, seg, t * fy, acc);
+        if (!(t < GR_R(1.0))) {
+            return;
+        }
+        sg[0] = seg[0] * (GR_R(1.0) - t);
+        sg[1] = seg[1] * (GR_R(1.0) - t);
+        sg[2] = seg[2] * (GR_R(1.0) - t);
+        seg = sg;
+    }
     if (tr->walls_ready) {
         uint32_t n0 = ((uint32_t)iy * plane) + (uint32_t)((iz * tr->vnx) + ix);
         uint8_t mask = gr__tr_wall_vmask(tr, n0, fx, fz, fy);

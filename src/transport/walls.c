@@ -19,9 +19,8 @@
  * centre is in the rock (a wall thinner than the sub-cell: its centre
  * cannot tell the sides apart), has mask 0, and the read traces from p
  * itself to the corners in the water; if it sees none either, the
- * corners in the water count, and failing those the plain weights. (The
- * integer frame, src/fixed/, has no such rays: it takes the corners in
- * the water there.) Clean cells read exactly as before (the same bits), and
+ * corners in the water count, and failing those the plain weights (the
+ * integer frame, src/fixed/, the same with its own rays). Clean cells read exactly as before (the same bits), and
  * the weights still sum to one, so a uniform field stays uniform.
  * The masks depend on the mesh and the grids only, cost a few rays a cell
  * (the cut cells' sub-cells most), and are not cached: they are rebuilt

@@ -94,4 +94,13 @@ fixed/calm-grotto|demos/calm-grotto.ini --set image.exposure=2 --time 2 --set re
 fixed/auto-filmic|--set render.rays=48 --set render.steps=8 --set image.tone=filmic --set render.scattering=single --set cave.ambient=0.04,0.09,0.15 --arithmetic fixed
 CASES
 # each line to one process; xargs fails (123) if any case did
+# GOLDEN_SKIP (an extended regex of case names): those cases are left
+# out, and the script says so. make check's armhf and riscv64 cross-checks
+# leave out the glow's two, the slowest under qemu; aarch64 checks them.
+if [ -n "${GOLDEN_SKIP:-}" ]; then
+    n=$(grep -cE "^(${GOLDEN_SKIP})[|]" "$CASES_FILE")
+    grep -vE "^(${GOLDEN_SKIP})[|]" "$CASES_FILE" >"$CASES_FILE.kept"
+    mv "$CASES_FILE.kept" "$CASES_FILE"
+    echo "golden-cli: skipped $n case(s) matching GOLDEN_SKIP='$GOLDEN_SKIP'"
+fi
 tr '\n' '\0' <"$CASES_FILE" | xargs -0 -P "$JOBS" -n 1 sh "$0" --case

@@ -46,12 +46,27 @@ typedef struct cli_world {
     gr_sky sky;
 } cli_world;
 
+/* --quality auto (quality.c): the cheapest level of the precompute's
+ * settings whose expected error on the scene, by a pilot against the
+ * next level, is at most max_error; the choice and what the pilot
+ * measured. */
+typedef struct cli_quality {
+    int level, n_levels, met, pilot_w, pilot_h;
+    double max_error, expected, pilot_s;
+} cli_quality;
+
 /* Loads the cave and the sky and builds the cave's BVH. */
 gr_status cli_load_world(const gr_scene *s, cli_world *w, gr_error *err);
 /* Only the files: the OBJ cave (w->mesh, w->obj) and the env map; the
  * built-in cave, the sky and the BVH are the renderer's (grotto/render.h). */
 gr_status cli_load_files(const gr_scene *s, cli_world *w, gr_error *err);
 void cli_free_world(cli_world *w);
+
+/* Sets s's floor and volume grids, rays, SH bands and steps to the
+ * cheapest level of quality.c's ladder whose pilot error is at most
+ * max_error (else the last level), over the files of w (cli_load_files). */
+gr_status cli_quality_auto(gr_scene *s, cli_world *w, double max_error, int threads,
+                           cli_quality *q, gr_error *err);
 
 /* Progress on stderr: only when stderr is a terminal and not quiet. */
 typedef struct cli_progress {

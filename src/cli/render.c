@@ -32,7 +32,7 @@ void cli_help_render(void)
            "                     [--time T | --frames A:B [--fps F]] [--quiet]\n"
            "                     [--method fast|reference|first_light] [--spp N]\n"
            "                     [--aov NAME] [--cache FILE] [--samples S] [--stats]\n"
-           "                     [--arithmetic float|fixed]\n"
+           "                     [--arithmetic float|fixed] [--quality auto [--max-error E]]\n"
            "\n"
            "Renders SCENE (a scene file, docs/scene.md; default: the built-in Blue Grotto).\n"
            "\n"
@@ -73,6 +73,11 @@ void cli_help_render(void)
            "  --samples S     S x S samples per pixel at the centres of its sub-cells,\n"
            "                  averaged: a box filter over the pixel (render.samples, 1..16,\n"
            "                  default 1); the time grows as S x S\n"
+           "  --quality auto  choose the fast path's floor and volume grids, rays, SH\n"
+           "                  bands and steps: the cheapest of five levels whose expected\n"
+           "                  error of the transmitted light (a pilot at 64 pixels across,\n"
+           "                  against the next level) is at most --max-error (default\n"
+           "                  0.05, relative RMSE); says what it chose (docs/limits.md)\n"
            "  --arithmetic A  float, or fixed: each frame by the integer path of the\n"
            "                  fixed-point build (docs/fixed.md: flat or Gerstner waves,\n"
            "                  the fast path's single scattering); default %s\n",
@@ -593,7 +598,9 @@ int cli_render(int argc, char **argv)
     const char *size = NULL, *threads = NULL, *seed = NULL, *primary = "raster";
     const char *time_s = NULL, *frames_s = NULL, *fps_s = NULL;
     const char *method = NULL, *spp = NULL, *aov = NULL, *cache = NULL, *samples = NULL;
-    const char *arith = NULL;
+    const char *arith = NULL, *quality = NULL, *max_error = NULL;
+    double max_err = 0.05;
+    cli_quality qual;
     int fixed = GR_FIXED ? -1 : 0; /* -1: fixed where the integer path renders the scene */
     gr_fx fx;
     void *fxmem = NULL;
@@ -641,7 +648,8 @@ int cli_render(int argc, char **argv)
             strcmp(a, "--seed") == 0 || strcmp(a, "--primary") == 0 || strcmp(a, "--time") == 0 ||
             strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0 || strcmp(a, "--method") == 0 ||
             strcmp(a, "--spp") == 0 || strcmp(a, "--aov") == 0 || strcmp(a, "--cache") == 0 ||
-            strcmp(a, "--samples") == 0 || strcmp(a, "--arithmetic") == 0) {
+            strcmp(a, "--samples") == 0 || strcmp(a, "--arithmetic") == 0 ||
+            strcmp(a, "--quality") == 0 || strcmp(a, "--max-error") == 0) {
             const char *v = NULL;
             if (i + 1 >= argc) {
                 return cli_usage("%s needs a value", a);
@@ -673,6 +681,10 @@ int cli_render(int argc, char **argv)
                 samples = v;
             } else if (strcmp(a, "--arithmetic") == 0) {
                 arith = v;
+            } else if (strcmp(a, "--quality") == 0) {
+                quality = v;
+            } else if (strcmp(a, "--max-error") == 0) {
+                max_error = v;
             } else {
                 fps_s = v;
             }
@@ -688,6 +700,20 @@ int cli_render(int argc, char **argv)
     }
 
     /* Check the options and the output format before any work. */
+    memset(&qual, 0, sizeof qual);
+    qual.level = -1;
+    if (quality != NULL && strcmp(quality, "auto") != 0 && strcmp(quality, "manual") != 0) {
+        return cli_usage("--quality '%s': expected auto or manual", quality);
+    }
+    if (max_error != NULL) {
+        if (quality == NULL || strcmp(quality, "auto") != 0) {
+            return cli_usage("--max-error needs --quality auto%s", "");
+        }
+        if (!parse_num(max_error, &max_err) || !(max_err > 0.0) || max_err > 10.0) {
+            return cli_usage("--max-error '%s': expected a relative error in (0, 10], e.g. 0.05",
+                             max_error);
+        }
+    }
     if (arith != NULL) {
         if (strcmp(arith, "fixed") == 0 || strcmp(arith, "float") == 0) {
             fixed = (strcmp(arith, "fixed") == 0);
@@ -806,6 +832,36 @@ int cli_render(int argc, char **argv)
     st = cli_load_files(&scene, &w, &err);
     if (st != GR_OK) {
         return cli_fail(st, err.msg);
+    }
+    if (quality != NULL && strcmp(quality, "auto") == 0) {
+        int qt = 1;
+#if GR_OPENMP
+        qt = (scene.render.threads > 0) ? scene.render.threads : omp_get_max_threads();
+#endif
+        if (scene.render.method != GR_METHOD_FAST) {
+            cli_free_world(&w);
+            return cli_usage("--quality auto chooses the fast path's precompute; it does not "
+                             "apply to --method %s",
+                             (scene.render.method == GR_METHOD_REFERENCE) ? "reference"
+                                                                          : "first_light");
+        }
+        st = cli_quality_auto(&scene, &w, max_err, qt, &qual, &err);
+        if (st != GR_OK) {
+            cli_free_world(&w);
+            return cli_fail(st, err.msg);
+        }
+        if (!quiet) {
+            fprintf(stderr,
+                    "grotto: quality auto: level %d of %d (floor %dx%d, volume %dx%dx%d, %d rays, "
+                    "%d bands, %d steps), expected error %.3g%s (pilot %dx%d against the next level, "
+                    "%.1f s)\n",
+                    qual.level + 1, qual.n_levels, scene.render.floor_grid[0],
+                    scene.render.floor_grid[1], scene.render.volume_grid[0],
+                    scene.render.volume_grid[1], scene.render.volume_grid[2], scene.render.rays,
+                    scene.render.sh_bands, scene.render.steps, qual.expected,
+                    qual.met ? "" : ", over --max-error: the finest level", qual.pilot_w,
+                    qual.pilot_h, qual.pilot_s);
+        }
     }
 
 #if GR_OPENMP
@@ -1041,6 +1097,13 @@ int cli_render(int argc, char **argv)
     }
     if (stats && code == 0 && n_done > 0) {
         /* with -o -, stdout carries the image: the stats go to stderr */
+        if (qual.level >= 0) {
+            FILE *qo = to_stdout ? stderr : stdout;
+            fprintf(qo, "quality=auto\nquality_max_error=%g\nquality_level=%d\nquality_levels=%d\n",
+                    qual.max_error, qual.level + 1, qual.n_levels);
+            fprintf(qo, "quality_expected_error=%.4f\nquality_met=%d\n", qual.expected, qual.met);
+            fprintf(qo, "quality_pilot_s=%.3f\n", qual.pilot_s);
+        }
         print_stats(to_stdout ? stderr : stdout, &scene, &rd.stats, n_threads, raster, t_sky,
                     n_done, t_frame, t_raster, t_shade, t_write, t_expo, (double)stops);
         fprintf(to_stdout ? stderr : stdout, "arithmetic=%s\n", fixed ? "fixed" : "float");

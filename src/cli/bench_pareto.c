@@ -43,42 +43,49 @@ typedef struct pt_setting {
      * it drives (an index of bt_part_names; -1: not an ordered knob). */
     double size;
     int part;
+    /* > 0: --quality auto with this --max-error chooses the precompute's
+     * settings (quality.c); its pilot's time counts as precompute */
+    double quality;
 } pt_setting;
 
 static const pt_setting pt_full[] = {
-    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3},
-    {"SH bands", "3 bands", 0, 0, {"render.sh_bands=3", NULL}, 9, 3},
-    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3},
-    {"SH bands", "6 bands", 0, 0, {"render.sh_bands=6", NULL}, 36, 3},
-    {"rays M", "M 192", 0, 0, {"render.rays=192", NULL}, 192, 3},
-    {"rays M", "M 768", 0, 0, {"render.rays=768", NULL}, 768, 3},
-    {"rays M", "M 3072", 0, 0, {"render.rays=3072", NULL}, 3072, 3},
-    {"volume levels", "K 32x32x2", 0, 0, {"render.volume_grid=32 32 2", NULL}, 2048, 5},
-    {"volume levels", "K 32x32x4", 0, 0, {"render.volume_grid=32 32 4", NULL}, 4096, 5},
-    {"volume levels", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5},
-    {"volume levels", "K 32x32x16", 0, 0, {"render.volume_grid=32 32 16", NULL}, 16384, 5},
-    {"volume grid", "K 16x16x8", 0, 0, {"render.volume_grid=16 16 8", NULL}, 2048, 5},
-    {"volume grid", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5},
-    {"volume grid", "K 48x48x8", 0, 0, {"render.volume_grid=48 48 8", NULL}, 18432, 5},
-    {"floor grid N", "N 8x8", 0, 0, {"render.floor_grid=8 8", NULL}, 64, 3},
-    {"floor grid N", "N 16x16", 0, 0, {"render.floor_grid=16 16", NULL}, 256, 3},
-    {"floor grid N", "N 32x32", 0, 0, {"render.floor_grid=32 32", NULL}, 1024, 3},
-    {"floor grid N", "N 64x64", 0, 0, {"render.floor_grid=64 64", NULL}, 4096, 3},
-    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4},
-    {"steps", "16 steps", 0, 0, {"render.steps=16", NULL}, 16, 4},
-    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4},
-    {"steps", "64 steps", 0, 0, {"render.steps=64", NULL}, 64, 4},
-    {"sun visibility", "grid", 0, 0, {"render.sun_visibility=grid", NULL}, 0, -1},
-    {"sun visibility", "map", 0, 0, {"render.sun_visibility=map", NULL}, 0, -1},
-    {"sun visibility", "traced", 0, 0, {"render.sun_visibility=traced", NULL}, 0, -1},
-    {"transmission tol", "tol 0", 0, 0, {"render.transmission_tol=0", NULL}, 0, -1},
-    {"transmission tol", "tol 0.02", 0, 0, {"render.transmission_tol=0.02", NULL}, 0, -1},
-    {"transmission tol", "tol 0.05", 0, 0, {"render.transmission_tol=0.05", NULL}, 0, -1},
-    {"transmission tol", "tol 0.1", 0, 0, {"render.transmission_tol=0.1", NULL}, 0, -1},
-    {"reference", "4 spp", 1, 4, {NULL, NULL}, 4, 1},
-    {"reference", "16 spp", 1, 16, {NULL, NULL}, 16, 1},
-    {"reference", "64 spp", 1, 64, {NULL, NULL}, 64, 1},
-    {"reference", "256 spp", 1, 256, {NULL, NULL}, 256, 1},
+    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3, 0},
+    {"SH bands", "3 bands", 0, 0, {"render.sh_bands=3", NULL}, 9, 3, 0},
+    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3, 0},
+    {"SH bands", "6 bands", 0, 0, {"render.sh_bands=6", NULL}, 36, 3, 0},
+    {"rays M", "M 192", 0, 0, {"render.rays=192", NULL}, 192, 3, 0},
+    {"rays M", "M 768", 0, 0, {"render.rays=768", NULL}, 768, 3, 0},
+    {"rays M", "M 3072", 0, 0, {"render.rays=3072", NULL}, 3072, 3, 0},
+    {"volume levels", "K 32x32x2", 0, 0, {"render.volume_grid=32 32 2", NULL}, 2048, 5, 0},
+    {"volume levels", "K 32x32x4", 0, 0, {"render.volume_grid=32 32 4", NULL}, 4096, 5, 0},
+    {"volume levels", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5, 0},
+    {"volume levels", "K 32x32x16", 0, 0, {"render.volume_grid=32 32 16", NULL}, 16384, 5, 0},
+    {"volume grid", "K 16x16x8", 0, 0, {"render.volume_grid=16 16 8", NULL}, 2048, 5, 0},
+    {"volume grid", "K 32x32x8", 0, 0, {"render.volume_grid=32 32 8", NULL}, 8192, 5, 0},
+    {"volume grid", "K 48x48x8", 0, 0, {"render.volume_grid=48 48 8", NULL}, 18432, 5, 0},
+    {"floor grid N", "N 8x8", 0, 0, {"render.floor_grid=8 8", NULL}, 64, 3, 0},
+    {"floor grid N", "N 16x16", 0, 0, {"render.floor_grid=16 16", NULL}, 256, 3, 0},
+    {"floor grid N", "N 32x32", 0, 0, {"render.floor_grid=32 32", NULL}, 1024, 3, 0},
+    {"floor grid N", "N 64x64", 0, 0, {"render.floor_grid=64 64", NULL}, 4096, 3, 0},
+    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4, 0},
+    {"steps", "16 steps", 0, 0, {"render.steps=16", NULL}, 16, 4, 0},
+    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4, 0},
+    {"steps", "64 steps", 0, 0, {"render.steps=64", NULL}, 64, 4, 0},
+    {"sun visibility", "grid", 0, 0, {"render.sun_visibility=grid", NULL}, 0, -1, 0},
+    {"sun visibility", "map", 0, 0, {"render.sun_visibility=map", NULL}, 0, -1, 0},
+    {"sun visibility", "traced", 0, 0, {"render.sun_visibility=traced", NULL}, 0, -1, 0},
+    {"transmission tol", "tol 0", 0, 0, {"render.transmission_tol=0", NULL}, 0, -1, 0},
+    {"transmission tol", "tol 0.02", 0, 0, {"render.transmission_tol=0.02", NULL}, 0, -1, 0},
+    {"transmission tol", "tol 0.05", 0, 0, {"render.transmission_tol=0.05", NULL}, 0, -1, 0},
+    {"transmission tol", "tol 0.1", 0, 0, {"render.transmission_tol=0.1", NULL}, 0, -1, 0},
+    {"quality auto", "auto 0.2", 0, 0, {NULL, NULL}, 0, -1, 0.2},
+    {"quality auto", "auto 0.05", 0, 0, {NULL, NULL}, 0, -1, 0.05},
+    {"quality auto", "auto 0.02", 0, 0, {NULL, NULL}, 0, -1, 0.02},
+    {"quality auto", "auto 0.01", 0, 0, {NULL, NULL}, 0, -1, 0.01},
+    {"reference", "4 spp", 1, 4, {NULL, NULL}, 4, 1, 0},
+    {"reference", "16 spp", 1, 16, {NULL, NULL}, 16, 1, 0},
+    {"reference", "64 spp", 1, 64, {NULL, NULL}, 64, 1, 0},
+    {"reference", "256 spp", 1, 256, {NULL, NULL}, 256, 1, 0},
 };
 
 /* A scene with render.scattering = multiple (the glow) sweeps these too:
@@ -86,30 +93,30 @@ static const pt_setting pt_full[] = {
  * a point, measured against the glow's reference (the light it leaves
  * out). The multiple part is part 7 (bt_part_names). */
 static const pt_setting pt_ms[] = {
-    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1},
-    {"scattering", "multiple", 0, 0, {"render.scattering=multiple", NULL}, 0, -1},
-    {"MS grid", "MS 8x16x6", 0, 0, {"render.ms_grid=8 16 6", NULL}, 768, 7},
-    {"MS grid", "MS 16x40x10", 0, 0, {"render.ms_grid=16 40 10", NULL}, 6400, 7},
-    {"MS grid", "MS 24x60x15", 0, 0, {"render.ms_grid=24 60 15", NULL}, 21600, 7},
-    {"MS orders", "2 orders", 0, 0, {"render.ms_orders=2", NULL}, 2, 7},
-    {"MS orders", "4 orders", 0, 0, {"render.ms_orders=4", NULL}, 4, 7},
-    {"MS orders", "6 orders", 0, 0, {"render.ms_orders=6", NULL}, 6, 7},
-    {"MS orders", "8 orders", 0, 0, {"render.ms_orders=8", NULL}, 8, 7},
-    {"MS steps", "MS 8 steps", 0, 0, {"render.ms_steps=8", NULL}, 8, 7},
-    {"MS steps", "MS 16 steps", 0, 0, {"render.ms_steps=16", NULL}, 16, 7},
-    {"MS steps", "MS 32 steps", 0, 0, {"render.ms_steps=32", NULL}, 32, 7},
+    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1, 0},
+    {"scattering", "multiple", 0, 0, {"render.scattering=multiple", NULL}, 0, -1, 0},
+    {"MS grid", "MS 8x16x6", 0, 0, {"render.ms_grid=8 16 6", NULL}, 768, 7, 0},
+    {"MS grid", "MS 16x40x10", 0, 0, {"render.ms_grid=16 40 10", NULL}, 6400, 7, 0},
+    {"MS grid", "MS 24x60x15", 0, 0, {"render.ms_grid=24 60 15", NULL}, 21600, 7, 0},
+    {"MS orders", "2 orders", 0, 0, {"render.ms_orders=2", NULL}, 2, 7, 0},
+    {"MS orders", "4 orders", 0, 0, {"render.ms_orders=4", NULL}, 4, 7, 0},
+    {"MS orders", "6 orders", 0, 0, {"render.ms_orders=6", NULL}, 6, 7, 0},
+    {"MS orders", "8 orders", 0, 0, {"render.ms_orders=8", NULL}, 8, 7, 0},
+    {"MS steps", "MS 8 steps", 0, 0, {"render.ms_steps=8", NULL}, 8, 7, 0},
+    {"MS steps", "MS 16 steps", 0, 0, {"render.ms_steps=16", NULL}, 16, 7, 0},
+    {"MS steps", "MS 32 steps", 0, 0, {"render.ms_steps=32", NULL}, 32, 7, 0},
 };
 
 /* --quick: a smoke test of the whole command (numbers meaningless). */
 static const pt_setting pt_quick[] = {
-    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3},
-    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3},
-    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4},
-    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4},
-    {"reference", "2 spp", 1, 2, {NULL, NULL}, 2, 1},
-    {"reference", "8 spp", 1, 8, {NULL, NULL}, 8, 1},
-    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1},
-    {"MS grid", "MS 4x8x4", 0, 0, {"render.ms_grid=4 8 4", NULL}, 128, 7},
+    {"SH bands", "2 bands", 0, 0, {"render.sh_bands=2", NULL}, 4, 3, 0},
+    {"SH bands", "4 bands", 0, 0, {"render.sh_bands=4", NULL}, 16, 3, 0},
+    {"steps", "8 steps", 0, 0, {"render.steps=8", NULL}, 8, 4, 0},
+    {"steps", "32 steps", 0, 0, {"render.steps=32", NULL}, 32, 4, 0},
+    {"reference", "2 spp", 1, 2, {NULL, NULL}, 2, 1, 0},
+    {"reference", "8 spp", 1, 8, {NULL, NULL}, 8, 1, 0},
+    {"scattering", "single", 0, 0, {"render.scattering=single", NULL}, 0, -1, 0},
+    {"MS grid", "MS 4x8x4", 0, 0, {"render.ms_grid=4 8 4", NULL}, 128, 7, 0},
 };
 #define PT_QUICK_SINGLE 6 /* pt_quick's rows without its glow rows */
 
@@ -346,13 +353,20 @@ static gr_status measure(const gr_scene *base, cli_world *world, const pt_settin
 {
     bt_ctx c;
     gr_shader_pixel *px = NULL;
-    double fr[16];
+    double fr[16], pilot_s = 0.0;
     size_t n = (size_t)w * (size_t)h;
     int r = 0, k = 0;
     gr_status st = GR_OK;
     memset(&c, 0, sizeof c);
     st = apply_setting(base, ps, &c.s, err);
     c.w = *world;
+    if (st == GR_OK && ps->quality > 0.0) {
+        cli_quality q;
+        c.s.image.width = w;
+        c.s.image.height = h;
+        st = cli_quality_auto(&c.s, &c.w, ps->quality, threads, &q, err);
+        pilot_s = q.pilot_s;
+    }
     pt->set = ps;
     pt->key = scene_key(&c.s, world, w, h);
     px = (gr_shader_pixel *)cli_malloc(sizeof(gr_shader_pixel) * n);
@@ -363,7 +377,7 @@ static gr_status measure(const gr_scene *base, cli_world *world, const pt_settin
         st = bt_setup(&c, w, h, threads, NULL, err);
     }
     if (st == GR_OK) {
-        pt->pre_s = c.r.stats.precompute_s + c.r.stats.sun_map_s + c.r.stats.ms_s;
+        pt->pre_s = c.r.stats.precompute_s + c.r.stats.sun_map_s + c.r.stats.ms_s + pilot_s;
         for (r = 0; r < runs; r++) {
             double t0 = cli_now();
             bt_parts(&c, w, h, threads, px);
@@ -676,7 +690,8 @@ int cli_bench_pareto(int argc, char **argv)
             key = scene_key(&t, &world, w, h);
             for (q = 0; q < p && pt[q].key != key; q++) {
             }
-            if (q < p) {
+            if (q < p && !(settings[p].quality > 0.0)) {
+                /* (an auto point's settings are its pilot's: measured) */
                 pt[p] = pt[q];
                 pt[p].set = &settings[p];
             } else {

@@ -96,7 +96,8 @@ CASES
 # each line to one process; xargs fails (123) if any case did
 # GOLDEN_SKIP (an extended regex of case names): those cases are left
 # out, and the script says so. make check's armhf and riscv64 cross-checks
-# leave out the glow's two, the slowest under qemu; aarch64 checks them.
+# leave out the glow's two and fixed/calm-grotto, the slowest under qemu;
+# aarch64 checks them.
 if [ -n "${GOLDEN_SKIP:-}" ]; then
     n=$(grep -cE "^(${GOLDEN_SKIP})[|]" "$CASES_FILE")
     grep -vE "^(${GOLDEN_SKIP})[|]" "$CASES_FILE" >"$CASES_FILE.kept"

@@ -1080,7 +1080,6 @@ static void floor_interp(const gr_transport *tr, gr_real x, gr_real z, gr_real *
         out[k] = lo + (fz * (hi - lo));
     }
     open_blend(tr, x, z, m, &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * (size_t)m], out);
-    open_blend(tr, x, z, m, &tr->floor_e[(size_t)(tr->fnx * tr->fnz) * (size_t)m], out);
 }
 
 /* The integral of e^{-k l} over the march's equal steps, by recurrence:
